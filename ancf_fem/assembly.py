@@ -1,0 +1,125 @@
+"""Structured fast path for the elastic force and tangent of vector bases.
+
+For a basis ``ElementVector(e, dim=3)`` the shape-function matrix is
+S = s (x) I3, so the position gradient is F = sum_i x_i (x) grad s_i with
+the nodal 3-vectors x_i. The kernel below evaluates the internal force
+int (F S) : grad v and the tangent int (grad du S + F dS) : grad v of
+:mod:`ancf_fem.forms.elasticity` for all elements at once with the scalar
+gradients only (the stock form loop calls the form once per pair of the
+3n vector functions). It reproduces the form assembly to round-off and keeps
+the sparsity pattern fixed.
+"""
+
+import numpy as np
+from scipy.sparse import csr_matrix
+
+from .forms.strain import VOIGT_PAIRS
+from .mapping import nodal_vectors
+
+_P, _Q = np.array(VOIGT_PAIRS).T
+
+
+def _symmetric_index():
+    """Index into a Voigt vector giving the 3 x 3 symmetric tensor."""
+    index = np.empty((3, 3), dtype=int)
+    for k, (i, j) in enumerate(VOIGT_PAIRS):
+        index[i, j] = index[j, i] = k
+    return index
+
+
+_SYMMETRIC = _symmetric_index()
+
+
+class _Term:
+    """One (law, basis) pair: scalar gradients, weights and Voigt matrix."""
+
+    def __init__(self, law, basis, frame):
+        n_scalar = basis.Nbfun // 3
+        # Vector function 3 i is s_i e_1: its gradient row 0 is grad s_i.
+        G = np.stack([basis.basis[3 * i][0].grad[0] for i in range(n_scalar)])
+        if law.local:
+            # Material gradients in the local frame: Q^T grad s_i.
+            G = np.einsum('ai...,na...->ni...', frame, G)
+        self.G = np.ascontiguousarray(np.transpose(G, (2, 3, 1, 0)))  # (t, q, b, i)
+        self.dx = basis.dx[..., None, None]
+        self.D = law.voigt
+
+
+def _flat(A):
+    """(t, q, m, n) -> (t, q m, n): a product A^T B of two such arrays sums over q and m."""
+    return A.reshape(A.shape[0], -1, A.shape[-1])
+
+
+class StructuredAssembler:
+    """Fast internal force and tangent for a sum of (law, basis) terms.
+
+    ``terms`` is a list of ``(law, basis, frame)``: each law
+    (:class:`~ancf_fem.forms.materials.LinearElasticLaw`) is integrated with its
+    own basis (e.g. full and centreline quadrature), ``frame`` the local frame
+    at that basis' points (used by local laws, may be None otherwise). All
+    bases share the same mesh and Dofs.
+    """
+
+    def __init__(self, terms):
+        basis = terms[0][1]
+        self.n_dofs = basis.N
+        self.element_dofs = basis.element_dofs
+        self.n_scalar = basis.Nbfun // 3
+        self.terms = [_Term(*term) for term in terms]
+        n_local = basis.Nbfun
+        rows = np.repeat(self.element_dofs.T, n_local, axis=1).ravel()
+        cols = np.tile(self.element_dofs.T, (1, n_local)).ravel()
+        keys, self._position = np.unique(rows.astype(np.int64) * self.n_dofs + cols,
+                                         return_inverse=True)
+        self._indices = (keys % self.n_dofs).astype(np.int32)
+        self._indptr = np.searchsorted(keys // self.n_dofs,
+                                       np.arange(self.n_dofs + 1)).astype(np.int32)
+        self._force_position = self.element_dofs.T.ravel()
+
+    def _stress(self, term, x):
+        """F = sum_i x_i (x) grad s_i, E = (F^T F - I)/2, S = D E: (t, q, 3, 3)."""
+        F = np.swapaxes(x, 1, 2)[:, None] @ np.swapaxes(term.G, 2, 3)
+        E = 0.5 * (np.swapaxes(F, 2, 3) @ F - np.eye(3))
+        S_voigt = (E[..., _P, _Q] * (2 - (_P == _Q))) @ term.D.T
+        return F, S_voigt[..., _SYMMETRIC]
+
+    def _force(self, term, F, S):
+        """Element forces int (F S) : grad(s_i e_a) dV: (t, i, a)."""
+        P = (F @ S) * term.dx
+        return np.swapaxes(_flat(term.G), 1, 2) @ _flat(np.swapaxes(P, 2, 3))
+
+    def _assemble_force(self, f):
+        return np.bincount(self._force_position, weights=f.ravel(), minlength=self.n_dofs)
+
+    def internal_force(self, e):
+        """Global internal force vector for the coordinates ``e``."""
+        x = nodal_vectors(e, self.element_dofs, self.n_scalar)
+        return self._assemble_force(
+            sum(self._force(term, *self._stress(term, x)) for term in self.terms))
+
+    def internal_force_and_tangent(self, e):
+        """Internal force and tangent K = d f / d e (CSR, fixed pattern)."""
+        x = nodal_vectors(e, self.element_dofs, self.n_scalar)
+        n_elements, n = x.shape[0], 3 * self.n_scalar
+        f = np.zeros((n_elements, self.n_scalar, 3))
+        K = np.zeros((n_elements, n, n))
+        blocks = K.reshape(n_elements, self.n_scalar, 3, self.n_scalar, 3)
+        for term in self.terms:
+            F, S = self._stress(term, x)
+            f += self._force(term, F, S)
+            G = term.G
+            # B[v, (i, a)] = dE_v / dx_ia, with dE = sym(F^T (e_a (x) grad s_i)).
+            B = np.empty(G.shape[:2] + (6, self.n_scalar, 3))
+            for v, (p, r) in enumerate(VOIGT_PAIRS):
+                B[..., v, :, :] = G[..., r, :, None] * F[..., None, :, p]
+                if p != r:
+                    B[..., v, :, :] += G[..., p, :, None] * F[..., None, :, r]
+            B = B.reshape(G.shape[:2] + (6, n))
+            DB = (term.D @ B) * term.dx
+            K += np.swapaxes(_flat(DB), 1, 2) @ _flat(B)
+            geometric = np.swapaxes(_flat((S @ G) * term.dx), 1, 2) @ _flat(G)
+            for a in range(3):
+                blocks[:, :, a, :, a] += geometric
+        data = np.bincount(self._position, weights=K.ravel(), minlength=len(self._indices))
+        return self._assemble_force(f), csr_matrix((data, self._indices, self._indptr),
+                                                   shape=(self.n_dofs, self.n_dofs))

@@ -1,0 +1,123 @@
+"""Reference geometry of ANCF elements as a scikit-fem mapping, X = S(x) e0."""
+
+import numpy as np
+from skfem.mapping import Mapping
+
+from .local_points import local_points
+
+
+def nodal_vectors(e, element_dofs, n_shape_functions):
+    """Element-wise nodal vectors of a global coordinate vector.
+
+    Returns an array (n_elements, n_shape_functions, 3): entry [t, i] is the
+    3-vector multiplying the scalar shape function s_i in element t.
+    """
+    local = np.asarray(e)[element_dofs]  # (3 n_shape_functions, n_elements)
+    return local.T.reshape(-1, n_shape_functions, 3)
+
+
+class MappingANCF(Mapping):
+    """The mapping X(xi, x2, x3) = S(xi, x2, x3) e0 of the reference geometry.
+
+    ``mesh`` is a scikit-fem MeshLine1 in parameter space (its coordinate is
+    the axial coordinate x1); ``element`` the scalar ANCF element (for
+    example :class:`~ancf_fem.elements.ElementBeamANCF3243`); ``e0`` the
+    reference nodal coordinates on ``dofs``, the Dofs of
+    ``ElementVector(element, dim=3)`` that the basis shares. DF is the
+    derivative with respect to the local coordinates (xi, x2, x3), so that
+    DF = J0 diag(l, 1, 1) with J0 = dX/dx the reference position-gradient
+    matrix (seed eq. 8), and basis gradients are material gradients d/dX:
+    grad of the position field is F = J J0^-1.
+
+    DF, invDF and detDF are cached per point set. A reference geometry whose
+    Jacobian is singular or inverted at a requested point raises ValueError.
+    """
+
+    def __init__(self, mesh, element, e0, dofs):
+        self.mesh = mesh
+        self.element = element
+        self.lengths = mesh.p[0, mesh.t[1]] - mesh.p[0, mesh.t[0]]
+        if not np.all(self.lengths > 0):
+            bad = int(np.argmin(self.lengths))
+            raise ValueError("mesh: every element must have a positive length "
+                             f"in parameter space, element {bad} has length "
+                             f"{float(self.lengths[bad])}")
+        e0 = np.asarray(e0, dtype=float)
+        if e0.shape != (dofs.N,):
+            raise ValueError(f"e0: expected a vector of shape ({dofs.N},), "
+                             f"got shape {e0.shape}")
+        if not np.all(np.isfinite(e0)):
+            raise ValueError("e0: all reference coordinates must be finite")
+        self.nodal = nodal_vectors(e0, dofs.element_dofs,
+                                   element.n_shape_functions)
+        self._cache = {}
+
+    def element_lengths(self, tind=None):
+        """Element lengths l in parameter space, optionally for ``tind``."""
+        return self.lengths if tind is None else self.lengths[tind]
+
+    def _select(self, tind):
+        return self.nodal if tind is None else self.nodal[tind]
+
+    def evaluate(self, nodal, X, tind=None):
+        """Position sum_i s_i(X) nodal_i and its derivative w.r.t. (xi, x2, x3).
+
+        ``nodal`` (n_elements, n_shape_functions, 3) as returned by
+        :func:`nodal_vectors`. Returns arrays (3, n_elements, n_points) and
+        (3, 3, n_elements, n_points).
+        """
+        lengths = self.element_lengths(tind)
+        position = 0.0
+        derivative = 0.0
+        for i in range(self.element.n_shape_functions):
+            value, dvalue = self.element.shape_function(i, X, lengths)
+            vector = nodal[:, i, :].T[:, :, None]  # (3, n_elements, 1)
+            position = position + vector * value
+            derivative = derivative + vector[:, None] * dvalue[None]
+        return position, derivative
+
+    def F(self, X, tind=None):
+        return self.evaluate(self._select(tind), local_points(X), tind)[0]
+
+    def _jacobian(self, X, tind):
+        X = local_points(X)
+        key = (X.shape, X.tobytes(),
+               None if tind is None else np.asarray(tind).tobytes())
+        if key not in self._cache:
+            DF = self.evaluate(self._select(tind), X, tind)[1]
+            DFt = np.moveaxis(DF, (0, 1), (-2, -1))
+            det = np.linalg.det(DFt)
+            scale = np.prod(np.linalg.norm(DFt, axis=-2), axis=-1)
+            if not np.all(det > 1e-12 * scale):
+                t, q = np.unravel_index(np.argmin(det / scale), det.shape)
+                raise ValueError(
+                    "e0: the reference Jacobian dX/d(x1, x2, x3) is singular or "
+                    f"inverted (det = {det[t, q]:.3e}) in element {t} at "
+                    f"local point {q}; "
+                    "the gradient vectors r_x1, r_x2, r_x3 must be "
+                    "independent and right-handed")
+            invDF = np.moveaxis(np.linalg.inv(DFt), (-2, -1), (0, 1))
+            self._cache[key] = (DF, invDF, det)
+        return self._cache[key]
+
+    def DF(self, X, tind=None):
+        return self._jacobian(X, tind)[0]
+
+    def invDF(self, X, tind=None):
+        return self._jacobian(X, tind)[1]
+
+    def detDF(self, X, tind=None):
+        return self._jacobian(X, tind)[2]
+
+    def frame(self, X, tind=None):
+        """Orthonormal beam frame Q = [t, n2, n3] (3, 3, n_elements, n_points).
+
+        Gram-Schmidt of the reference gradients: t along r_x1, n2 the part of
+        r_x2 normal to t, n3 = t x n2. Strain and stress in this frame are
+        Q^T E Q; for a straight beam Q = J0.
+        """
+        DF = self.DF(X, tind)
+        t = DF[:, 0] / np.linalg.norm(DF[:, 0], axis=0)
+        n2 = DF[:, 1] - np.sum(DF[:, 1] * t, axis=0) * t
+        n2 = n2 / np.linalg.norm(n2, axis=0)
+        return np.stack([t, n2, np.cross(t, n2, axis=0)], axis=1)

@@ -1,0 +1,370 @@
+"""Static Newton-Raphson solver with adaptive load stepping.
+
+The solver finds equilibrium states of
+
+    R(e, lam) = f_int(e) - lam * f_ext = 0   (free DOFs only)
+
+for a load factor ``lam`` increasing from 0 to 1 (dead loads). It is
+element-agnostic: the system is seen only through a callback
+``assemble(e) -> (f_int, K)`` returning the internal force vector and its
+Jacobian ``K = d f_int / d e`` as a scipy sparse matrix.
+"""
+
+from __future__ import annotations
+
+import numbers
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.sparse.linalg import splu
+
+__all__ = ["ConvergenceError", "StaticResult", "solve_static"]
+
+Assemble = Callable[[np.ndarray], tuple[np.ndarray, sp.spmatrix]]
+
+
+class ConvergenceError(RuntimeError):
+    """Load stepping stalled: Newton failed and the step fell below ``min_step``.
+
+    Attributes
+    ----------
+    load_level : float
+        Last converged (accepted) load factor.
+    failed_step : float
+        Load step of the last failed Newton attempt.
+    residual_norm : float
+        Residual norm ``||R_free||_2`` at the end of that attempt
+        (may be inf or nan).
+    reason : str
+        Why that attempt failed, e.g. ``"iteration limit reached"``.
+    """
+
+    def __init__(self, message: str, *, load_level: float, failed_step: float,
+                 residual_norm: float, reason: str):
+        super().__init__(message)
+        self.load_level = load_level
+        self.failed_step = failed_step
+        self.residual_norm = residual_norm
+        self.reason = reason
+
+
+@dataclass
+class StaticResult:
+    """Converged outcome of :func:`solve_static`.
+
+    Attributes
+    ----------
+    e : ndarray, shape (N,)
+        Equilibrium coordinates at ``lam = 1``.
+    load_levels : list of float
+        Accepted load factors in increasing order; the last one is 1.0.
+    iterations : list of int
+        Newton iterations (linear solves) of each accepted step.
+    total_iterations : int
+        Completed Newton iterations of all attempts, rejected ones included.
+    rejected_steps : int
+        Number of rejected (halved) load steps.
+    history : list of ndarray or None
+        With ``keep_history=True``, a copy of the converged coordinates of
+        every accepted step (aligned with ``load_levels``); otherwise None.
+    """
+
+    e: np.ndarray
+    load_levels: list[float]
+    iterations: list[int]
+    total_iterations: int
+    rejected_steps: int
+    history: list[np.ndarray] | None = None
+
+
+@dataclass
+class _Attempt:
+    """Outcome of one Newton solve at a fixed load factor."""
+
+    e: np.ndarray
+    f_int: np.ndarray
+    K: sp.csr_matrix
+    iterations: int
+    residual_norm: float
+    failure: str | None  # None when converged
+
+
+def _assemble_checked(assemble: Assemble, e: np.ndarray) -> tuple[np.ndarray, sp.csr_matrix]:
+    """Call ``assemble(e)`` and check the shapes and types it returns."""
+    n = e.size
+    f_int, K = assemble(e)
+    f_int = np.asarray(f_int, dtype=float)
+    if f_int.shape != (n,):
+        raise ValueError(f"assemble: expected f_int of shape ({n},), "
+                         f"got shape {f_int.shape}")
+    if not sp.issparse(K):
+        raise TypeError("assemble: expected K as a scipy.sparse matrix, "
+                        f"got {type(K).__name__}")
+    if K.shape != (n, n):
+        raise ValueError(f"assemble: expected K of shape ({n}, {n}), "
+                         f"got shape {K.shape}")
+    return f_int, K.tocsr()
+
+
+@dataclass(frozen=True)
+class _Newton:
+    """Newton-Raphson iteration on the free DOFs for a fixed load factor."""
+
+    assemble: Assemble
+    free: np.ndarray
+    f_ext_free: np.ndarray
+    residual_abs_tol: float
+    increment_tol: float
+    force_scale: float
+    divergence_factor: float
+    max_iterations: int
+    verbose: bool
+
+    def solve(self, e: np.ndarray, f_int: np.ndarray, K: sp.csr_matrix,
+              lam: float, step: float) -> _Attempt:
+        """Iterate from the converged state ``(e, f_int, K)`` to load ``lam``.
+
+        ``e`` is never modified; every iterate is a new array, so states
+        handed to ``assemble`` are not mutated afterwards.
+        """
+        residual = f_int[self.free] - lam * self.f_ext_free
+        r_norm = _norm(residual)
+        r_limit = self.divergence_factor * max(r_norm, self.force_scale)
+        K_ff = K[self.free][:, self.free]
+        for it in range(1, self.max_iterations + 1):
+            try:
+                de = -splu(K_ff.tocsc()).solve(residual)
+            except RuntimeError:  # splu: "Factor is exactly singular"
+                return _Attempt(e, f_int, K, it - 1, r_norm, "singular stiffness matrix")
+            if not np.all(np.isfinite(de)):
+                return _Attempt(e, f_int, K, it - 1, r_norm, "non-finite increment")
+            e = e.copy()
+            e[self.free] += de
+            f_int, K = _assemble_checked(self.assemble, e)
+            K_ff = K[self.free][:, self.free]
+            residual = f_int[self.free] - lam * self.f_ext_free
+            r_norm = _norm(residual)
+            de_norm = _norm(de)
+            if self.verbose:
+                print(f"  load {lam:.6g} step {step:.3g} iter {it:2d} "
+                      f"|R| {r_norm:.3e} |de| {de_norm:.3e}")
+            if not np.isfinite(r_norm):
+                return _Attempt(e, f_int, K, it, r_norm, "non-finite residual")
+            e_scale = max(_norm(e[self.free]), np.finfo(float).tiny)
+            r_tol = max(self.residual_abs_tol, _round_off_floor(K_ff, e[self.free]))
+            if r_norm <= r_tol and de_norm <= self.increment_tol * e_scale:
+                return _Attempt(e, f_int, K, it, r_norm, None)
+            if r_norm > r_limit:
+                return _Attempt(e, f_int, K, it, r_norm, "diverging residual")
+        return _Attempt(e, f_int, K, self.max_iterations, r_norm, "iteration limit reached")
+
+
+def _round_off_floor(K_ff: sp.csr_matrix, e_free: np.ndarray) -> float:
+    """eps || |K_ff| |e_free| ||_2: the residual change from rounding e to floating point."""
+    return float(np.finfo(float).eps * np.linalg.norm(abs(K_ff) @ np.abs(e_free)))
+
+
+def _norm(v: np.ndarray) -> float:
+    """2-norm that returns inf instead of warning when a diverging vector overflows."""
+    with np.errstate(over="ignore"):
+        return float(np.linalg.norm(v))
+
+
+def _vector(name: str, value, size: int | None = None) -> np.ndarray:
+    """Return ``value`` as a finite 1D float array, of length ``size`` if given."""
+    arr = np.asarray(value, dtype=float)
+    if arr.ndim != 1 or (size is not None and arr.size != size):
+        expected = "a 1D array" if size is None else f"shape ({size},)"
+        raise ValueError(f"{name}: expected {expected}, got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name}: expected finite entries, got non-finite ones")
+    return arr
+
+
+def _free_indices(free, n: int) -> np.ndarray:
+    """Validate the free DOF indices: non-empty, integer, unique, in range."""
+    idx = np.asarray(free)
+    if idx.ndim != 1 or idx.size == 0:
+        raise ValueError(f"free: expected a non-empty 1D index array, got shape {idx.shape}")
+    if not np.issubdtype(idx.dtype, np.integer):
+        raise TypeError(f"free: expected integer indices, got dtype {idx.dtype}")
+    if idx.min() < 0 or idx.max() >= n:
+        raise ValueError(f"free: expected indices in [0, {n}), "
+                         f"got values in [{idx.min()}, {idx.max()}]")
+    if np.unique(idx).size != idx.size:
+        raise ValueError(f"free: expected unique indices, got {idx.size - np.unique(idx).size} "
+                         "duplicate(s)")
+    return idx.astype(np.intp)
+
+
+def _real_in(name: str, value, low: float, high: float = np.inf, *,
+             closed_low: bool = False) -> float:
+    """Return ``value`` as float if it is a finite real in (low, high], or [low, high]."""
+    ok = isinstance(value, numbers.Real) and not isinstance(value, bool) and np.isfinite(value)
+    if ok:
+        x = float(value)
+        ok = (x >= low if closed_low else x > low) and x <= high
+    if not ok:
+        interval = ("[" if closed_low else "(") + f"{low:g}, " + (
+            f"{high:g}]" if np.isfinite(high) else "inf)")
+        raise ValueError(f"{name}: expected a finite number in {interval}, got {value!r}")
+    return x
+
+
+def _int_at_least(name: str, value, low: int) -> int:
+    """Return ``value`` if it is an integer >= ``low``."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < low:
+        raise ValueError(f"{name}: expected an integer >= {low}, got {value!r}")
+    return int(value)
+
+
+def solve_static(assemble: Assemble, e_start, free, f_ext, *,
+                 initial_step: float = 0.25, min_step: float = 1e-4,
+                 max_step: float = 1.0, max_iterations: int = 25,
+                 residual_tol: float = 1e-8, increment_tol: float = 1e-10,
+                 grow: float = 1.5, easy_iterations: int = 4,
+                 divergence_factor: float = 1e6, keep_history: bool = False,
+                 verbose: bool = False) -> StaticResult:
+    """Solve ``f_int(e) = lam * f_ext`` on the free DOFs for ``lam`` from 0 to 1.
+
+    Parameters
+    ----------
+    assemble : callable
+        ``assemble(e) -> (f_int, K)`` with ``f_int`` of shape (N,) and
+        ``K = d f_int / d e`` a scipy sparse (N, N) matrix (CSR preferred).
+        Arrays passed to it are never modified afterwards.
+    e_start : array_like, shape (N,)
+        Initial coordinates; fixed DOFs keep these values exactly.
+    free : array_like of int
+        Indices of the free DOFs (non-empty, unique, in [0, N)).
+    f_ext : array_like, shape (N,)
+        External (dead) load at ``lam = 1``; only free entries are used.
+    initial_step : float in (0, 1]
+        First load-factor increment.
+    min_step : float in (0, initial_step]
+        A failed step is halved; if the halved step is below ``min_step``,
+        :class:`ConvergenceError` is raised.
+    max_step : float in [initial_step, 1]
+        Upper bound for the step when it grows.
+    max_iterations : int >= 1
+        Newton iterations (linear solves) allowed per step.
+    residual_tol, increment_tol : float > 0
+        Relative tolerances of the two convergence tests (see Notes).
+    grow : float >= 1
+        Step growth factor after an easy step.
+    easy_iterations : int >= 0
+        A step converged in at most this many iterations is easy.
+    divergence_factor : float > 1
+        A step fails as diverging when ``||R_free||`` exceeds
+        ``divergence_factor * max(||R_free|| at the step start, F)``.
+    keep_history : bool
+        Store a copy of the converged coordinates of every accepted step.
+    verbose : bool
+        Print (with ``print``, to stdout) one line per Newton iteration
+        (load level, step, iteration, residual norm, increment norm) and
+        one line per accepted or rejected step.
+
+    Returns
+    -------
+    StaticResult
+        Always a converged state; failures raise instead.
+
+    Raises
+    ------
+    ConvergenceError
+        If the load step has to be halved below ``min_step``.
+    ValueError, TypeError
+        For invalid inputs, or if ``assemble`` returns wrong shapes or types.
+
+    Notes
+    -----
+    A Newton iterate ``e_k = e_{k-1} + de_k`` (with ``K_ff de_k = -R_free(e_{k-1})``)
+    is converged when BOTH hold:
+
+    * residual test: ``||R_free(e_k)||_2 <= residual_tol * F`` with the
+      fixed force scale ``F = max(||f_ext_free||_2, ||f_int(e_start)_free||_2)``,
+      or ``F = 1`` if both are zero (then the test is absolute). ``F`` is
+      the full-load magnitude (or the initial imbalance, e.g. from
+      prescribed fixed DOFs), so the absolute residual tolerance is the same
+      at every load level. The default 1e-8 sits above the round-off floor
+      of f_int, about eps times the stress resultants, which in slender
+      structures exceed the load by orders of magnitude (a beam with
+      L/h = 100 carries EA = 1.2e5 EI/L^2: a floor near 1e-9 F). On fine
+      meshes the floor of absolute coordinates, eps || |K_ff| |e_free| ||_2
+      (the residual change when e is rounded to floating point), can exceed
+      it; the test then uses that floor instead, and the increment test
+      decides;
+    * increment test: ``||de_k||_2 <= increment_tol * max(||e_k,free||_2, tiny)``
+      with ``tiny`` the smallest positive normal float.
+
+    At least one iteration is therefore done per step, and typically two
+    even for a linear problem. ``increment_tol`` must stay above the
+    round-off floor of the linear solve, roughly ``cond(K_ff) * eps``.
+
+    A Newton attempt fails on: singular ``K_ff`` (exact singularity reported
+    by ``splu``), non-finite increment or residual, diverging residual (see
+    ``divergence_factor``), or ``max_iterations`` reached. The last converged
+    state is then restored and the step halved. Each step starts from the
+    last converged state (whose first Newton correction is the tangent
+    predictor). After an easy step the step is multiplied by ``grow``,
+    capped by ``max_step``; a step is also clipped so that ``lam`` ends at
+    exactly 1.
+    """
+    e0 = _vector("e_start", e_start)
+    n = e0.size
+    free_idx = _free_indices(free, n)
+    f_ext_free = _vector("f_ext", f_ext, n)[free_idx]
+    initial_step = _real_in("initial_step", initial_step, 0.0, 1.0)
+    min_step = _real_in("min_step", min_step, 0.0, initial_step)
+    max_step = _real_in("max_step", max_step, initial_step, 1.0, closed_low=True)
+    residual_tol = _real_in("residual_tol", residual_tol, 0.0)
+    increment_tol = _real_in("increment_tol", increment_tol, 0.0)
+    grow = _real_in("grow", grow, 1.0, closed_low=True)
+    divergence_factor = _real_in("divergence_factor", divergence_factor, 1.0)
+    max_iterations = _int_at_least("max_iterations", max_iterations, 1)
+    easy_iterations = _int_at_least("easy_iterations", easy_iterations, 0)
+
+    e = e0.copy()
+    f_int, K = _assemble_checked(assemble, e)
+    if not np.all(np.isfinite(f_int)):
+        raise ValueError("assemble: expected a finite f_int at e_start, got non-finite entries")
+    force_scale = max(_norm(f_ext_free),
+                      _norm(f_int[free_idx])) or 1.0
+    newton = _Newton(assemble, free_idx, f_ext_free, residual_tol * force_scale,
+                     increment_tol, force_scale, divergence_factor, max_iterations,
+                     bool(verbose))
+
+    result = StaticResult(e, [], [], 0, 0, [] if keep_history else None)
+    lam, step = 0.0, initial_step
+    while lam < 1.0:
+        step = min(step, 1.0 - lam)
+        target = 1.0 if step == 1.0 - lam else lam + step
+        attempt = newton.solve(e, f_int, K, target, step)
+        result.total_iterations += attempt.iterations
+        if attempt.failure is None:
+            lam, e, f_int, K = target, attempt.e, attempt.f_int, attempt.K
+            result.load_levels.append(lam)
+            result.iterations.append(attempt.iterations)
+            if keep_history:
+                result.history.append(e.copy())
+            if verbose:
+                print(f"accepted load {lam:.6g} (step {step:.3g}, "
+                      f"{attempt.iterations} iterations)")
+            if attempt.iterations <= easy_iterations:
+                step = min(step * grow, max_step)
+            continue
+        result.rejected_steps += 1
+        if verbose:
+            print(f"rejected load {target:.6g} (step {step:.3g}): {attempt.failure}")
+        if step / 2 < min_step:
+            raise ConvergenceError(
+                f"load stepping stalled at load level {lam:.6g}: step {step:.3g} "
+                f"failed ({attempt.failure}, residual norm {attempt.residual_norm:.3e}) "
+                f"and its half is below min_step={min_step:.3g}",
+                load_level=lam, failed_step=step,
+                residual_norm=attempt.residual_norm, reason=attempt.failure)
+        step /= 2
+    result.e = e
+    return result

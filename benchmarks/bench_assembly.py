@@ -1,0 +1,65 @@
+"""Fast structured assembly vs scikit-fem's stock BilinearForm.assemble.
+
+Prints one JSON object per mesh size: the median wall time of the stock
+assembly of the tangent form (``forms.tangent`` on the 5 x 3 x 3 basis) and
+of the fast path (internal force and tangent together), their ratio, and the
+relative difference of the two tangents. A deformed state
+(a straight beam plus a random perturbation) is used.
+
+    python benchmarks/bench_assembly.py [--quick]
+
+``--quick`` stops at 1000 elements; the stock timing is skipped (null) above
+1000 elements.
+"""
+
+import argparse
+import json
+import statistics
+import time
+
+import numpy as np
+from skfem import MeshLine1, asm
+
+from ancf_fem import Beam, Material, RectangularSection, forms, straight_beam
+
+
+def median_seconds(function, repeats):
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        result = function()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times), result
+
+
+def run(n_elements, stock):
+    mesh = MeshLine1.init_tensor(np.linspace(0.0, 1.0, n_elements + 1))
+    beam = Beam(mesh, straight_beam(mesh), RectangularSection(0.01, 0.01),
+                Material(E=2.1e11, nu=0.3, rho=7850.0))
+    e = beam.e0 + 1e-3 * np.random.default_rng(0).standard_normal(beam.n_dofs)
+    law, basis, frame = beam.terms[0]
+    t_fast, (_, K_fast) = median_seconds(lambda: beam.internal_force_and_tangent(e), 7)
+    row = {"name": "assembly_3243_svk", "n_elements": n_elements, "n_dofs": int(beam.n_dofs),
+           "quadrature_points": int(basis.X.shape[1]), "t_stock_s": None, "t_fast_s": t_fast,
+           "speedup": None, "relative_difference": None}
+    if stock:
+        position = basis.interpolate(e)
+        t_stock, K_stock = median_seconds(
+            lambda: asm(forms.tangent(law), basis, position=position, frame=frame),
+            3)
+        row.update(t_stock_s=t_stock, speedup=t_stock / t_fast,
+                   relative_difference=float(abs(K_fast - K_stock).max() / abs(K_stock).max()))
+    return row
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="sizes up to 1000 elements only")
+    args = parser.parse_args()
+    sizes = (10, 100, 1000) if args.quick else (10, 100, 1000, 10000)
+    for n in sizes:
+        print(json.dumps(run(n, stock=n <= 1000)), flush=True)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,22 @@
+"""Weak forms of ANCF and continuum elements (element-agnostic physics).
+
+Every form is a scikit-fem ``BilinearForm``, ``LinearForm`` or ``Functional``
+built by a factory from its parameters. The nonlinear state enters as the
+assembly keyword ``position`` (the interpolated position field r, so that
+grad(position) = F), and the optional keyword ``frame`` (3, 3, n_elements,
+n_points) holds the local orthonormal frame that local material laws use.
+The same forms assemble on an ANCF beam basis and on a scikit-fem Lagrange
+solid basis such as ``ElementVector(ElementHex2())``.
+"""
+
+from .elasticity import internal_force, strain_energy, tangent
+from .inertia import mass
+from .loads import gravity, point_force
+from .materials import LinearElasticLaw, enhanced_continuum, st_venant_kirchhoff
+from .strain import green_lagrange
+
+__all__ = [
+    "LinearElasticLaw", "enhanced_continuum", "gravity", "green_lagrange",
+    "internal_force", "mass", "point_force", "st_venant_kirchhoff",
+    "strain_energy", "tangent",
+]

@@ -1,0 +1,29 @@
+"""External load forms."""
+
+import numpy as np
+from skfem import LinearForm
+from skfem.helpers import dot
+
+
+def _field(vector):
+    return np.asarray(vector, dtype=float).reshape(3, 1, 1)
+
+
+def gravity(rho, g):
+    """LinearForm  Q_g(v) = int_V rho g . v dV for the acceleration vector g."""
+    @LinearForm
+    def gravity(v, w):
+        return rho * dot(_field(g), v)
+    return gravity
+
+
+def point_force(force):
+    """LinearForm  Q_P(v) = F . v(x_P), i.e. S(x_P)^T F (seed sec. 4.1).
+
+    Assemble it on a basis with the single quadrature point x_P and dx = 1
+    (see :func:`ancf_fem.loads.point_basis`).
+    """
+    @LinearForm
+    def point_force(v, w):
+        return dot(_field(force), v)
+    return point_force

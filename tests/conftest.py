@@ -1,0 +1,59 @@
+"""Shared fixtures: small straight and curved beams."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from skfem import MeshLine1
+
+from ancf_fem import Beam, Material, RectangularSection, circular_arc, straight_beam
+
+DATA = Path(__file__).parent / "data"
+SECTION = RectangularSection(height=0.05, width=0.03)
+STEEL = Material(E=2.1e11, nu=0.3, rho=7850.0)
+
+
+def straight(n_elements=3, elasticity="svk", **kwargs):
+    """A straight beam of length 1 along a skew direction."""
+    mesh = MeshLine1.init_tensor(np.linspace(0.0, 1.0, n_elements + 1))
+    e0 = straight_beam(mesh, origin=(0.1, -0.2, 0.3), direction=(1.0, 2.0, -0.5),
+                       section_axis=(0.0, 0.0, 1.0))
+    return Beam(mesh, e0, SECTION, STEEL, elasticity=elasticity, **kwargs)
+
+
+def curved(n_elements=3, elasticity="svk", **kwargs):
+    """A quarter circle of radius 1."""
+    mesh, e0 = circular_arc(1.0, np.pi / 2, n_elements)
+    return Beam(mesh, e0, SECTION, STEEL, elasticity=elasticity, **kwargs)
+
+
+@pytest.fixture(scope="session", params=["straight", "curved"])
+def beam(request):
+    return {"straight": straight, "curved": curved}[request.param]()
+
+
+def rotation(quaternion):
+    """Rotation matrix of a (non-normalized, non-zero) quaternion."""
+    w, x, y, z = np.asarray(quaternion) / np.linalg.norm(quaternion)
+    return np.array([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+    ])
+
+
+def rigidly_moved(beam, R, c):
+    """Coordinates of the reference beam after the rigid motion x -> R x + c.
+
+    Positions move with R and c, gradients rotate with R (12 numbers per node).
+    """
+    nodal = beam.e0.reshape(-1, 4, 3) @ R.T
+    nodal[:, 0] += c
+    return nodal.ravel()
+
+
+def deformed(beam, amplitude=0.05, seed=0):
+    """A large, smooth, non-rigid state: a rigid motion plus random nodal perturbations."""
+    rng = np.random.default_rng(seed)
+    e = rigidly_moved(beam, rotation(rng.standard_normal(4)), rng.standard_normal(3))
+    return e + amplitude * rng.standard_normal(beam.n_dofs)

@@ -1,0 +1,23 @@
+"""Every demo runs in quick mode and is covered by a test."""
+
+import sys
+from pathlib import Path
+
+DEMOS = Path(__file__).parents[1] / "demos"
+sys.path.insert(0, str(DEMOS))
+TESTED = {"cantilever"}
+
+
+def test_every_demo_has_a_test():
+    assert {p.stem for p in DEMOS.glob("*.py")} == TESTED
+
+
+def test_cantilever_demo_quick(tmp_path):
+    import cantilever
+    rows = cantilever.main(quick=True, output_dir=tmp_path)
+    assert [row["elements"] for row in rows] == [2, 4, 8]
+    errors = [row["tip_error"] for row in rows]
+    # k = 3 on 8 elements (shear-locked coarse mesh): 7.9e-2 L, decreasing.
+    assert errors[-1] < 0.1 and errors[0] > errors[1] > errors[2]
+    assert (tmp_path / "cantilever.png").stat().st_size > 0
+    assert (tmp_path / "cantilever_k3.vtu").stat().st_size > 0

@@ -1,0 +1,29 @@
+"""The structured fast path reproduces scikit-fem's stock form assembly."""
+
+import numpy as np
+import pytest
+
+from conftest import curved, deformed, straight
+
+
+@pytest.mark.parametrize("build", [straight, curved])
+@pytest.mark.parametrize("elasticity", ["svk", "ecm"])
+def test_fast_path_reproduces_form_assembly(build, elasticity):
+    beam = build(n_elements=4, elasticity=elasticity)
+    e = deformed(beam, amplitude=0.1, seed=5)
+    f_stock, K_stock = beam.assemble_forms(e)
+    f_fast, K_fast = beam.internal_force_and_tangent(e)
+    assert np.abs(f_fast - f_stock).max() < 1e-12 * np.abs(f_stock).max()
+    assert abs(K_fast - K_stock).max() < 1e-12 * abs(K_stock).max()
+    np.testing.assert_array_equal(beam.internal_force(e), f_fast)
+
+
+def test_sparsity_pattern_is_fixed():
+    """The CSR structure does not depend on the state (no eliminated zeros)."""
+    beam = straight()
+    K0 = beam.internal_force_and_tangent(beam.e0)[1]
+    K1 = beam.internal_force_and_tangent(deformed(beam))[1]
+    np.testing.assert_array_equal(K0.indptr, K1.indptr)
+    np.testing.assert_array_equal(K0.indices, K1.indices)
+    assert K0.nnz == len(np.unique(beam.dofs.element_dofs.T[:, :, None] * beam.n_dofs
+                                   + beam.dofs.element_dofs.T[:, None, :]))

@@ -1,0 +1,100 @@
+"""Form-level tests of the elastic forms on straight and curved 3243 beams."""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings, strategies as st
+from skfem import asm
+
+from ancf_fem import forms
+
+from conftest import curved, deformed, rigidly_moved, rotation, straight
+
+BEAMS = {"straight": straight(), "curved": curved()}
+# Internal forces are sums of stresses ~ E |E| times gradients ~ 1/l; with
+# strains at the round-off level (~1e-15 for O(1) coordinates) a rigid state
+# leaves forces ~ 1e-15 E A / l: allow 1e-12 E A (n = 3 elements, l >= 1/3).
+STRAIN_TOL = 1e-13
+
+quaternions = st.lists(st.floats(-1, 1), min_size=4, max_size=4).filter(
+    lambda q: np.linalg.norm(q) > 1e-3)
+translations = st.lists(st.floats(-10, 10), min_size=3, max_size=3)
+
+
+@settings(max_examples=100, deadline=None)
+@given(name=st.sampled_from(sorted(BEAMS)), quaternion=quaternions, translation=translations)
+def test_rigid_motion_gives_zero_strain_and_force(name, quaternion, translation):
+    beam = BEAMS[name]
+    e = rigidly_moved(beam, rotation(quaternion), np.array(translation))
+    F = beam.basis.interpolate(e).grad
+    assert np.abs(forms.green_lagrange(F)).max() < STRAIN_TOL
+    scale = beam.material.E * beam.section.area
+    assert np.abs(beam.internal_force(e)).max() < 1e-12 * scale
+    law, basis, _ = beam.terms[0]
+    f_forms = asm(forms.internal_force(law), basis, position=basis.interpolate(e))
+    assert np.abs(f_forms).max() < 1e-12 * scale
+    assert abs(beam.strain_energy(e)) < 1e-20 * scale
+
+
+@pytest.mark.parametrize("build", [straight, curved])
+@pytest.mark.parametrize("elasticity, shear_factors", [("svk", None), ("ecm", (0.8, 0.9))])
+def test_tangent_matches_central_differences(build, elasticity, shear_factors):
+    beam = build(elasticity=elasticity, shear_factors=shear_factors)
+    e = deformed(beam)
+    K = beam.internal_force_and_tangent(e)[1].toarray()
+    # f is a cubic polynomial in e: the central difference errs by h^2 f'''/6
+    # (~1e-12 |K| for h = 1e-6) plus round-off eps |f| / h (~1e-10 |K|).
+    h = 1e-6
+    columns = []
+    for j in range(beam.n_dofs):
+        step = np.zeros(beam.n_dofs)
+        step[j] = h
+        columns.append((beam.internal_force(e + step) - beam.internal_force(e - step)) / (2 * h))
+    np.testing.assert_allclose(np.array(columns).T, K, atol=1e-7 * np.abs(K).max())
+
+
+def test_internal_force_is_energy_gradient(beam):
+    e = deformed(beam)
+    f = beam.internal_force(e)
+    # U is quartic in e: the central difference errs by h^2 U'''/6 plus eps |U| / h.
+    h = 1e-6
+    gradient = np.empty(beam.n_dofs)
+    for j in range(beam.n_dofs):
+        step = np.zeros(beam.n_dofs)
+        step[j] = h
+        gradient[j] = (beam.strain_energy(e + step) - beam.strain_energy(e - step)) / (2 * h)
+    np.testing.assert_allclose(gradient, f, atol=1e-7 * np.abs(f).max())
+
+
+@pytest.mark.parametrize("build", [straight, curved])
+@pytest.mark.parametrize("elasticity", ["svk", "ecm"])
+def test_tangent_is_symmetric(build, elasticity):
+    beam = build(elasticity=elasticity)
+    K = beam.internal_force_and_tangent(deformed(beam))[1].toarray()
+    assert np.abs(K - K.T).max() < 1e-13 * np.abs(K).max()
+
+
+def translational_mass(beam):
+    """u^T M u for the unit x translation u (r_x = 1 at every node)."""
+    ones = np.zeros(beam.n_dofs)
+    ones[0::12] = 1.0
+    return ones @ beam.mass_matrix() @ ones
+
+
+def test_total_mass_is_density_times_volume():
+    # Straight reference: det J0 = 1 and the 4 x 2 x 2 rule is exact.
+    beam = straight()
+    volume = beam.section.area * 1.0
+    assert translational_mass(beam) == pytest.approx(beam.material.rho * volume, rel=1e-12)
+
+
+def test_curved_mass_converges_to_density_times_arc_volume():
+    """On an arc the 3243 interpolates the section axes linearly between nodes,
+    so |r_x2| < 1 inside an element and the represented volume is short by
+    O(h^2): the mass converges to rho A R theta with observed order 2."""
+    errors = []
+    for n in (3, 6, 12):
+        beam = curved(n)
+        exact = beam.material.rho * beam.section.area * np.pi / 2
+        errors.append(abs(translational_mass(beam) - exact) / exact)
+    orders = np.log2(np.array(errors[:-1]) / errors[1:])
+    assert np.all(np.abs(orders - 2) < 0.1), orders

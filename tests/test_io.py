@@ -1,0 +1,36 @@
+"""VTU export of the deformed beam as a hexahedral volume mesh."""
+
+import meshio
+import numpy as np
+
+from ancf_fem.io import beam_volume_mesh, write_vtu
+
+from conftest import deformed, straight
+
+
+def hexahedron_volume(corners):
+    """Volume of a box-shaped hexahedron from its 8 VTK-ordered corners."""
+    a, b, d = corners[1] - corners[0], corners[3] - corners[0], corners[4] - corners[0]
+    return abs(np.dot(np.cross(a, b), d))
+
+
+def test_reference_mesh_fills_the_beam_volume():
+    beam = straight(3)
+    points, cells = beam_volume_mesh(beam, beam.e0, n_subdivisions=2)
+    assert cells.shape == (3 * 2, 8)
+    volume = sum(hexahedron_volume(points[c]) for c in cells)
+    # Straight reference: every hexahedron is an exact box.
+    assert np.isclose(volume, beam.section.area * 1.0, rtol=1e-12)
+
+
+def test_write_and_read_back(tmp_path):
+    beam = straight(3)
+    e = deformed(beam)
+    path = tmp_path / "beam.vtu"
+    write_vtu(path, beam, e, n_subdivisions=3)
+    mesh = meshio.read(path)
+    assert mesh.cells_dict["hexahedron"].shape == (9, 8)
+    tip_corner = beam.position(e, 1.0, (beam.section.height / 2, beam.section.width / 2))
+    assert np.min(np.linalg.norm(mesh.points - tip_corner, axis=1)) < 1e-12
+    np.testing.assert_allclose(mesh.point_data["displacement"],
+                               mesh.points - beam_volume_mesh(beam, beam.e0, 3)[0], atol=1e-12)

@@ -1,0 +1,288 @@
+"""Tests of the static Newton-Raphson solver on analytic spring chains.
+
+A chain holds positions x_0..x_m joined by springs in series (rest length 1);
+x_0 is fixed and a dead load P acts on x_m, so at load factor lam every spring
+carries the force lam * P and its elongation solves law(d) = lam * P.
+"""
+
+import numpy as np
+import pytest
+import scipy.sparse as sp
+from scipy.optimize import brentq
+
+from ancf_fem.static import ConvergenceError, StaticResult, solve_static
+
+X0 = 0.3  # position of the fixed end; nonzero so that "kept exactly" is meaningful
+
+
+def hardening(k, c):
+    """Spring law f = k d + c d^3 and its stiffness."""
+    return lambda d: (k * d + c * d**3, k + 3 * c * d**2)
+
+
+def locking(k, d_lock):
+    """Spring that locks at d_lock: f = k d / (1 - d/d_lock); undefined (nan) beyond."""
+    def law(d):
+        if d >= d_lock:
+            return np.nan, np.nan
+        return k * d / (1 - d / d_lock), k / (1 - d / d_lock) ** 2
+    return law
+
+
+def softening(f_max, d_peak):
+    """Cohesive-type spring f = f_max (d/d_peak) exp(1 - d/d_peak), peak f_max at d_peak."""
+    def law(d):
+        s = d / d_peak
+        return f_max * s * np.exp(1 - s), f_max / d_peak * (1 - s) * np.exp(1 - s)
+    return law
+
+
+def chain(laws):
+    """Return ``assemble(x)`` of springs with the given laws in series."""
+    def assemble(x):
+        force, stiff = np.array([law(d) for law, d in zip(laws, np.diff(x) - 1.0)]).T
+        f_int = np.zeros_like(x)
+        f_int[:-1] -= force
+        f_int[1:] += force
+        main = np.r_[stiff, 0.0] + np.r_[0.0, stiff]
+        return f_int, sp.diags([-stiff, main, -stiff], [-1, 0, 1], format="csr")
+    return assemble
+
+
+def chain_problem(laws, load):
+    """(assemble, e_start, free, f_ext) for a chain at rest with x_0 fixed."""
+    m = len(laws)
+    e_start = X0 + np.arange(m + 1.0)
+    f_ext = np.zeros(m + 1)
+    f_ext[-1] = load
+    return chain(laws), e_start, np.arange(1, m + 1), f_ext
+
+
+def exact_chain(laws, load, d_max):
+    """Exact positions of the chain carrying ``load`` (elongations bracketed by [0, d_max])."""
+    d = [brentq(lambda s, law=law: law(s)[0] - load, 0.0, d_max, xtol=1e-15) for law in laws]
+    return X0 + np.r_[0.0, np.cumsum(1.0 + np.array(d))]
+
+
+def free_residual(assemble, e, free, f_ext, lam=1.0):
+    """||f_int(e) - lam f_ext|| on the free DOFs."""
+    return np.linalg.norm(assemble(e)[0][free] - lam * f_ext[free])
+
+
+class Recorder:
+    """Wrap an assemble callback and keep a copy of every state it is called with."""
+
+    def __init__(self, assemble):
+        self.assemble = assemble
+        self.states = []
+
+    def __call__(self, e):
+        self.states.append(e.copy())
+        return self.assemble(e)
+
+
+K_LIN, C_CUBIC, P = 1.0, 2.0, 5.0
+HARDENING = [hardening(K_LIN, C_CUBIC)] * 3
+
+
+@pytest.mark.parametrize("free_order", [[1, 2, 3], [3, 1, 2]])
+def test_hardening_chain_matches_exact_load_path(free_order):
+    assemble, e_start, _, f_ext = chain_problem(HARDENING, P)
+    tol = 1e-10
+    result = solve_static(assemble, e_start, np.array(free_order), f_ext,
+                          residual_tol=tol, keep_history=True)
+    assert isinstance(result, StaticResult)
+    assert result.load_levels[-1] == 1.0
+    assert np.all(np.diff(result.load_levels) > 0)
+    assert len(result.iterations) == len(result.history) == len(result.load_levels)
+    assert result.total_iterations == sum(result.iterations)
+    assert result.rejected_steps == 0
+    np.testing.assert_array_equal(result.history[-1], result.e)
+    # The residual test gives ||R|| <= tol * P (F = |f_ext| = P). Every spring is at
+    # least K_LIN stiff, so K_ff >= K_LIN D^T D (D: chain difference matrix) and
+    # ||x - x_exact|| <= ||(D^T D)^-1|| ||R|| / K_LIN <= (m(m+1)/2) tol P / K_LIN.
+    bound = 6 * tol * P / K_LIN
+    for lam, state in zip(result.load_levels, result.history):
+        exact = exact_chain(HARDENING, lam * P, lam * P / K_LIN)
+        assert np.linalg.norm(state - exact) <= bound
+        assert state[0] == X0  # fixed DOF untouched, bit for bit
+
+
+def test_fixed_dofs_keep_their_values_exactly():
+    # Both ends fixed, load in the middle: the fixed end values are arbitrary floats.
+    assemble = chain(HARDENING)
+    e_start = np.array([0.1234567, 1.1234567, 2.1234567, 3.7654321])
+    recorder = Recorder(assemble)
+    result = solve_static(recorder, e_start, np.array([1, 2]), np.array([0.0, P, -P, 0.0]))
+    for state in recorder.states + [result.e]:
+        assert state[0] == e_start[0] and state[3] == e_start[3]
+    # The pre-stretched last spring makes f_int(e_start) nonzero; the residual scale is
+    # F = max(||f_ext_free||, ||f_int(e_start)_free||) and the default residual_tol 1e-10.
+    scale = max(np.sqrt(2) * P, np.linalg.norm(assemble(e_start)[0][[1, 2]]))
+    assert free_residual(assemble, result.e, [1, 2], np.array([0.0, P, -P, 0.0])) <= 1e-10 * scale
+
+
+def test_increment_test_forces_iterations_when_residual_test_is_loose():
+    assemble, e_start, free, f_ext = chain_problem(HARDENING, P)
+    recorder = Recorder(assemble)
+    inc_tol = 1e-10
+    # residual_tol = 1 is met by the very first iterate (||R|| <= P), so only the
+    # increment test can keep Newton going.
+    result = solve_static(recorder, e_start, free, f_ext, initial_step=1.0,
+                          residual_tol=1.0, increment_tol=inc_tol)
+    assert result.iterations[0] > 1
+    last, before = recorder.states[-1], recorder.states[-2]
+    np.testing.assert_array_equal(last, result.e)
+    assert np.linalg.norm(last[free] - before[free]) <= inc_tol * np.linalg.norm(last[free])
+    # Newton converges superlinearly here, so the remaining error is below the last increment.
+    exact = exact_chain(HARDENING, P, P / K_LIN)
+    assert np.linalg.norm(result.e - exact) <= inc_tol * np.linalg.norm(result.e[free])
+
+
+def test_residual_test_forces_iterations_when_increment_test_is_loose():
+    assemble, e_start, free, f_ext = chain_problem(HARDENING, P)
+    res_tol = 1e-12
+    # increment_tol = 1e3 is met by every iterate, so only the residual test decides.
+    result = solve_static(assemble, e_start, free, f_ext, initial_step=1.0,
+                          residual_tol=res_tol, increment_tol=1e3)
+    assert result.iterations[0] > 1
+    assert free_residual(assemble, result.e, free, f_ext) <= res_tol * P
+
+
+def test_growth_and_max_step_shape_the_load_levels():
+    # Linear springs: every step takes exactly 2 iterations (the second checks the
+    # increment), which is "easy" unless easy_iterations < 2.
+    assemble, e_start, free, f_ext = chain_problem([hardening(1.0, 0.0)] * 2, 1.0)
+    cases = [
+        (dict(initial_step=0.1, grow=2.0), [0.1, 0.3, 0.7, 1.0]),
+        (dict(initial_step=0.1, grow=2.0, max_step=0.25), [0.1, 0.3, 0.55, 0.8, 1.0]),
+        (dict(initial_step=0.25, grow=2.0, easy_iterations=1), [0.25, 0.5, 0.75, 1.0]),
+    ]
+    for options, expected in cases:
+        result = solve_static(assemble, e_start, free, f_ext, **options)
+        assert result.iterations == [2] * len(expected)
+        np.testing.assert_allclose(result.load_levels, expected, rtol=1e-14)
+        assert result.load_levels[-1] == 1.0
+
+
+def test_rejected_steps_recover_when_full_step_overshoots():
+    # From rest the first Newton iterate of load q is d = q/k, past the lock when
+    # q > k * d_lock: the full and half steps (q = 3, 1.5) produce nan, q = 0.75 converges.
+    k, d_lock, load = 1.0, 1.0, 3.0
+    laws = [locking(k, d_lock)]
+    assemble, e_start, free, f_ext = chain_problem(laws, load)
+    tol = 1e-10
+    result = solve_static(assemble, e_start, free, f_ext, initial_step=1.0, residual_tol=tol)
+    assert result.rejected_steps >= 2
+    assert result.load_levels[0] == 0.25
+    assert result.load_levels[-1] == 1.0
+    assert result.total_iterations >= sum(result.iterations)
+    d_exact = load * d_lock / (k * d_lock + load)
+    # Stiffness >= k, so the position error is at most ||R|| / k <= tol * load / k.
+    assert abs(result.e[1] - (X0 + 1.0 + d_exact)) <= tol * load / k
+
+
+def test_load_beyond_limit_point_raises_near_the_limit():
+    f_max, min_step, tol = 1.0, 1e-4, 1e-10
+    laws = [hardening(2.0, 0.0), softening(f_max, 0.5)]
+    load = 1.25 * f_max  # no equilibrium exists: the softening spring carries at most f_max
+    assemble, e_start, free, f_ext = chain_problem(laws, load)
+    with pytest.raises(ConvergenceError) as info:
+        solve_static(assemble, e_start, free, f_ext, min_step=min_step, residual_tol=tol)
+    err = info.value
+    # An accepted state has |f(d) - lam P| <= tol * P, hence lam P <= f_max + tol P.
+    assert 0.0 < err.load_level * load <= f_max + tol * load
+    # Halving stops once a step below 2 * min_step fails; that last target lies beyond
+    # the limit (Newton still converges up to it here), so lam P > f_max - 2 min_step P.
+    assert err.load_level * load > f_max - 2 * min_step * load
+    assert min_step <= err.failed_step < 2 * min_step
+    assert isinstance(err, RuntimeError)
+    assert f"{err.load_level:.6g}" in str(err)
+    assert err.reason in str(err)
+    assert err.residual_norm > tol * load or not np.isfinite(err.residual_norm)
+
+
+@pytest.mark.parametrize("assemble, reason", [
+    # f = d^3 has zero stiffness at rest: every step fails at the first solve.
+    (chain([hardening(0.0, 1.0)]), "singular"),
+    # A tangent 10x too soft makes each Newton error -9x the previous one.
+    (lambda x: (np.array([0.0, x[1] - x[0] - 1.0]),
+                sp.csr_matrix(np.array([[0.1, -0.1], [-0.1, 0.1]]))), "diverging"),
+])
+def test_failures_detected_from_the_start(assemble, reason):
+    with pytest.raises(ConvergenceError, match=reason) as info:
+        solve_static(assemble, X0 + np.arange(2.0), np.array([1]), np.array([0.0, 1.0]))
+    assert info.value.load_level == 0.0
+    assert reason in info.value.reason
+
+
+def test_iteration_limit():
+    # One iteration can never pass the increment test on a loaded step.
+    assemble, e_start, free, f_ext = chain_problem(HARDENING, P)
+    with pytest.raises(ConvergenceError, match="iteration limit") as info:
+        solve_static(assemble, e_start, free, f_ext, max_iterations=1)
+    assert info.value.load_level == 0.0
+
+
+def test_verbose_output(capsys):
+    assemble, e_start, free, f_ext = chain_problem([locking(1.0, 1.0)], 3.0)
+    result = solve_static(assemble, e_start, free, f_ext, initial_step=1.0, verbose=True)
+    lines = capsys.readouterr().out.splitlines()
+    iteration_lines = [line for line in lines if line.lstrip().startswith("load")]
+    assert len(iteration_lines) == result.total_iterations
+    assert sum(line.startswith("accepted") for line in lines) == len(result.load_levels)
+    assert sum(line.startswith("rejected") for line in lines) == result.rejected_steps
+    assert len(lines) == len(iteration_lines) + len(result.load_levels) + result.rejected_steps
+    assert "|R|" in iteration_lines[0] and "|de|" in iteration_lines[0]
+
+    solve_static(assemble, e_start, free, f_ext, initial_step=1.0)
+    assert capsys.readouterr().out == ""
+
+
+def _linear_problem():
+    return chain_problem([hardening(1.0, 0.0)] * 2, 1.0)
+
+
+@pytest.mark.parametrize("change, error, name", [
+    (dict(e_start=np.zeros((3, 1))), ValueError, "e_start"),
+    (dict(e_start=np.array([0.0, np.nan, 2.0])), ValueError, "e_start"),
+    (dict(f_ext=np.zeros(4)), ValueError, "f_ext"),
+    (dict(free=np.array([1, 3])), ValueError, "free"),
+    (dict(free=np.array([-1, 2])), ValueError, "free"),
+    (dict(free=np.array([1, 1])), ValueError, "free"),
+    (dict(free=np.array([], dtype=int)), ValueError, "free"),
+    (dict(free=np.array([1.0, 2.0])), TypeError, "free"),
+    (dict(residual_tol=0.0), ValueError, "residual_tol"),
+    (dict(residual_tol=np.nan), ValueError, "residual_tol"),
+    (dict(increment_tol=-1e-10), ValueError, "increment_tol"),
+    (dict(increment_tol=np.inf), ValueError, "increment_tol"),
+    (dict(grow="2"), ValueError, "grow"),
+    (dict(initial_step=0.0), ValueError, "initial_step"),
+    (dict(initial_step=1.5), ValueError, "initial_step"),
+    (dict(min_step=0.0), ValueError, "min_step"),
+    (dict(min_step=0.5), ValueError, "min_step"),
+    (dict(max_step=0.1), ValueError, "max_step"),
+    (dict(max_step=2.0), ValueError, "max_step"),
+    (dict(grow=0.5), ValueError, "grow"),
+    (dict(divergence_factor=1.0), ValueError, "divergence_factor"),
+    (dict(max_iterations=0), ValueError, "max_iterations"),
+    (dict(max_iterations=2.5), ValueError, "max_iterations"),
+    (dict(easy_iterations=-1), ValueError, "easy_iterations"),
+])
+def test_bad_arguments_are_named(change, error, name):
+    assemble, e_start, free, f_ext = _linear_problem()
+    args = dict(assemble=assemble, e_start=e_start, free=free, f_ext=f_ext) | change
+    with pytest.raises(error, match=rf"^{name}: expected .*, got "):
+        solve_static(**args)
+
+
+@pytest.mark.parametrize("bad_assemble, error", [
+    (lambda e: (np.zeros(2), sp.identity(3, format="csr")), ValueError),
+    (lambda e: (np.zeros(3), np.eye(3)), TypeError),
+    (lambda e: (np.zeros(3), sp.identity(2, format="csr")), ValueError),
+    (lambda e: (np.full(3, np.inf), sp.identity(3, format="csr")), ValueError),
+])
+def test_bad_assemble_output_is_reported(bad_assemble, error):
+    _, e_start, free, f_ext = _linear_problem()
+    with pytest.raises(error, match=r"^assemble: expected .*, got "):
+        solve_static(bad_assemble, e_start, free, f_ext)
