@@ -20,8 +20,9 @@ quaternions = st.lists(st.floats(-1, 1), min_size=4, max_size=4).filter(
 translations = st.lists(st.floats(-10, 10), min_size=3, max_size=3)
 
 
+@pytest.mark.parametrize("name", sorted(BEAMS))
 @settings(max_examples=100, deadline=None)
-@given(name=st.sampled_from(sorted(BEAMS)), quaternion=quaternions, translation=translations)
+@given(quaternion=quaternions, translation=translations)
 def test_rigid_motion_gives_zero_strain_and_force(name, quaternion, translation):
     beam = BEAMS[name]
     e = rigidly_moved(beam, rotation(quaternion), np.array(translation))
