@@ -9,10 +9,12 @@ from . import forms
 from .assembly import StructuredAssembler
 from .elements import ElementBeamANCF3243
 from .mapping import MappingANCF, nodal_vectors
-from .quadrature import ELASTIC_POINTS, beam_quadrature, centreline_quadrature, mass_quadrature
+from .quadrature import (ELASTIC_POINTS, beam_quadrature, centreline_quadrature,
+                         mass_quadrature, nodal_quadrature)
 from .validation import positive, vector3
 
 ELASTICITY = ("svk", "ecm")
+TRANSVERSE = ("gauss", "nodal")
 
 
 class Beam:
@@ -36,6 +38,17 @@ class Beam:
     shear_factors
         Timoshenko factors (k2, k3) of the ECM shear terms, default (1, 1);
         only with ``elasticity="ecm"``.
+    transverse
+        Integration of the transverse strains E22, E33, 2 E23 (beam frame):
+        ``"gauss"`` with the full rule (the textbook element), ``"nodal"``
+        with the two-point Lobatto rule at the nodes. The 3243 interpolates
+        r_x2, r_x3 linearly, so under a rotation by dtheta between two nodes
+        they shrink by cos(dtheta/2) inside the element and these strains
+        store spurious energy that locks large-deflection bending (1 % of
+        the strain energy at 16 elements in the k = 3 cantilever); at the
+        nodes the interpolation is exact, so ``"nodal"`` removes it. Only the
+        D0 (full-section) part is split, the ECM centre term keeps its rule;
+        with ``"svk"`` it needs nu = 0 (no coupling of E22, E33 to E11).
     n_axial, n_section
         Gauss points along the axis and per section direction of the elastic
         forms (default 5 x 3 x 3, exact on straight references).
@@ -46,12 +59,14 @@ class Beam:
     """
 
     def __init__(self, mesh, e0, section, material, elasticity="svk",
-                 shear_factors=None, n_axial=ELASTIC_POINTS[0],
+                 shear_factors=None, transverse="gauss", n_axial=ELASTIC_POINTS[0],
                  n_section=ELASTIC_POINTS[1]):
         if not isinstance(mesh, MeshLine1):
             raise TypeError(f"mesh: expected a skfem.MeshLine1, got {type(mesh).__name__}")
         if elasticity not in ELASTICITY:
             raise ValueError(f"elasticity: expected one of {ELASTICITY}, got {elasticity!r}")
+        if transverse not in TRANSVERSE:
+            raise ValueError(f"transverse: expected one of {TRANSVERSE}, got {transverse!r}")
         if shear_factors is not None and elasticity != "ecm":
             raise ValueError("shear_factors: only used with elasticity='ecm', "
                              f"got {shear_factors!r} with elasticity={elasticity!r}")
@@ -64,13 +79,17 @@ class Beam:
         self.basis = self._basis(beam_quadrature(section, n_axial, n_section))
         E, nu = material.E, material.nu
         if elasticity == "svk":
-            laws = [(forms.st_venant_kirchhoff(E, nu), self.basis)]
+            laws = [(forms.st_venant_kirchhoff(E, nu, local=transverse == "nodal"), self.basis)]
         else:
             k2, k3 = (positive(f"shear_factors[{k}]", f)
                       for k, f in enumerate(shear_factors or (1.0, 1.0)))
             full, centre = forms.enhanced_continuum(E, nu, k2, k3)
             laws = [(full, self.basis),
                     (centre, self._basis(centreline_quadrature(section, n_axial)))]
+        if transverse == "nodal":
+            rest, block = laws[0][0].split(forms.materials.TRANSVERSE)
+            laws[0] = (rest, self.basis)
+            laws.append((block, self._basis(nodal_quadrature(section, n_section))))
         #: (law, basis, local frame at the basis points) of each elastic term
         self.terms = [(law, basis, self.mapping.frame(basis.X)) for law, basis in laws]
         self.assembler = StructuredAssembler(self.terms)

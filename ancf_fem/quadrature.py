@@ -43,6 +43,16 @@ def centreline_quadrature(section, n_axial=ELASTIC_POINTS[0]):
     return tensor_rule(axial_gauss(n_axial), section.centre())
 
 
+def nodal_quadrature(section, n_section=ELASTIC_POINTS[1]):
+    """Two-point Lobatto rule at the nodes (xi = 0, 1) x section Gauss rule.
+
+    Exact for integrands linear in xi; it samples quantities where the 3243
+    interpolation of the section gradients is exact (at the nodes).
+    """
+    return tensor_rule((np.array([0.0, 1.0]), np.array([0.5, 0.5])),
+                       section.quadrature(n_section))
+
+
 def mass_quadrature(section):
     """Rule that integrates the 3243 mass matrix exactly on a straight reference."""
     return beam_quadrature(section, *MASS_POINTS)

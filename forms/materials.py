@@ -13,6 +13,9 @@ import numpy as np
 
 from .strain import from_voigt, to_voigt
 
+#: Voigt rows of the transverse strains E22, E33, 2 E23 of a beam (local frame).
+TRANSVERSE = (1, 2, 3)
+
 
 def isotropic_voigt(E, nu):
     """Voigt matrix of the isotropic St. Venant-Kirchhoff law (lambda, mu)."""
@@ -44,14 +47,41 @@ class LinearElasticLaw:
         S_local = from_voigt(np.tensordot(self.voigt, to_voigt(E_local), axes=1))
         return np.einsum('ia...,ab...,jb...->ij...', Q, S_local, Q)
 
+    def split(self, rows):
+        """``(rest, block)``: ``block`` keeps D[rows][:, rows], ``rest`` = D - block.
+
+        Used to integrate a group of strains with its own rule (see
+        :data:`TRANSVERSE`). Both parts act in the local frame, so the law
+        must be local, and the rows must be decoupled from the other strains
+        so that each part stays positive semi-definite.
+        """
+        if not self.local:
+            raise ValueError("split: the strain rows refer to the local frame, "
+                             "expected a law with local=True, got local=False")
+        others = [k for k in range(6) if k not in rows]
+        if np.any(self.voigt[np.ix_(rows, others)] != 0):
+            raise ValueError(
+                f"split: D couples the strain rows {tuple(rows)} to the others (e.g. an SVK "
+                "law with nu != 0); integrated with different rules the coupled parts can "
+                "make the tangent indefinite: use a decoupled law (ECM, or nu = 0)")
+        index = np.ix_(rows, rows)
+        block = np.zeros_like(self.voigt)
+        block[index] = self.voigt[index]
+        return (LinearElasticLaw(self.voigt - block, local=True),
+                LinearElasticLaw(block, local=True))
+
     def energy_density(self, E, frame=None):
         """Strain energy density E : D : E / 2."""
         return 0.5 * np.einsum('ij...,ij...->...', self.stress(E, frame), E)
 
 
-def st_venant_kirchhoff(E, nu):
-    """Isotropic St. Venant-Kirchhoff law S = lambda tr(E) I + 2 mu E."""
-    return LinearElasticLaw(isotropic_voigt(E, nu))
+def st_venant_kirchhoff(E, nu, local=False):
+    """Isotropic St. Venant-Kirchhoff law S = lambda tr(E) I + 2 mu E.
+
+    Isotropy makes the result frame-independent; ``local=True`` only
+    matters when the law is :meth:`~LinearElasticLaw.split`.
+    """
+    return LinearElasticLaw(isotropic_voigt(E, nu), local=local)
 
 
 def enhanced_continuum(E, nu, k2=1.0, k3=1.0):

@@ -11,20 +11,30 @@ from ancf_fem import Beam, Material, RectangularSection, circular_arc, straight_
 DATA = Path(__file__).parent / "data"
 SECTION = RectangularSection(height=0.05, width=0.03)
 STEEL = Material(E=2.1e11, nu=0.3, rho=7850.0)
+STEEL_NU0 = Material(E=2.1e11, nu=0.0, rho=7850.0)
 
 
-def straight(n_elements=3, elasticity="svk", **kwargs):
+def straight(n_elements=3, elasticity="svk", material=STEEL, **kwargs):
     """A straight beam of length 1 along a skew direction."""
     mesh = MeshLine1.init_tensor(np.linspace(0.0, 1.0, n_elements + 1))
     e0 = straight_beam(mesh, origin=(0.1, -0.2, 0.3), direction=(1.0, 2.0, -0.5),
                        section_axis=(0.0, 0.0, 1.0))
-    return Beam(mesh, e0, SECTION, STEEL, elasticity=elasticity, **kwargs)
+    return Beam(mesh, e0, SECTION, material, elasticity=elasticity, **kwargs)
 
 
-def curved(n_elements=3, elasticity="svk", **kwargs):
+def curved(n_elements=3, elasticity="svk", material=STEEL, **kwargs):
     """A quarter circle of radius 1."""
     mesh, e0 = circular_arc(1.0, np.pi / 2, n_elements)
-    return Beam(mesh, e0, SECTION, STEEL, elasticity=elasticity, **kwargs)
+    return Beam(mesh, e0, SECTION, material, elasticity=elasticity, **kwargs)
+
+
+#: Every elastic model of the 3243 beam: keyword arguments of straight() / curved().
+MODELS = {
+    "svk": {},
+    "ecm": {"elasticity": "ecm", "shear_factors": (0.8, 0.9)},
+    "svk-nodal": {"material": STEEL_NU0, "transverse": "nodal"},
+    "ecm-nodal": {"elasticity": "ecm", "shear_factors": (0.8, 0.9), "transverse": "nodal"},
+}
 
 
 @pytest.fixture(scope="session", params=["straight", "curved"])

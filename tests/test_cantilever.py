@@ -18,13 +18,14 @@ import cantilever  # noqa: E402
 LENGTH, SECTION = 1.0, RectangularSection(0.02, 0.02)  # L/h = 50
 
 
-def small_load_tip_ratio(nu, elasticity, n_elements=16):
+def small_load_tip_ratio(nu, elasticity, transverse="gauss", n_elements=16):
     """Tip deflection under P = 1e-4 EI/L^2 over the Euler-Bernoulli value P L^3/(3 EI)."""
     material = Material(E=1e9, nu=nu, rho=1.0)
     EI = material.E * SECTION.second_moments[1]
     P = 1e-4 * EI / LENGTH**2
     mesh = MeshLine1.init_tensor(np.linspace(0, LENGTH, n_elements + 1))
-    beam = Beam(mesh, straight_beam(mesh), SECTION, material, elasticity=elasticity)
+    beam = Beam(mesh, straight_beam(mesh), SECTION, material, elasticity=elasticity,
+                transverse=transverse)
     result = solve_static(beam.internal_force_and_tangent, beam.e0,
                           beam.basis.complement_dofs(clamp(beam, 0)),
                           beam.point_force(LENGTH, (0.0, -P, 0.0)))
@@ -34,6 +35,7 @@ def small_load_tip_ratio(nu, elasticity, n_elements=16):
 def test_small_load_tip_deflection_matches_beam_theory():
     # Shear adds (E/G)(h/L)^2/4 = 2e-4; geometric nonlinearity at k = 1e-4 ~ 1e-8.
     assert small_load_tip_ratio(0.0, "svk") == pytest.approx(1.0, rel=5e-3)
+    assert small_load_tip_ratio(0.0, "svk", "nodal") == pytest.approx(1.0, rel=5e-3)
 
 
 def test_plain_svk_locks_by_the_continuum_factor_and_ecm_removes_it():
@@ -41,27 +43,35 @@ def test_plain_svk_locks_by_the_continuum_factor_and_ecm_removes_it():
     locked = (1 + nu) * (1 - 2 * nu) / (1 - nu)  # 0.743 (BENCHMARKS.md sec. 4)
     assert small_load_tip_ratio(nu, "svk") == pytest.approx(locked, rel=1e-2)
     assert small_load_tip_ratio(nu, "ecm") == pytest.approx(1.0, rel=5e-3)
+    assert small_load_tip_ratio(nu, "ecm", "nodal") == pytest.approx(1.0, rel=5e-3)
 
 
-def tip_error(n_elements, k=3.0):
+def tip_error(n_elements, transverse, k=3.0):
     exact = elastica_tip_load(k)
-    tip = cantilever.solve_cantilever(k, n_elements)[2]
+    tip = cantilever.solve_cantilever(k, n_elements, transverse)[2]
     return np.linalg.norm(tip - [1 - exact.tip_shortening, -exact.tip_deflection, 0.0])
 
 
 def test_large_deflection_tip_against_elastica():
-    """k = 3, L/h = 100, nu = 0: within 1e-3 L of the elastica at 32 elements.
+    """k = 3, L/h = 100, nu = 0, 16 elements: within 1e-3 L of the elastica.
 
-    (At 16 elements the 3243 beam is still shear-locked: 7.9e-3 L.)
+    Measured 6.1e-4 L with nodal transverse strains; the textbook element
+    (Gauss-integrated transverse strains) is locked there, 7.9e-3 L.
     """
-    assert tip_error(32) < 1e-3 * cantilever.LENGTH
+    nodal, gauss = tip_error(16, "nodal"), tip_error(16, "gauss")
+    assert nodal < 1e-3 * cantilever.LENGTH
+    assert gauss > 5 * nodal
 
 
 def test_large_deflection_convergence_order():
-    """Observed order against a 256-element solution of the same model."""
-    tips = {n: cantilever.solve_cantilever(3.0, n)[2] for n in (16, 32, 64, 256)}
+    """Observed order against a 256-element solution of the same model.
+
+    The section gradients are linear along the element, so the curvature is
+    constant per element and the tip converges at O(h^2); measured 2.01
+    (16 -> 32) and 2.09 (32 -> 64), the last slightly raised by the
+    reference's own error (~1/16 of the 64-element one).
+    """
+    tips = {n: cantilever.solve_cantilever(3.0, n, "nodal")[2] for n in (16, 32, 64, 256)}
     errors = np.array([np.linalg.norm(tips[n] - tips[256]) for n in (16, 32, 64)])
     orders = np.log2(errors[:-1] / errors[1:])
-    # Measured 3.7 and 3.1: above the asymptotic O(h^2) of the linearly
-    # interpolated section gradients while shear locking fades out.
-    assert np.all((orders > 2.5) & (orders < 4.5)), orders
+    assert np.all(np.abs(orders - 2) < 0.25), orders

@@ -15,9 +15,10 @@ def test_every_demo_has_a_test():
 def test_cantilever_demo_quick(tmp_path):
     import cantilever
     rows = cantilever.main(quick=True, output_dir=tmp_path)
-    assert [row["elements"] for row in rows] == [2, 4, 8]
-    errors = [row["tip_error"] for row in rows]
-    # k = 3 on 8 elements (shear-locked coarse mesh): 7.9e-2 L, decreasing.
-    assert errors[-1] < 0.1 and errors[0] > errors[1] > errors[2]
+    assert [(row["transverse"], row["elements"]) for row in rows] == [
+        (t, n) for t in ("gauss", "nodal") for n in (2, 4, 8)]
+    errors = {row["transverse"]: row["tip_error"] for row in rows if row["elements"] == 8}
+    # k = 3 on 8 elements: measured 7.9e-2 L (gauss, locked) and 1.6e-3 L (nodal).
+    assert errors["nodal"] < 2e-3 < 0.05 < errors["gauss"] < 0.1
     assert (tmp_path / "cantilever.png").stat().st_size > 0
     assert (tmp_path / "cantilever_k3.vtu").stat().st_size > 0

@@ -3,13 +3,13 @@
 import numpy as np
 import pytest
 
-from conftest import curved, deformed, straight
+from conftest import MODELS, curved, deformed, straight
 
 
 @pytest.mark.parametrize("build", [straight, curved])
-@pytest.mark.parametrize("elasticity", ["svk", "ecm"])
-def test_fast_path_reproduces_form_assembly(build, elasticity):
-    beam = build(n_elements=4, elasticity=elasticity)
+@pytest.mark.parametrize("model", sorted(MODELS))
+def test_fast_path_reproduces_form_assembly(build, model):
+    beam = build(n_elements=4, **MODELS[model])
     e = deformed(beam, amplitude=0.1, seed=5)
     f_stock, K_stock = beam.assemble_forms(e)
     f_fast, K_fast = beam.internal_force_and_tangent(e)

@@ -7,9 +7,10 @@ from skfem import asm
 
 from ancf_fem import forms
 
-from conftest import curved, deformed, rigidly_moved, rotation, straight
+from conftest import MODELS, curved, deformed, rigidly_moved, rotation, straight
 
-BEAMS = {"straight": straight(), "curved": curved()}
+BEAMS = {f"{name} {model}": build(**kwargs) for name, build in
+         (("straight", straight), ("curved", curved)) for model, kwargs in MODELS.items()}
 # Internal forces are sums of stresses ~ E |E| times gradients ~ 1/l; with
 # strains at the round-off level (~1e-15 for O(1) coordinates) a rigid state
 # leaves forces ~ 1e-15 E A / l: allow 1e-12 E A (n = 3 elements, l >= 1/3).
@@ -30,16 +31,16 @@ def test_rigid_motion_gives_zero_strain_and_force(name, quaternion, translation)
     assert np.abs(forms.green_lagrange(F)).max() < STRAIN_TOL
     scale = beam.material.E * beam.section.area
     assert np.abs(beam.internal_force(e)).max() < 1e-12 * scale
-    law, basis, _ = beam.terms[0]
-    f_forms = asm(forms.internal_force(law), basis, position=basis.interpolate(e))
+    f_forms = sum(asm(forms.internal_force(law), basis, position=basis.interpolate(e), frame=frame)
+                  for law, basis, frame in beam.terms)
     assert np.abs(f_forms).max() < 1e-12 * scale
     assert abs(beam.strain_energy(e)) < 1e-20 * scale
 
 
 @pytest.mark.parametrize("build", [straight, curved])
-@pytest.mark.parametrize("elasticity, shear_factors", [("svk", None), ("ecm", (0.8, 0.9))])
-def test_tangent_matches_central_differences(build, elasticity, shear_factors):
-    beam = build(elasticity=elasticity, shear_factors=shear_factors)
+@pytest.mark.parametrize("model", sorted(MODELS))
+def test_tangent_matches_central_differences(build, model):
+    beam = build(**MODELS[model])
     e = deformed(beam)
     K = beam.internal_force_and_tangent(e)[1].toarray()
     # f is a cubic polynomial in e: the central difference errs by h^2 f'''/6
@@ -67,11 +68,24 @@ def test_internal_force_is_energy_gradient(beam):
 
 
 @pytest.mark.parametrize("build", [straight, curved])
-@pytest.mark.parametrize("elasticity", ["svk", "ecm"])
-def test_tangent_is_symmetric(build, elasticity):
-    beam = build(elasticity=elasticity)
+@pytest.mark.parametrize("model", sorted(MODELS))
+def test_tangent_is_symmetric(build, model):
+    beam = build(**MODELS[model])
     K = beam.internal_force_and_tangent(deformed(beam))[1].toarray()
     assert np.abs(K - K.T).max() < 1e-13 * np.abs(K).max()
+
+
+@pytest.mark.parametrize("build", [straight, curved])
+@pytest.mark.parametrize("model", sorted(MODELS))
+def test_clamped_reference_tangent_is_positive_definite(build, model):
+    """No zero-energy or indefinite modes, also with split integration rules."""
+    from ancf_fem.constraints import clamp
+    beam = build(**MODELS[model])
+    K = beam.internal_force_and_tangent(beam.e0)[1].toarray()
+    free = beam.basis.complement_dofs(clamp(beam, 0))
+    eigenvalues = np.linalg.eigvalsh(K[np.ix_(free, free)])
+    # Measured condition numbers ~1e6 for these stubby beams: a margin of 1e4.
+    assert eigenvalues.min() > 1e-10 * eigenvalues.max()
 
 
 def translational_mass(beam):

@@ -98,6 +98,10 @@ def test_bad_beam_options():
         Beam(mesh, e0, SECTION, STEEL, elasticity="ecm", shear_factors=(0.8, 0.0))
     with pytest.raises(TypeError, match="mesh: expected a skfem.MeshLine1"):
         Beam(None, e0, SECTION, STEEL)
+    with pytest.raises(ValueError, match="transverse: expected one of"):
+        Beam(mesh, e0, SECTION, STEEL, transverse="lobatto")
+    with pytest.raises(ValueError, match="split: D couples the strain rows"):
+        Beam(mesh, e0, SECTION, STEEL, transverse="nodal")  # SVK with nu = 0.3
     with pytest.raises(ValueError, match="n_axial: expected an integer >= 1"):
         Beam(mesh, e0, SECTION, STEEL, n_axial=0)
 
