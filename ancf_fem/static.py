@@ -12,13 +12,14 @@ Jacobian ``K = d f_int / d e`` as a scipy sparse matrix.
 
 from __future__ import annotations
 
-import numbers
 from dataclasses import dataclass
 from typing import Callable
 
 import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.linalg import splu
+
+from .validation import number_in, positive_int, vector
 
 __all__ = ["ConvergenceError", "StaticResult", "solve_static"]
 
@@ -172,17 +173,6 @@ def _norm(v: np.ndarray) -> float:
         return float(np.linalg.norm(v))
 
 
-def _vector(name: str, value, size: int | None = None) -> np.ndarray:
-    """Return ``value`` as a finite 1D float array, of length ``size`` if given."""
-    arr = np.asarray(value, dtype=float)
-    if arr.ndim != 1 or (size is not None and arr.size != size):
-        expected = "a 1D array" if size is None else f"shape ({size},)"
-        raise ValueError(f"{name}: expected {expected}, got shape {arr.shape}")
-    if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name}: expected finite entries, got non-finite ones")
-    return arr
-
-
 def _free_indices(free, n: int) -> np.ndarray:
     """Validate the free DOF indices: non-empty, integer, unique, in range."""
     idx = np.asarray(free)
@@ -197,27 +187,6 @@ def _free_indices(free, n: int) -> np.ndarray:
         raise ValueError(f"free: expected unique indices, got {idx.size - np.unique(idx).size} "
                          "duplicate(s)")
     return idx.astype(np.intp)
-
-
-def _real_in(name: str, value, low: float, high: float = np.inf, *,
-             closed_low: bool = False) -> float:
-    """Return ``value`` as float if it is a finite real in (low, high], or [low, high]."""
-    ok = isinstance(value, numbers.Real) and not isinstance(value, bool) and np.isfinite(value)
-    if ok:
-        x = float(value)
-        ok = (x >= low if closed_low else x > low) and x <= high
-    if not ok:
-        interval = ("[" if closed_low else "(") + f"{low:g}, " + (
-            f"{high:g}]" if np.isfinite(high) else "inf)")
-        raise ValueError(f"{name}: expected a finite number in {interval}, got {value!r}")
-    return x
-
-
-def _int_at_least(name: str, value, low: int) -> int:
-    """Return ``value`` if it is an integer >= ``low``."""
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < low:
-        raise ValueError(f"{name}: expected an integer >= {low}, got {value!r}")
-    return int(value)
 
 
 def solve_static(assemble: Assemble, e_start, free, f_ext, *,
@@ -312,19 +281,19 @@ def solve_static(assemble: Assemble, e_start, free, f_ext, *,
     capped by ``max_step``; a step is also clipped so that ``lam`` ends at
     exactly 1.
     """
-    e0 = _vector("e_start", e_start)
+    e0 = vector("e_start", e_start)
     n = e0.size
     free_idx = _free_indices(free, n)
-    f_ext_free = _vector("f_ext", f_ext, n)[free_idx]
-    initial_step = _real_in("initial_step", initial_step, 0.0, 1.0)
-    min_step = _real_in("min_step", min_step, 0.0, initial_step)
-    max_step = _real_in("max_step", max_step, initial_step, 1.0, closed_low=True)
-    residual_tol = _real_in("residual_tol", residual_tol, 0.0)
-    increment_tol = _real_in("increment_tol", increment_tol, 0.0)
-    grow = _real_in("grow", grow, 1.0, closed_low=True)
-    divergence_factor = _real_in("divergence_factor", divergence_factor, 1.0)
-    max_iterations = _int_at_least("max_iterations", max_iterations, 1)
-    easy_iterations = _int_at_least("easy_iterations", easy_iterations, 0)
+    f_ext_free = vector("f_ext", f_ext, n)[free_idx]
+    initial_step = number_in("initial_step", initial_step, 0.0, 1.0)
+    min_step = number_in("min_step", min_step, 0.0, initial_step)
+    max_step = number_in("max_step", max_step, initial_step, 1.0, closed_low=True)
+    residual_tol = number_in("residual_tol", residual_tol, 0.0)
+    increment_tol = number_in("increment_tol", increment_tol, 0.0)
+    grow = number_in("grow", grow, 1.0, closed_low=True)
+    divergence_factor = number_in("divergence_factor", divergence_factor, 1.0)
+    max_iterations = positive_int("max_iterations", max_iterations, 1)
+    easy_iterations = positive_int("easy_iterations", easy_iterations, 0)
 
     e = e0.copy()
     f_int, K = _assemble_checked(assemble, e)

@@ -94,7 +94,7 @@ def test_bad_beam_options():
         Beam(mesh, e0, SECTION, STEEL, elasticity="neo-hooke")
     with pytest.raises(ValueError, match="shear_factors: only used with elasticity='ecm'"):
         Beam(mesh, e0, SECTION, STEEL, shear_factors=(0.8, 0.8))
-    with pytest.raises(ValueError, match=r"shear_factors\[1\]: expected a finite number > 0"):
+    with pytest.raises(ValueError, match=r"shear_factors\[1\]: expected a finite number in \(0, inf\)"):
         Beam(mesh, e0, SECTION, STEEL, elasticity="ecm", shear_factors=(0.8, 0.0))
     with pytest.raises(TypeError, match="mesh: expected a skfem.MeshLine1"):
         Beam(None, e0, SECTION, STEEL)
