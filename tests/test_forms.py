@@ -113,3 +113,31 @@ def test_curved_mass_converges_to_density_times_arc_volume():
         errors.append(abs(translational_mass(beam) - exact) / exact)
     orders = np.log2(np.array(errors[:-1]) / errors[1:])
     assert np.all(np.abs(orders - 2) < 0.1), orders
+
+
+@pytest.mark.parametrize("model", sorted(MODELS))
+def test_uniform_stretch_patch(model):
+    """A uniform axial stretch 1 + eps (nu = 0, sections unchanged) is represented
+    exactly: E11 = ((1 + eps)^2 - 1)/2 everywhere, and the only nodal forces are
+    the end forces -+ E E11 (1 + eps) A along the axis."""
+    from skfem import MeshLine1
+    from ancf_fem import Beam, straight_beam
+    from conftest import SECTION, STEEL_NU0
+    kwargs = {k: v for k, v in MODELS[model].items() if k != "material"}
+    mesh = MeshLine1.init_tensor(np.linspace(0.0, 1.0, 4))
+    beam = Beam(mesh, straight_beam(mesh), SECTION, STEEL_NU0, **kwargs)
+    eps = 0.2
+    nodal = beam.e0.reshape(-1, 4, 3).copy()
+    nodal[:, 0, 0] *= 1 + eps  # positions x -> (1 + eps) x
+    nodal[:, 1, 0] *= 1 + eps  # r_x1 = (1 + eps, 0, 0)
+    e = nodal.ravel()
+    E = forms.green_lagrange(beam.basis.interpolate(e).grad)
+    expected = np.zeros((3, 3))
+    expected[0, 0] = ((1 + eps) ** 2 - 1) / 2
+    assert np.abs(E - expected[:, :, None, None]).max() < 1e-14
+    force = STEEL_NU0.E * expected[0, 0] * (1 + eps) * SECTION.area
+    f = beam.internal_force(e).reshape(-1, 4, 3)
+    reference = np.zeros_like(f)
+    reference[0, 0, 0], reference[-1, 0, 0] = -force, force
+    # Shear factors only scale shear terms, which vanish here.
+    np.testing.assert_allclose(f, reference, atol=1e-12 * force)
