@@ -67,6 +67,10 @@ class Beam:
             raise ValueError(f"elasticity: expected one of {ELASTICITY}, got {elasticity!r}")
         if transverse not in TRANSVERSE:
             raise ValueError(f"transverse: expected one of {TRANSVERSE}, got {transverse!r}")
+        if transverse == "nodal" and elasticity == "svk" and material.nu != 0:
+            raise ValueError("transverse: 'nodal' needs strains E22, E33 decoupled from E11, "
+                             "i.e. elasticity='ecm' or nu = 0, got elasticity='svk' with "
+                             f"nu = {material.nu}")
         if shear_factors is not None and elasticity != "ecm":
             raise ValueError("shear_factors: only used with elasticity='ecm', "
                              f"got {shear_factors!r} with elasticity={elasticity!r}")

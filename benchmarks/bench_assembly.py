@@ -45,8 +45,7 @@ def run(n_elements, stock):
     if stock:
         position = basis.interpolate(e)
         t_stock, K_stock = median_seconds(
-            lambda: asm(forms.tangent(law), basis, position=position, frame=frame),
-            3)
+            lambda: asm(forms.tangent(law), basis, position=position, frame=frame), 3)
         row.update(t_stock_s=t_stock, speedup=t_stock / t_fast,
                    relative_difference=float(abs(K_fast - K_stock).max() / abs(K_stock).max()))
     return row

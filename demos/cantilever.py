@@ -38,7 +38,10 @@ TRANSVERSE = ("gauss", "nodal")
 
 
 def solve_cantilever(k, n_elements, transverse="nodal"):
-    """Solve the cantilever with ``n_elements``; returns (beam, result, tip position)."""
+    """Solve the cantilever with ``n_elements`` and the given ``Beam(transverse=...)``.
+
+    Returns (beam, result, tip position).
+    """
     mesh = MeshLine1.init_tensor(np.linspace(0.0, LENGTH, n_elements + 1))
     beam = Beam(mesh, straight_beam(mesh), SECTION, MATERIAL, transverse=transverse)
     bending_stiffness = MATERIAL.E * SECTION.second_moments[1]

@@ -3,6 +3,10 @@
 import re
 from pathlib import Path
 
+import numpy as np
+
+from ancf_fem.elastica import elastica_tip_load
+
 README = Path(__file__).parents[1] / "README.md"
 
 
@@ -12,7 +16,11 @@ def test_readme_user_script_runs(capsys):
     assert len(script.strip().splitlines()) <= 13
     namespace = {}
     exec(compile(script, str(README), "exec"), namespace)
-    tip = namespace["beam"].position(namespace["result"].e, 1.0)
-    # 500 N on EI = 175 N m^2: k = 2.9, a large deflection (elastica v/L ~ 0.59).
-    assert 0.55 < -tip[1] < 0.65
+    beam = namespace["beam"]
+    tip = beam.position(namespace["result"].e, 1.0)
+    k = 500.0 / (beam.material.E * beam.section.second_moments[1])  # P L^2 / EI = 2.86
+    exact = elastica_tip_load(k)
+    # 32 elements, L/h = 100: the demo table gives ~2e-4 L at k = 3 (measured here 2.6e-5 L).
+    np.testing.assert_allclose(tip, [1 - exact.tip_shortening, -exact.tip_deflection, 0.0],
+                               atol=1e-3)
     assert "accepted load 1" in capsys.readouterr().out

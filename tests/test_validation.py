@@ -100,8 +100,8 @@ def test_bad_beam_options():
         Beam(None, e0, SECTION, STEEL)
     with pytest.raises(ValueError, match="transverse: expected one of"):
         Beam(mesh, e0, SECTION, STEEL, transverse="lobatto")
-    with pytest.raises(ValueError, match="split: D couples the strain rows"):
-        Beam(mesh, e0, SECTION, STEEL, transverse="nodal")  # SVK with nu = 0.3
+    with pytest.raises(ValueError, match="transverse: 'nodal' needs .* got elasticity='svk' with nu = 0.3"):
+        Beam(mesh, e0, SECTION, STEEL, transverse="nodal")
     with pytest.raises(ValueError, match="n_axial: expected an integer >= 1"):
         Beam(mesh, e0, SECTION, STEEL, n_axial=0)
 
@@ -114,3 +114,12 @@ def test_point_outside_the_beam():
 def test_coordinates_of_wrong_size():
     with pytest.raises(ValueError, match=r"e: expected a vector of shape \(48,\)"):
         straight(3).internal_force(np.zeros(47))
+
+
+def test_split_of_a_coupled_law_is_refused():
+    from ancf_fem.forms import st_venant_kirchhoff
+    from ancf_fem.forms.materials import TRANSVERSE
+    with pytest.raises(ValueError, match="split: D couples the strain rows"):
+        st_venant_kirchhoff(1.0, 0.3, local=True).split(TRANSVERSE)
+    with pytest.raises(ValueError, match="split: .*expected a law with local=True"):
+        st_venant_kirchhoff(1.0, 0.0).split(TRANSVERSE)
