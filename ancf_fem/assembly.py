@@ -13,6 +13,7 @@ the sparsity pattern fixed.
 import numpy as np
 from scipy.sparse import csr_matrix
 
+from .errors import InadmissibleStateError
 from .forms.strain import VOIGT_PAIRS
 from .mapping import nodal_vectors
 
@@ -57,10 +58,12 @@ class StructuredAssembler:
     (:class:`~ancf_fem.forms.materials.LinearElasticLaw`) is integrated with its
     own basis (e.g. full and centreline quadrature), ``frame`` the local frame
     at that basis' points (used by local laws, may be None otherwise). All
-    bases share the same mesh and Dofs.
+    bases share the same mesh and Dofs. ``inadmissible_note`` is appended to
+    the message of an inadmissible state (what the model knows about it).
     """
 
-    def __init__(self, terms):
+    def __init__(self, terms, inadmissible_note=""):
+        self.inadmissible_note = inadmissible_note
         basis = terms[0][1]
         self.n_dofs = basis.N
         self.element_dofs = basis.element_dofs
@@ -76,17 +79,28 @@ class StructuredAssembler:
                                        np.arange(self.n_dofs + 1)).astype(np.int32)
         self._force_position = self.element_dofs.T.ravel()
 
-    def _stress(self, term, x):
+    def _stress(self, term, x, elements=slice(None)):
         """F = sum_i x_i (x) grad s_i, E = (F^T F - I)/2, S = D E: (t, q, 3, 3)."""
-        F = np.swapaxes(x, 1, 2)[:, None] @ np.swapaxes(term.G, 2, 3)
+        F = np.swapaxes(x, 1, 2)[:, None] @ np.swapaxes(term.G[elements], 2, 3)
+        self._check_admissible(F)
         E = 0.5 * (np.swapaxes(F, 2, 3) @ F - np.eye(3))
         S_voigt = (E[..., _P, _Q] * (2 - (_P == _Q))) @ term.D.T
         return F, S_voigt[..., _SYMMETRIC]
 
-    def _force(self, term, F, S):
+    def _check_admissible(self, F):
+        """Raise InadmissibleStateError unless det F > 0 at every point (det = F_0 . F_1 x F_2)."""
+        det = np.einsum('...i,...i->...', F[..., 0], np.cross(F[..., 1], F[..., 2]))
+        if not np.all(det > 0):
+            t, q = np.unravel_index(np.argmin(np.where(np.isnan(det), -np.inf, det)), det.shape)
+            raise InadmissibleStateError(
+                f"e: not an admissible state: det F = {det[t, q]:.3g} <= 0 in element {t} at "
+                f"quadrature point {q} (the material is inverted or collapsed)"
+                + self.inadmissible_note)
+
+    def _force(self, term, F, S, elements=slice(None)):
         """Element forces int (F S) : grad(s_i e_a) dV: (t, i, a)."""
-        P = (F @ S) * term.dx
-        return np.swapaxes(_flat(term.G), 1, 2) @ _flat(np.swapaxes(P, 2, 3))
+        P = (F @ S) * term.dx[elements]
+        return np.swapaxes(_flat(term.G[elements]), 1, 2) @ _flat(np.swapaxes(P, 2, 3))
 
     def _assemble_force(self, f):
         return np.bincount(self._force_position, weights=f.ravel(), minlength=self.n_dofs)
@@ -97,17 +111,17 @@ class StructuredAssembler:
         return self._assemble_force(
             sum(self._force(term, *self._stress(term, x)) for term in self.terms))
 
-    def internal_force_and_tangent(self, e):
-        """Internal force and tangent K = d f / d e (CSR, fixed pattern)."""
-        x = nodal_vectors(e, self.element_dofs, self.n_scalar)
+    def element_tangents(self, e, elements=slice(None)):
+        """Element forces (t, n_scalar, 3) and tangents (t, n, n) of the selected ``elements``."""
+        x = nodal_vectors(e, self.element_dofs, self.n_scalar)[elements]
         n_elements, n = x.shape[0], 3 * self.n_scalar
         f = np.zeros((n_elements, self.n_scalar, 3))
         K = np.zeros((n_elements, n, n))
         blocks = K.reshape(n_elements, self.n_scalar, 3, self.n_scalar, 3)
         for term in self.terms:
-            F, S = self._stress(term, x)
-            f += self._force(term, F, S)
-            G = term.G
+            F, S = self._stress(term, x, elements)
+            f += self._force(term, F, S, elements)
+            G, dx = term.G[elements], term.dx[elements]
             # B[v, (i, a)] = dE_v / dx_ia, with dE = sym(F^T (e_a (x) grad s_i)).
             B = np.empty(G.shape[:2] + (6, self.n_scalar, 3))
             for v, (p, r) in enumerate(VOIGT_PAIRS):
@@ -115,11 +129,16 @@ class StructuredAssembler:
                 if p != r:
                     B[..., v, :, :] += G[..., p, :, None] * F[..., None, :, r]
             B = B.reshape(G.shape[:2] + (6, n))
-            DB = (term.D @ B) * term.dx
+            DB = (term.D @ B) * dx
             K += np.swapaxes(_flat(DB), 1, 2) @ _flat(B)
-            geometric = np.swapaxes(_flat((S @ G) * term.dx), 1, 2) @ _flat(G)
+            geometric = np.swapaxes(_flat((S @ G) * dx), 1, 2) @ _flat(G)
             for a in range(3):
                 blocks[:, :, a, :, a] += geometric
+        return f, K
+
+    def internal_force_and_tangent(self, e):
+        """Internal force and tangent K = d f / d e (CSR, fixed pattern)."""
+        f, K = self.element_tangents(e)
         data = np.bincount(self._position, weights=K.ravel(), minlength=len(self._indices))
         return self._assemble_force(f), csr_matrix((data, self._indices, self._indptr),
                                                    shape=(self.n_dofs, self.n_dofs))

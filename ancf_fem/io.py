@@ -3,7 +3,8 @@
 import meshio
 import numpy as np
 
-from .validation import positive_int
+from .beam import Beam
+from .validation import instance, positive_int
 
 # Corners of the section in (x2, x3), counter-clockwise, in units of the
 # half height and half width.
@@ -17,6 +18,7 @@ def beam_volume_mesh(beam, e, n_subdivisions=4):
     vertices are the material points (xi, x2, x3) at the section corners,
     mapped with r = S e. Returns ``(points (n, 3), hexahedra (m, 8))``.
     """
+    instance("beam", beam, Beam, "an ancf_fem.Beam")
     n_subdivisions = positive_int("n_subdivisions", n_subdivisions)
     xi = np.linspace(0.0, 1.0, n_subdivisions + 1)
     corners = _CORNERS * [beam.section.height / 2, beam.section.width / 2]
@@ -29,8 +31,12 @@ def beam_volume_mesh(beam, e, n_subdivisions=4):
     return points.reshape(3, -1).T, cells
 
 
-def write_vtu(path, beam, e, n_subdivisions=4):
-    """Write the deformed beam ``e`` as a VTU hexahedral volume mesh (meshio)."""
+def write_vtu(beam, e, path, n_subdivisions=4):
+    """Write the deformed beam ``e`` to ``path`` as a VTU hexahedral volume mesh (meshio).
+
+    The point data ``displacement`` is the motion from the reference state.
+    Non-finite coordinates are refused (``e``).
+    """
     points, cells = beam_volume_mesh(beam, e, n_subdivisions)
     displacement = points - beam_volume_mesh(beam, beam.e0, n_subdivisions)[0]
     meshio.write(path, meshio.Mesh(points, [("hexahedron", cells)],

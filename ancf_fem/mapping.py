@@ -1,5 +1,7 @@
 """Reference geometry of ANCF elements as a scikit-fem mapping, X = S(x) e0."""
 
+from collections import OrderedDict
+
 import numpy as np
 from skfem.mapping import Mapping
 
@@ -29,9 +31,14 @@ class MappingANCF(Mapping):
     matrix (seed eq. 8), and basis gradients are material gradients d/dX:
     grad of the position field is F = J J0^-1.
 
-    DF, invDF and detDF are cached per point set. A reference geometry whose
+    DF, invDF and detDF are cached for the :data:`CACHE_SIZE` most recently
+    used point sets, so that sampling many points (positions in a time loop)
+    does not grow memory; a basis keeps its own arrays once built, so an
+    evicted entry only costs a recomputation. A reference geometry whose
     Jacobian is singular or inverted at a requested point raises ValueError.
     """
+
+    CACHE_SIZE = 16
 
     def __init__(self, mesh, element, e0, dofs):
         self.mesh = mesh
@@ -42,6 +49,17 @@ class MappingANCF(Mapping):
             raise ValueError("mesh: every element must have a positive length "
                              f"in parameter space, element {bad} has length "
                              f"{float(self.lengths[bad])}")
+        start = mesh.p[0, mesh.t[0]]
+        order = np.argsort(start)
+        overlap = np.flatnonzero(start[order[1:]] < start[order[:-1]] + self.lengths[order[:-1]]
+                                 - 1e-12 * self.lengths[order[:-1]])
+        if overlap.size:
+            a, b = order[overlap[0]], order[overlap[0] + 1]
+            raise ValueError(
+                f"mesh: elements {a} and {b} overlap in parameter space: "
+                f"[{start[a]:g}, {start[a] + self.lengths[a]:g}] and "
+                f"[{start[b]:g}, {start[b] + self.lengths[b]:g}]; each arc length "
+                "coordinate x1 must belong to one element")
         e0 = np.asarray(e0, dtype=float)
         if e0.shape != (dofs.N,):
             raise ValueError(f"e0: expected a vector of shape ({dofs.N},), "
@@ -50,7 +68,7 @@ class MappingANCF(Mapping):
             raise ValueError("e0: all reference coordinates must be finite")
         self.nodal = nodal_vectors(e0, dofs.element_dofs,
                                    element.n_shape_functions)
-        self._cache = {}
+        self._cache = OrderedDict()
 
     def element_lengths(self, tind=None):
         """Element lengths l in parameter space, optionally for ``tind``."""
@@ -83,7 +101,9 @@ class MappingANCF(Mapping):
         X = local_points(X)
         key = (X.shape, X.tobytes(),
                None if tind is None else np.asarray(tind).tobytes())
-        if key not in self._cache:
+        if key in self._cache:
+            self._cache.move_to_end(key)
+        else:
             DF = self.evaluate(self._select(tind), X, tind)[1]
             DFt = np.moveaxis(DF, (0, 1), (-2, -1))
             det = np.linalg.det(DFt)
@@ -98,7 +118,16 @@ class MappingANCF(Mapping):
                     "independent and right-handed")
             invDF = np.moveaxis(np.linalg.inv(DFt), (-2, -1), (0, 1))
             self._cache[key] = (DF, invDF, det)
+            if len(self._cache) > self.CACHE_SIZE:
+                self._cache.popitem(last=False)
         return self._cache[key]
+
+    def centreline_lengths(self, n_points=8):
+        """Arc length of the reference centreline X(xi, 0, 0) in each element (Gauss rule)."""
+        x, w = np.polynomial.legendre.leggauss(n_points)
+        X = np.vstack([0.5 * (x + 1), np.zeros((2, n_points))])
+        tangent = self.evaluate(self.nodal, X)[1][:, 0]  # dX/dxi, (3, n_elements, n_points)
+        return np.linalg.norm(tangent, axis=0) @ (0.5 * w)
 
     def DF(self, X, tind=None):
         return self._jacobian(X, tind)[0]

@@ -2,7 +2,7 @@
 
 from dataclasses import dataclass
 
-from .validation import positive
+from .validation import number_in, positive
 
 
 @dataclass(frozen=True)
@@ -16,8 +16,8 @@ class Material:
     def __post_init__(self):
         positive("E", self.E)
         positive("rho", self.rho)
-        if not (isinstance(self.nu, (int, float)) and -1 < self.nu < 0.5):
-            raise ValueError(f"nu: expected a number in (-1, 0.5), got {self.nu!r}")
+        if number_in("nu", self.nu, -1.0, 0.5) == 0.5:
+            raise ValueError(f"nu: expected a finite number in (-1, 0.5), got {self.nu!r}")
 
     @property
     def shear_modulus(self):

@@ -19,36 +19,18 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.linalg import splu
 
+from .errors import (ConvergenceError, InadmissibleStateError, UnconstrainedModesError,
+                     UnstableEquilibriumError)
+from .stability import Inertia, inertia, zero_modes
 from .validation import number_in, positive_int, vector
 
-__all__ = ["ConvergenceError", "StaticResult", "solve_static"]
+__all__ = ["ConvergenceError", "StaticResult", "UnconstrainedModesError",
+           "UnstableEquilibriumError", "solve_static"]
 
 Assemble = Callable[[np.ndarray], tuple[np.ndarray, sp.spmatrix]]
 
-
-class ConvergenceError(RuntimeError):
-    """Load stepping stalled: Newton failed and the step fell below ``min_step``.
-
-    Attributes
-    ----------
-    load_level : float
-        Last converged (accepted) load factor.
-    failed_step : float
-        Load step of the last failed Newton attempt.
-    residual_norm : float
-        Residual norm ``||R_free||_2`` at the end of that attempt
-        (may be inf or nan).
-    reason : str
-        Why that attempt failed, e.g. ``"iteration limit reached"``.
-    """
-
-    def __init__(self, message: str, *, load_level: float, failed_step: float,
-                 residual_norm: float, reason: str):
-        super().__init__(message)
-        self.load_level = load_level
-        self.failed_step = failed_step
-        self.residual_norm = residual_norm
-        self.reason = reason
+#: Halvings of a Newton increment that lands in an inadmissible state before the attempt fails.
+MAX_BACKTRACKS = 10
 
 
 @dataclass
@@ -70,6 +52,11 @@ class StaticResult:
     history : list of ndarray or None
         With ``keep_history=True``, a copy of the converged coordinates of
         every accepted step (aligned with ``load_levels``); otherwise None.
+    stability : Inertia
+        Eigenvalue sign counts of the free tangent ``K_ff`` at ``e``
+        (:func:`ancf_fem.stability.inertia`): ``stability.negative > 0``
+        means an unstable equilibrium (for example the straight branch above
+        a buckling load), ``stability.zero > 0`` a critical one.
     """
 
     e: np.ndarray
@@ -78,6 +65,7 @@ class StaticResult:
     total_iterations: int
     rejected_steps: int
     history: list[np.ndarray] | None = None
+    stability: Inertia | None = None
 
 
 @dataclass
@@ -90,6 +78,7 @@ class _Attempt:
     iterations: int
     residual_norm: float
     failure: str | None  # None when converged
+    detail: str = ""  # the last inadmissible state met, if any
 
 
 def _assemble_checked(assemble: Assemble, e: np.ndarray) -> tuple[np.ndarray, sp.csr_matrix]:
@@ -134,6 +123,7 @@ class _Newton:
         r_norm = _norm(residual)
         r_limit = self.divergence_factor * max(r_norm, self.force_scale)
         K_ff = K[self.free][:, self.free]
+        detail = ""  # message of the last inadmissible trial in this attempt
         for it in range(1, self.max_iterations + 1):
             try:
                 de = -splu(K_ff.tocsc()).solve(residual)
@@ -141,25 +131,47 @@ class _Newton:
                 return _Attempt(e, f_int, K, it - 1, r_norm, "singular stiffness matrix")
             if not np.all(np.isfinite(de)):
                 return _Attempt(e, f_int, K, it - 1, r_norm, "non-finite increment")
-            e = e.copy()
-            e[self.free] += de
-            f_int, K = _assemble_checked(self.assemble, e)
+            trial, length, error = self._admissible_iterate(e, de)
+            if trial is None:
+                return _Attempt(e, f_int, K, it, np.inf, "inadmissible state", error)
+            detail = error or detail
+            e, (f_int, K) = trial
             K_ff = K[self.free][:, self.free]
             residual = f_int[self.free] - lam * self.f_ext_free
             r_norm = _norm(residual)
-            de_norm = _norm(de)
+            de_norm = length * _norm(de)
             if self.verbose:
                 print(f"  load {lam:.6g} step {step:.3g} iter {it:2d} "
-                      f"|R| {r_norm:.3e} |de| {de_norm:.3e}")
+                      f"|R| {r_norm:.3e} |de| {de_norm:.3e}"
+                      + (f" (step length {length:g})" if length < 1 else ""))
             if not np.isfinite(r_norm):
-                return _Attempt(e, f_int, K, it, r_norm, "non-finite residual")
+                return _Attempt(e, f_int, K, it, r_norm, "non-finite residual", detail)
             e_scale = max(_norm(e[self.free]), np.finfo(float).tiny)
             r_tol = max(self.residual_abs_tol, _round_off_floor(K_ff, e[self.free]))
-            if r_norm <= r_tol and de_norm <= self.increment_tol * e_scale:
+            if length == 1 and r_norm <= r_tol and de_norm <= self.increment_tol * e_scale:
                 return _Attempt(e, f_int, K, it, r_norm, None)
             if r_norm > r_limit:
-                return _Attempt(e, f_int, K, it, r_norm, "diverging residual")
-        return _Attempt(e, f_int, K, self.max_iterations, r_norm, "iteration limit reached")
+                return _Attempt(e, f_int, K, it, r_norm, "diverging residual", detail)
+        return _Attempt(e, f_int, K, self.max_iterations, r_norm, "iteration limit reached", detail)
+
+    def _admissible_iterate(self, e, de):
+        """Newton iterate e + t de, halving t from 1 while ``assemble`` finds it inadmissible.
+
+        The last accepted state is admissible and det F is continuous, so a
+        short enough step is admissible too. Returns ``((e_new, (f_int, K)), t,
+        message)`` with the message of the last refusal ("" if none), or
+        ``(None, t, message)`` after :data:`MAX_BACKTRACKS` halvings.
+        """
+        length, message = 1.0, ""
+        for _ in range(MAX_BACKTRACKS + 1):
+            trial = e.copy()
+            trial[self.free] += length * de
+            try:
+                return (trial, _assemble_checked(self.assemble, trial)), length, message
+            except InadmissibleStateError as error:
+                message = str(error)
+                length /= 2
+        return None, length, message
 
 
 def _round_off_floor(K_ff: sp.csr_matrix, e_free: np.ndarray) -> float:
@@ -195,7 +207,8 @@ def solve_static(assemble: Assemble, e_start, free, f_ext, *,
                  residual_tol: float = 1e-8, increment_tol: float = 1e-10,
                  grow: float = 1.5, easy_iterations: int = 4,
                  divergence_factor: float = 1e6, keep_history: bool = False,
-                 verbose: bool = False) -> StaticResult:
+                 describe_modes: Callable[[np.ndarray], str] | None = None,
+                 require_stable: bool = False, verbose: bool = False) -> StaticResult:
     """Solve ``f_int(e) = lam * f_ext`` on the free DOFs for ``lam`` from 0 to 1.
 
     Parameters
@@ -230,6 +243,14 @@ def solve_static(assemble: Assemble, e_start, free, f_ext, *,
         ``divergence_factor * max(||R_free|| at the step start, F)``.
     keep_history : bool
         Store a copy of the converged coordinates of every accepted step.
+    describe_modes : callable, optional
+        ``describe_modes(modes) -> str`` puts zero-stiffness modes (N, k) into
+        words for the error message, e.g. :meth:`ancf_fem.Beam.describe_modes`
+        (rigid-body translations and rotations, the nodes a mode moves);
+        without it the message names the largest coordinates.
+    require_stable : bool
+        Raise :class:`UnstableEquilibriumError` if the converged free tangent
+        has a negative or zero eigenvalue (see ``StaticResult.stability``).
     verbose : bool
         Print (with ``print``, to stdout) one line per Newton iteration
         (load level, step, iteration, residual norm, increment norm) and
@@ -242,10 +263,20 @@ def solve_static(assemble: Assemble, e_start, free, f_ext, *,
 
     Raises
     ------
+    UnconstrainedModesError
+        Before iterating, if the free tangent at ``e_start`` has zero
+        eigenvalues: the supports leave rigid-body motions or mechanisms.
     ConvergenceError
-        If the load step has to be halved below ``min_step``.
+        If the load step has to be halved below ``min_step``; when the last
+        attempts ended in inadmissible states (``assemble`` raised
+        :class:`~ancf_fem.errors.InadmissibleStateError`), the message says
+        that no admissible state was found beyond the load level reached.
+    UnstableEquilibriumError
+        With ``require_stable``, for an unstable or critical equilibrium.
     ValueError, TypeError
-        For invalid inputs, or if ``assemble`` returns wrong shapes or types.
+        For invalid inputs, an inadmissible ``e_start`` (for example a
+        displacement vector where absolute coordinates are expected), or if
+        ``assemble`` returns wrong shapes or types.
 
     Notes
     -----
@@ -273,7 +304,8 @@ def solve_static(assemble: Assemble, e_start, free, f_ext, *,
     round-off floor of the linear solve, roughly ``cond(K_ff) * eps``.
 
     A Newton attempt fails on: singular ``K_ff`` (exact singularity reported
-    by ``splu``), non-finite increment or residual, diverging residual (see
+    by ``splu``), non-finite increment or residual, an inadmissible iterate
+    (det F <= 0 somewhere, reported by ``assemble``), diverging residual (see
     ``divergence_factor``), or ``max_iterations`` reached. The last converged
     state is then restored and the step halved. Each step starts from the
     last converged state (whose first Newton correction is the tangent
@@ -296,9 +328,15 @@ def solve_static(assemble: Assemble, e_start, free, f_ext, *,
     easy_iterations = positive_int("easy_iterations", easy_iterations, 0)
 
     e = e0.copy()
-    f_int, K = _assemble_checked(assemble, e)
+    try:
+        f_int, K = _assemble_checked(assemble, e)
+    except InadmissibleStateError as error:
+        raise ValueError("e_start: expected absolute coordinates of an admissible state (such as "
+                         "the reference coordinates e0; a displacement u enters as e0 + u), got "
+                         f"a state that assemble refuses: {error}") from None
     if not np.all(np.isfinite(f_int)):
         raise ValueError("assemble: expected a finite f_int at e_start, got non-finite entries")
+    _check_supports(K[free_idx][:, free_idx], free_idx, n, describe_modes)
     force_scale = max(_norm(f_ext_free),
                       _norm(f_int[free_idx])) or 1.0
     newton = _Newton(assemble, free_idx, f_ext_free, residual_tol * force_scale,
@@ -307,6 +345,7 @@ def solve_static(assemble: Assemble, e_start, free, f_ext, *,
 
     result = StaticResult(e, [], [], 0, 0, [] if keep_history else None)
     lam, step = 0.0, initial_step
+    inadmissible = ""  # the last inadmissible state met since the last accepted step
     while lam < 1.0:
         step = min(step, 1.0 - lam)
         target = 1.0 if step == 1.0 - lam else lam + step
@@ -314,6 +353,7 @@ def solve_static(assemble: Assemble, e_start, free, f_ext, *,
         result.total_iterations += attempt.iterations
         if attempt.failure is None:
             lam, e, f_int, K = target, attempt.e, attempt.f_int, attempt.K
+            inadmissible = ""
             result.load_levels.append(lam)
             result.iterations.append(attempt.iterations)
             if keep_history:
@@ -325,15 +365,45 @@ def solve_static(assemble: Assemble, e_start, free, f_ext, *,
                 step = min(step * grow, max_step)
             continue
         result.rejected_steps += 1
+        inadmissible = attempt.detail or inadmissible
         if verbose:
             print(f"rejected load {target:.6g} (step {step:.3g}): {attempt.failure}")
         if step / 2 < min_step:
+            summary = (f"no admissible state was found beyond load level {lam:.6g}"
+                       if attempt.failure == "inadmissible state" else
+                       f"load stepping stalled at load level {lam:.6g}")
             raise ConvergenceError(
-                f"load stepping stalled at load level {lam:.6g}: step {step:.3g} "
-                f"failed ({attempt.failure}, residual norm {attempt.residual_norm:.3e}) "
-                f"and its half is below min_step={min_step:.3g}",
+                f"{summary}: step {step:.3g} failed ({attempt.failure}, residual norm "
+                f"{attempt.residual_norm:.3e}) and its half is below min_step={min_step:.3g}"
+                + (f"; the attempts beyond it met inadmissible states: {inadmissible}"
+                   if inadmissible else ""),
                 load_level=lam, failed_step=step,
                 residual_norm=attempt.residual_norm, reason=attempt.failure)
         step /= 2
     result.e = e
+    result.stability = inertia(K[free_idx][:, free_idx])
+    if require_stable and not result.stability.stable:
+        counts = result.stability
+        raise UnstableEquilibriumError(
+            f"the equilibrium at load level 1 is {'unstable' if counts.negative else 'critical'}: "
+            f"the free tangent has {counts.negative} negative and {counts.zero} zero eigenvalue(s) "
+            f"({counts.method} inertia, {counts.seconds:.3g} s)", result)
     return result
+
+
+def _check_supports(K_ff, free, n, describe_modes):
+    """Raise UnconstrainedModesError if K_ff (at e_start) has zero-stiffness modes."""
+    counts = inertia(K_ff)
+    if counts.zero == 0:
+        return
+    modes = np.zeros((n, counts.zero))
+    modes[free] = zero_modes(K_ff, counts.zero)
+    if describe_modes is not None:
+        words = describe_modes(modes)
+    else:
+        largest = sorted({int(np.argmax(np.abs(mode))) for mode in modes.T})
+        words = f"largest at coordinates {largest}"
+    raise UnconstrainedModesError(
+        f"free: expected supports that leave no mode without stiffness, got free coordinates "
+        f"that leave {counts.zero} ({words}); fix them with supports (clamp, clamp_position) "
+        "or constraints", modes)

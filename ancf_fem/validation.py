@@ -1,17 +1,30 @@
-"""Checks of user input at the public boundary, with messages that name the argument."""
+"""Checks of user input at the public boundary, with messages that name the argument.
+
+A value of the wrong type raises TypeError, a value of the right type that is
+out of range or of the wrong shape raises ValueError; both messages read
+``name: expected ..., got ...``. numpy scalars count as numbers.
+"""
 
 import numbers
 
 import numpy as np
 
 
+def _is_real(value):
+    return isinstance(value, numbers.Real) and not isinstance(value, (bool, np.bool_))
+
+
+def real(name, value):
+    """Return ``value`` as float if it is a real number (not a bool), else raise TypeError."""
+    if not _is_real(value):
+        raise TypeError(f"{name}: expected a real number, got {type(value).__name__} {value!r}")
+    return float(value)
+
+
 def number_in(name, value, low, high=np.inf, closed_low=False):
     """Return ``value`` as float if it is a finite real in (low, high] ([low, high] if ``closed_low``)."""
-    ok = isinstance(value, numbers.Real) and not isinstance(value, bool) and np.isfinite(value)
-    if ok:
-        x = float(value)
-        ok = (x >= low if closed_low else x > low) and x <= high
-    if not ok:
+    x = real(name, value)
+    if not (np.isfinite(x) and (x >= low if closed_low else x > low) and x <= high):
         interval = ("[" if closed_low else "(") + f"{low:g}, " + (
             f"{high:g}]" if np.isfinite(high) else "inf)")
         raise ValueError(f"{name}: expected a finite number in {interval}, got {value!r}")
@@ -19,21 +32,40 @@ def number_in(name, value, low, high=np.inf, closed_low=False):
 
 
 def positive(name, value):
-    """Return ``value`` as float if it is a finite number > 0, else raise ValueError."""
+    """Return ``value`` as float if it is a finite number > 0."""
     return number_in(name, value, 0.0)
 
 
-def positive_int(name, value, minimum=1):
-    """Return ``value`` if it is an integer >= ``minimum``, else raise ValueError."""
-    if not isinstance(value, numbers.Integral) or isinstance(value, bool) \
-            or value < minimum:
-        raise ValueError(f"{name}: expected an integer >= {minimum}, got {value!r}")
+def integer(name, value):
+    """Return ``value`` as int if it is an integer (not a bool), else raise TypeError."""
+    if not isinstance(value, numbers.Integral) or isinstance(value, (bool, np.bool_)):
+        raise TypeError(f"{name}: expected an integer, got {type(value).__name__} {value!r}")
     return int(value)
 
 
+def positive_int(name, value, minimum=1):
+    """Return ``value`` if it is an integer >= ``minimum``."""
+    value = integer(name, value)
+    if value < minimum:
+        raise ValueError(f"{name}: expected an integer >= {minimum}, got {value!r}")
+    return value
+
+
+def float_array(name, value):
+    """Return ``value`` as a new float array; raise TypeError if it is not numeric."""
+    if value is None or isinstance(value, (str, bytes, dict)):
+        raise TypeError(f"{name}: expected an array of numbers, got {type(value).__name__}")
+    try:
+        array = np.array(value, dtype=float)
+    except (TypeError, ValueError) as error:
+        raise TypeError(f"{name}: expected an array of numbers, got {type(value).__name__} "
+                        f"({error})") from None
+    return array
+
+
 def vector(name, value, size=None):
-    """Return ``value`` as a finite 1D float array, of length ``size`` if given."""
-    array = np.asarray(value, dtype=float)
+    """Return ``value`` as a new finite 1D float array, of length ``size`` if given."""
+    array = float_array(name, value)
     if array.ndim != 1 or (size is not None and array.size != size):
         expected = "a 1D array" if size is None else f"shape ({size},)"
         raise ValueError(f"{name}: expected {expected}, got shape {array.shape}")
@@ -43,5 +75,12 @@ def vector(name, value, size=None):
 
 
 def vector3(name, value):
-    """Return ``value`` as a finite float array of shape (3,), else raise ValueError."""
+    """Return ``value`` as a finite float array of shape (3,)."""
     return vector(name, value, 3)
+
+
+def instance(name, value, kind, example):
+    """Return ``value`` if it is an instance of ``kind``, else raise TypeError (``example`` names it)."""
+    if not isinstance(value, kind):
+        raise TypeError(f"{name}: expected {example}, got {type(value).__name__}")
+    return value

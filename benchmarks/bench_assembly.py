@@ -35,7 +35,7 @@ def median_seconds(function, repeats):
 def run(n_elements, stock):
     mesh = MeshLine1.init_tensor(np.linspace(0.0, 1.0, n_elements + 1))
     beam = Beam(mesh, straight_beam(mesh), RectangularSection(0.01, 0.01),
-                Material(E=2.1e11, nu=0.3, rho=7850.0))
+                Material(E=2.1e11, nu=0.3, rho=7850.0), elasticity="svk", transverse="gauss")
     e = beam.e0 + 1e-3 * np.random.default_rng(0).standard_normal(beam.n_dofs)
     law, basis, frame = beam.terms[0]
     t_fast, (_, K_fast) = median_seconds(lambda: beam.internal_force_and_tangent(e), 7)

@@ -76,7 +76,7 @@ def main(quick=False, output_dir=None):
     if output_dir is not None:
         output_dir = Path(output_dir)
         for k, (beam, e, _) in shapes.items():
-            write_vtu(output_dir / f"cantilever_k{k:g}.vtu", beam, e)
+            write_vtu(beam, e, output_dir / f"cantilever_k{k:g}.vtu")
         plot(shapes, output_dir / "cantilever.png")
     return rows
 

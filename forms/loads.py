@@ -21,7 +21,7 @@ def point_force(force):
     """LinearForm  Q_P(v) = F . v(x_P), i.e. S(x_P)^T F (seed sec. 4.1).
 
     Assemble it on a basis with the single quadrature point x_P and dx = 1
-    (see :func:`ancf_fem.loads.point_basis`).
+    (see :meth:`ancf_fem.Beam.point_basis`).
     """
     @LinearForm
     def point_force(v, w):

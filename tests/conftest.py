@@ -14,25 +14,26 @@ STEEL = Material(E=2.1e11, nu=0.3, rho=7850.0)
 STEEL_NU0 = Material(E=2.1e11, nu=0.0, rho=7850.0)
 
 
-def straight(n_elements=3, elasticity="svk", material=STEEL, **kwargs):
-    """A straight beam of length 1 along a skew direction."""
+def straight(n_elements=3, material=STEEL, **kwargs):
+    """A straight beam of length 1 along a skew direction (the library's default model)."""
     mesh = MeshLine1.init_tensor(np.linspace(0.0, 1.0, n_elements + 1))
     e0 = straight_beam(mesh, origin=(0.1, -0.2, 0.3), direction=(1.0, 2.0, -0.5),
                        section_axis=(0.0, 0.0, 1.0))
-    return Beam(mesh, e0, SECTION, material, elasticity=elasticity, **kwargs)
+    return Beam(mesh, e0, SECTION, material, **kwargs)
 
 
-def curved(n_elements=3, elasticity="svk", material=STEEL, **kwargs):
-    """A quarter circle of radius 1."""
+def curved(n_elements=3, material=STEEL, **kwargs):
+    """A quarter circle of radius 1 (the library's default model)."""
     mesh, e0 = circular_arc(1.0, np.pi / 2, n_elements)
-    return Beam(mesh, e0, SECTION, material, elasticity=elasticity, **kwargs)
+    return Beam(mesh, e0, SECTION, material, **kwargs)
 
 
-#: Every elastic model of the 3243 beam: keyword arguments of straight() / curved().
+#: Every elastic model of the 3243 beam, each named in full: keyword arguments of
+#: straight() / curved(). "ecm-nodal" with the section's shear factors is the default.
 MODELS = {
-    "svk": {},
-    "ecm": {"elasticity": "ecm", "shear_factors": (0.8, 0.9)},
-    "svk-nodal": {"material": STEEL_NU0, "transverse": "nodal"},
+    "svk": {"elasticity": "svk", "transverse": "gauss"},
+    "ecm": {"elasticity": "ecm", "shear_factors": (0.8, 0.9), "transverse": "gauss"},
+    "svk-nodal": {"elasticity": "svk", "material": STEEL_NU0, "transverse": "nodal"},
     "ecm-nodal": {"elasticity": "ecm", "shear_factors": (0.8, 0.9), "transverse": "nodal"},
 }
 

@@ -18,11 +18,13 @@ def chrono(name):
 
 @pytest.fixture(scope="module")
 def chrono_beam():
-    """The Chrono unit-test element: steel, L = 1, 0.1 x 0.1, ECM, k = 10(1+nu)/(12+11nu)."""
+    """The Chrono unit-test element: steel, L = 1, 0.1 x 0.1, ECM, k = 10(1+nu)/(12+11nu),
+    transverse strains on the full Gauss rule (the textbook ECM element)."""
     mesh = MeshLine1()
     k = timoshenko_shear_factor(0.3)
     return Beam(mesh, straight_beam(mesh), RectangularSection(0.1, 0.1),
-                Material(E=210e9, nu=0.3, rho=7850.0), elasticity="ecm", shear_factors=(k, k))
+                Material(E=210e9, nu=0.3, rho=7850.0), elasticity="ecm", shear_factors=(k, k),
+                transverse="gauss")
 
 
 def relative_error(a, b):
@@ -62,7 +64,8 @@ def test_ecm_internal_force_and_tangent_match_reference(chrono_beam, path):
 
 def test_plain_svk_does_not_match_ecm_reference(chrono_beam):
     mesh = chrono_beam.mesh
-    plain = Beam(mesh, chrono_beam.e0, chrono_beam.section, chrono_beam.material)
+    plain = Beam(mesh, chrono_beam.e0, chrono_beam.section, chrono_beam.material,
+                 elasticity="svk", transverse="gauss")
     K = plain.internal_force_and_tangent(plain.e0)[1].toarray()
     assert relative_error(K, chrono("JacNoDispNoVelNoDamping")) > 1e-2
 
@@ -110,7 +113,8 @@ def test_scikit_fem_condense_and_solve_give_linear_cantilever():
     f = beam.point_force(L, (0.0, -P, 0.0))
     u = solve(*condense(K, f, D=clamp(beam, 0)))
     EI = material.E * section.second_moments[1]
-    shear = P * L / (material.shear_modulus * section.area)
+    k3 = section.shear_factors(material.nu)[1]  # default ECM shear factor of 2 E12
+    shear = P * L / (k3 * material.shear_modulus * section.area)
     assert -beam.position(beam.e0 + u, L)[1] == pytest.approx(P * L**3 / (3 * EI) + shear, rel=2e-3)
 
 

@@ -27,7 +27,7 @@ def test_write_and_read_back(tmp_path):
     beam = straight(3)
     e = deformed(beam)
     path = tmp_path / "beam.vtu"
-    write_vtu(path, beam, e, n_subdivisions=3)
+    write_vtu(beam, e, path, n_subdivisions=3)
     mesh = meshio.read(path)
     assert mesh.cells_dict["hexahedron"].shape == (9, 8)
     tip_corner = beam.position(e, 1.0, (beam.section.height / 2, beam.section.width / 2))

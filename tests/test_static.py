@@ -10,7 +10,8 @@ import pytest
 import scipy.sparse as sp
 from scipy.optimize import brentq
 
-from ancf_fem.static import ConvergenceError, StaticResult, solve_static
+from ancf_fem.static import (ConvergenceError, StaticResult, UnconstrainedModesError,
+                             UnstableEquilibriumError, solve_static)
 
 X0 = 0.3  # position of the fixed end; nonzero so that "kept exactly" is meaningful
 
@@ -202,18 +203,26 @@ def test_load_beyond_limit_point_raises_near_the_limit():
     assert err.residual_norm > tol * load or not np.isfinite(err.residual_norm)
 
 
-@pytest.mark.parametrize("assemble, reason", [
-    # f = d^3 has zero stiffness at rest: every step fails at the first solve.
-    (chain([hardening(0.0, 1.0)]), "singular"),
+def test_diverging_newton_detected_from_the_start():
     # A tangent 10x too soft makes each Newton error -9x the previous one.
-    (lambda x: (np.array([0.0, x[1] - x[0] - 1.0]),
-                sp.csr_matrix(np.array([[0.1, -0.1], [-0.1, 0.1]]))), "diverging"),
-])
-def test_failures_detected_from_the_start(assemble, reason):
-    with pytest.raises(ConvergenceError, match=reason) as info:
+    def assemble(x):
+        return (np.array([0.0, x[1] - x[0] - 1.0]),
+                sp.csr_matrix(np.array([[0.1, -0.1], [-0.1, 0.1]])))
+    with pytest.raises(ConvergenceError, match="diverging") as info:
         solve_static(assemble, X0 + np.arange(2.0), np.array([1]), np.array([0.0, 1.0]))
     assert info.value.load_level == 0.0
-    assert reason in info.value.reason
+    assert "diverging" in info.value.reason
+
+
+def test_zero_stiffness_at_the_start_is_reported_before_iterating():
+    # f = d^3 has zero stiffness at rest: the free coordinate is a zero-stiffness mode.
+    recorder = Recorder(chain([hardening(0.0, 1.0), hardening(1.0, 0.0)]))
+    with pytest.raises(UnconstrainedModesError, match=r"^free: .* leave 1 \(largest at "
+                       r"coordinates \[1\]\)") as info:
+        solve_static(recorder, X0 + np.arange(3.0), np.array([1, 2]), np.array([0.0, 0.0, 1.0]))
+    assert len(recorder.states) == 1  # e_start only: no Newton iteration
+    # Spring 1 (x_0 fixed to x_1) has no stiffness at rest: x_1 and x_2 translate together.
+    np.testing.assert_allclose(np.abs(info.value.modes[:, 0]), [0, 1, 1] / np.sqrt(2), atol=1e-12)
 
 
 def test_iteration_limit():
@@ -256,7 +265,7 @@ def _linear_problem():
     (dict(residual_tol=np.nan), ValueError, "residual_tol"),
     (dict(increment_tol=-1e-10), ValueError, "increment_tol"),
     (dict(increment_tol=np.inf), ValueError, "increment_tol"),
-    (dict(grow="2"), ValueError, "grow"),
+    (dict(grow="2"), TypeError, "grow"),
     (dict(initial_step=0.0), ValueError, "initial_step"),
     (dict(initial_step=1.5), ValueError, "initial_step"),
     (dict(min_step=0.0), ValueError, "min_step"),
@@ -266,7 +275,7 @@ def _linear_problem():
     (dict(grow=0.5), ValueError, "grow"),
     (dict(divergence_factor=1.0), ValueError, "divergence_factor"),
     (dict(max_iterations=0), ValueError, "max_iterations"),
-    (dict(max_iterations=2.5), ValueError, "max_iterations"),
+    (dict(max_iterations=2.5), TypeError, "max_iterations"),
     (dict(easy_iterations=-1), ValueError, "easy_iterations"),
 ])
 def test_bad_arguments_are_named(change, error, name):

@@ -75,9 +75,17 @@ def test_section_axis_parallel_to_tangent():
 
 
 @pytest.mark.parametrize("helper", [clamp, clamp_position])
-@pytest.mark.parametrize("node", [4, -5, 1.5, "0"])
+@pytest.mark.parametrize("node", [4, -5])
 def test_clamp_on_missing_node(helper, node):
     with pytest.raises(ValueError, match=r"node: expected an integer node index in \[-4, 3\]"):
+        helper(straight(3), node)
+
+
+@pytest.mark.parametrize("helper", [clamp, clamp_position])
+@pytest.mark.parametrize("node", [1.5, "0", None])
+def test_clamp_node_of_wrong_type(helper, node):
+    match = r"node, at: expected exactly one" if node is None else r"node: expected an integer, got"
+    with pytest.raises(TypeError, match=match):
         helper(straight(3), node)
 
 
@@ -93,7 +101,8 @@ def test_bad_beam_options():
     with pytest.raises(ValueError, match="elasticity: expected one of"):
         Beam(mesh, e0, SECTION, STEEL, elasticity="neo-hooke")
     with pytest.raises(ValueError, match="shear_factors: only used with elasticity='ecm'"):
-        Beam(mesh, e0, SECTION, STEEL, shear_factors=(0.8, 0.8))
+        Beam(mesh, e0, SECTION, STEEL, elasticity="svk", transverse="gauss",
+             shear_factors=(0.8, 0.8))
     with pytest.raises(ValueError, match=r"shear_factors\[1\]: expected a finite number in \(0, inf\)"):
         Beam(mesh, e0, SECTION, STEEL, elasticity="ecm", shear_factors=(0.8, 0.0))
     with pytest.raises(TypeError, match="mesh: expected a skfem.MeshLine1"):
@@ -101,7 +110,7 @@ def test_bad_beam_options():
     with pytest.raises(ValueError, match="transverse: expected one of"):
         Beam(mesh, e0, SECTION, STEEL, transverse="lobatto")
     with pytest.raises(ValueError, match="transverse: 'nodal' needs .* got elasticity='svk' with nu = 0.3"):
-        Beam(mesh, e0, SECTION, STEEL, transverse="nodal")
+        Beam(mesh, e0, SECTION, STEEL, elasticity="svk", transverse="nodal")
     with pytest.raises(ValueError, match="n_axial: expected an integer >= 1"):
         Beam(mesh, e0, SECTION, STEEL, n_axial=0)
 

@@ -1,0 +1,133 @@
+"""Inertia of symmetric tangent matrices: how many eigenvalues are negative, zero, positive.
+
+By Sylvester's law of inertia congruent matrices have the same counts, so
+they are taken on the Jacobi-scaled matrix S = D K D with D = diag(|K_ii|)^-1/2.
+The scaling removes the units of mixed coordinates (positions in metres,
+gradients without unit) and makes the zero threshold a relative one: an
+eigenvalue counts as zero when |lambda| <= zero_tol * max |lambda(S)|.
+
+Round-off puts a true zero mode (an unsupported rigid-body motion) near
+1e-16 relative; the lowest mode of a clamped 16-element cantilever scales
+with (h/L)^2 and is at 1.6e-11 for L/h = 1e4 (1.6e-7 for L/h = 100), so the
+default ``zero_tol`` 1e-13 separates the two up to L/h of about 1e5.
+
+Two methods, both giving counts (not only the parity that the sign of a
+determinant gives):
+
+* ``"dense"`` (n <= :data:`DENSE_LIMIT`): all eigenvalues of S by LAPACK
+  (``scipy.linalg.eigh``), O(n^3);
+* ``"sparse"``: Sturm counts, the number of negative pivots of the LDL^T
+  factorization of S - sigma I (SuperLU with symmetric diagonal pivoting,
+  fill-reducing ordering of S + S^T) for sigma = -+ zero_tol * max |lambda|;
+  two sparse factorizations, about the cost of two Newton iterations.
+"""
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.linalg import eigh
+from scipy.sparse.linalg import eigsh, splu
+
+__all__ = ["DENSE_LIMIT", "ZERO_TOL", "Inertia", "inertia", "zero_modes"]
+
+DENSE_LIMIT = 500
+ZERO_TOL = 1e-13
+METHODS = ("auto", "dense", "sparse")
+
+
+@dataclass(frozen=True)
+class Inertia:
+    """Eigenvalue sign counts of a symmetric matrix and how they were obtained.
+
+    ``method`` is ``"dense"`` or ``"sparse"`` (see the module docstring),
+    ``seconds`` the time the count took.
+    """
+
+    negative: int
+    zero: int
+    positive: int
+    method: str
+    seconds: float
+
+    @property
+    def stable(self):
+        """True for a positive definite matrix: no negative and no zero eigenvalue."""
+        return self.negative == 0 and self.zero == 0
+
+
+def _scaled(K):
+    """(S, d): the symmetric part of K scaled as S = D K D, and the diagonal d of D."""
+    K = sp.csr_matrix(K, dtype=float)
+    K = 0.5 * (K + K.T)
+    diagonal = np.abs(K.diagonal())
+    d = 1.0 / np.sqrt(np.where(diagonal > 0, diagonal, 1.0))
+    D = sp.diags(d)
+    return sp.csc_matrix(D @ K @ D), d
+
+
+def _method(method, n):
+    if method not in METHODS:
+        raise ValueError(f"method: expected one of {METHODS}, got {method!r}")
+    if method == "auto":
+        return "dense" if n <= DENSE_LIMIT else "sparse"
+    return method
+
+
+def _largest_magnitude(S):
+    if S.shape[0] <= 2:
+        return float(np.abs(np.linalg.eigvalsh(S.toarray())).max())
+    return float(np.abs(eigsh(S, k=1, which="LM", return_eigenvectors=False)[0]))
+
+
+def _count_below(S, shift):
+    """Number of eigenvalues of S below ``shift``: negative pivots of LDL^T(S - shift I)."""
+    A = sp.csc_matrix(S - shift * sp.identity(S.shape[0]))
+    lu = splu(A, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
+              options={"SymmetricMode": True})
+    if not np.array_equal(lu.perm_r, lu.perm_c):
+        raise RuntimeError("inertia: the sparse factorization left the diagonal (a zero pivot); "
+                           "use method='dense'")
+    return int(np.count_nonzero(lu.U.diagonal() < 0))
+
+
+def inertia(K, zero_tol=ZERO_TOL, method="auto"):
+    """Counts of negative, zero and positive eigenvalues of the symmetric part of ``K``.
+
+    ``K`` is a square (sparse or dense) matrix; ``method`` is ``"auto"``
+    (dense up to :data:`DENSE_LIMIT` unknowns), ``"dense"`` or ``"sparse"``.
+    Returns an :class:`Inertia`.
+    """
+    start = time.perf_counter()
+    S, _ = _scaled(K)
+    n = S.shape[0]
+    method = _method(method, n)
+    if method == "dense":
+        eigenvalues = eigh(S.toarray(), eigvals_only=True)
+        threshold = zero_tol * np.abs(eigenvalues).max()
+        negative = int(np.count_nonzero(eigenvalues < -threshold))
+        zero = int(np.count_nonzero(np.abs(eigenvalues) <= threshold))
+    else:
+        threshold = zero_tol * _largest_magnitude(S)
+        negative = _count_below(S, -threshold)
+        zero = _count_below(S, threshold) - negative
+    return Inertia(negative, zero, n - negative - zero, method, time.perf_counter() - start)
+
+
+def zero_modes(K, count, method="auto"):
+    """Orthonormal basis (n, count) of the ``count`` modes of ``K`` nearest zero stiffness.
+
+    Eigenvectors of the Jacobi-scaled matrix mapped back (K D z = 0 when
+    S z = 0), then orthonormalized. ``count`` is usually the zero count of
+    :func:`inertia`.
+    """
+    S, d = _scaled(K)
+    n = S.shape[0]
+    if _method(method, n) == "dense" or count >= n - 1:
+        eigenvalues, vectors = eigh(S.toarray())
+        vectors = vectors[:, np.argsort(np.abs(eigenvalues))[:count]]
+    else:
+        shift = -1e-8 * _largest_magnitude(S)  # S - shift I is positive definite when S >= 0
+        vectors = eigsh(S, k=count, sigma=shift, which="LM")[1]
+    return np.linalg.qr(d[:, None] * vectors)[0]
