@@ -24,7 +24,7 @@ import numpy as np
 from skfem import MeshLine1
 
 from ancf_fem import Beam, Material, RectangularSection, straight_beam
-from ancf_fem.constraints import clamp
+from ancf_fem.constraints import clamp, free_coordinates
 from ancf_fem.elastica import elastica_tip_load
 from ancf_fem.io import write_vtu
 from ancf_fem.static import solve_static
@@ -46,7 +46,7 @@ def solve_cantilever(k, n_elements, transverse="nodal"):
     beam = Beam(mesh, straight_beam(mesh), SECTION, MATERIAL, transverse=transverse)
     bending_stiffness = MATERIAL.E * SECTION.second_moments[1]
     load = beam.point_force(LENGTH, (0.0, -k * bending_stiffness / LENGTH**2, 0.0))
-    free = beam.basis.complement_dofs(clamp(beam, 0))
+    free = free_coordinates(beam, clamp(beam, 0))
     result = solve_static(beam.internal_force_and_tangent, beam.e0, free, load)
     return beam, result, beam.position(result.e, LENGTH)
 

@@ -8,7 +8,7 @@ import pytest
 from skfem import MeshLine1
 
 from ancf_fem import Beam, Material, RectangularSection, straight_beam
-from ancf_fem.constraints import clamp
+from ancf_fem.constraints import clamp, free_coordinates
 from ancf_fem.elastica import elastica_tip_load
 from ancf_fem.static import solve_static
 
@@ -18,32 +18,36 @@ import cantilever  # noqa: E402
 LENGTH, SECTION = 1.0, RectangularSection(0.02, 0.02)  # L/h = 50
 
 
-def small_load_tip_ratio(nu, elasticity, transverse="gauss", n_elements=16):
-    """Tip deflection under P = 1e-4 EI/L^2 over the Euler-Bernoulli value P L^3/(3 EI)."""
+def small_load_tip_ratio(nu, n_elements=16, **model):
+    """Tip deflection under P = 1e-4 EI/L^2 over the Euler-Bernoulli value P L^3/(3 EI).
+
+    ``model`` holds the Beam keywords that name the model (none: the library's default).
+    """
     material = Material(E=1e9, nu=nu, rho=1.0)
     EI = material.E * SECTION.second_moments[1]
     P = 1e-4 * EI / LENGTH**2
     mesh = MeshLine1.init_tensor(np.linspace(0, LENGTH, n_elements + 1))
-    beam = Beam(mesh, straight_beam(mesh), SECTION, material, elasticity=elasticity,
-                transverse=transverse)
+    beam = Beam(mesh, straight_beam(mesh), SECTION, material, **model)
     result = solve_static(beam.internal_force_and_tangent, beam.e0,
-                          beam.basis.complement_dofs(clamp(beam, 0)),
+                          free_coordinates(beam, clamp(beam, 0)),
                           beam.point_force(LENGTH, (0.0, -P, 0.0)))
     return -beam.position(result.e, LENGTH)[1] / (P * LENGTH**3 / (3 * EI))
 
 
 def test_small_load_tip_deflection_matches_beam_theory():
-    # Shear adds (E/G)(h/L)^2/4 = 2e-4; geometric nonlinearity at k = 1e-4 ~ 1e-8.
-    assert small_load_tip_ratio(0.0, "svk") == pytest.approx(1.0, rel=5e-3)
-    assert small_load_tip_ratio(0.0, "svk", "nodal") == pytest.approx(1.0, rel=5e-3)
+    # Shear adds (E/(k G))(h/L)^2/4 = 2e-4 / k; geometric nonlinearity at k = 1e-4 ~ 1e-8.
+    assert small_load_tip_ratio(0.0, elasticity="svk", transverse="gauss") == pytest.approx(1.0, rel=5e-3)
+    assert small_load_tip_ratio(0.0, elasticity="svk", transverse="nodal") == pytest.approx(1.0, rel=5e-3)
+    assert small_load_tip_ratio(0.0) == pytest.approx(1.0, rel=5e-3)
 
 
 def test_plain_svk_locks_by_the_continuum_factor_and_ecm_removes_it():
     nu = 0.3
     locked = (1 + nu) * (1 - 2 * nu) / (1 - nu)  # 0.743 (BENCHMARKS.md sec. 4)
-    assert small_load_tip_ratio(nu, "svk") == pytest.approx(locked, rel=1e-2)
-    assert small_load_tip_ratio(nu, "ecm") == pytest.approx(1.0, rel=5e-3)
-    assert small_load_tip_ratio(nu, "ecm", "nodal") == pytest.approx(1.0, rel=5e-3)
+    textbook = small_load_tip_ratio(nu, elasticity="svk", transverse="gauss")
+    assert textbook == pytest.approx(locked, rel=1e-2)
+    assert small_load_tip_ratio(nu, elasticity="ecm", transverse="gauss") == pytest.approx(1.0, rel=5e-3)
+    assert small_load_tip_ratio(nu) == pytest.approx(1.0, rel=5e-3)  # the default: ECM, nodal
 
 
 def tip_error(n_elements, transverse, k=3.0):
@@ -55,8 +59,9 @@ def tip_error(n_elements, transverse, k=3.0):
 def test_large_deflection_tip_against_elastica():
     """k = 3, L/h = 100, nu = 0, 16 elements: within 1e-3 L of the elastica.
 
-    Measured 6.1e-4 L with nodal transverse strains; the textbook element
-    (Gauss-integrated transverse strains) is locked there, 7.9e-3 L.
+    Measured 6.7e-4 L with nodal transverse strains (the default ECM model,
+    shear factor 5/6); with Gauss-integrated transverse strains it is locked
+    there, 7.9e-3 L.
     """
     nodal, gauss = tip_error(16, "nodal"), tip_error(16, "gauss")
     assert nodal < 1e-3 * cantilever.LENGTH

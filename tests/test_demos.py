@@ -18,7 +18,8 @@ def test_cantilever_demo_quick(tmp_path):
     assert [(row["transverse"], row["elements"]) for row in rows] == [
         (t, n) for t in ("gauss", "nodal") for n in (2, 4, 8)]
     errors = {row["transverse"]: row["tip_error"] for row in rows if row["elements"] == 8}
-    # k = 3 on 8 elements: measured 7.9e-2 L (gauss, locked) and 1.6e-3 L (nodal).
-    assert errors["nodal"] < 2e-3 < 0.05 < errors["gauss"] < 0.1
+    # k = 3 on 8 elements: measured 7.9e-2 L (gauss, locked) and 2.0e-3 L (nodal, with the
+    # default ECM shear factor 5/6; 1.6e-3 L with shear factor 1).
+    assert errors["nodal"] < 2.5e-3 < 0.05 < errors["gauss"] < 0.1
     assert (tmp_path / "cantilever.png").stat().st_size > 0
     assert (tmp_path / "cantilever_k3.vtu").stat().st_size > 0

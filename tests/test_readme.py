@@ -24,3 +24,4 @@ def test_readme_user_script_runs(capsys):
     np.testing.assert_allclose(tip, [1 - exact.tip_shortening, -exact.tip_deflection, 0.0],
                                atol=1e-3)
     assert "accepted load 1" in capsys.readouterr().out
+    assert namespace["result"].stability.stable

@@ -10,6 +10,7 @@ import pytest
 import scipy.sparse as sp
 from scipy.optimize import brentq
 
+from ancf_fem.errors import InadmissibleStateError
 from ancf_fem.static import (ConvergenceError, StaticResult, UnconstrainedModesError,
                              UnstableEquilibriumError, solve_static)
 
@@ -295,3 +296,73 @@ def test_bad_assemble_output_is_reported(bad_assemble, error):
     _, e_start, free, f_ext = _linear_problem()
     with pytest.raises(error, match=r"^assemble: expected .*, got "):
         solve_static(bad_assemble, e_start, free, f_ext)
+
+
+def admissible_only(assemble, shortest):
+    """Wrap a chain so that states with a spring shorter than ``shortest`` are inadmissible."""
+    def wrapped(x):
+        if np.min(np.diff(x)) < shortest:
+            raise InadmissibleStateError(f"e: spring shorter than {shortest}")
+        return assemble(x)
+    return wrapped
+
+
+def test_inadmissible_iterates_are_cut_back_and_newton_converges(capsys):
+    # Stiffness 1 at rest, hardening 10 d^3: the first Newton iterate of the load -5 is
+    # d = -5 (a spring of negative length); halved three times it is admissible, and
+    # Newton converges to the root of d + 10 d^3 = -5, d = -0.7364 (length 0.26).
+    laws = [hardening(1.0, 10.0)]
+    assemble, e_start, free, f_ext = chain_problem(laws, -5.0)
+    recorder = Recorder(admissible_only(assemble, 0.0))
+    result = solve_static(recorder, e_start, free, f_ext, initial_step=1.0, residual_tol=1e-12,
+                          verbose=True)
+    assert result.rejected_steps == 0 and result.load_levels == [1.0]
+    first = capsys.readouterr().out.splitlines()[0]
+    assert " iter  1 " in first and first.endswith("(step length 0.125)")
+    d = result.e[1] - result.e[0] - 1.0
+    assert d + 10 * d**3 == pytest.approx(-5.0, abs=1e-10)
+    lengths = [state[1] - state[0] for state in recorder.states]
+    assert lengths[1] == pytest.approx(1 - 5.0)  # the full step, refused
+    assert lengths[4] == pytest.approx(1 - 5.0 / 8)  # the first admissible trial
+
+
+def test_load_without_admissible_equilibrium_says_so():
+    # A linear spring whose admissible states end at d = -0.5: the load -0.8 has none.
+    assemble, e_start, free, f_ext = chain_problem([hardening(1.0, 0.0)], -0.8)
+    with pytest.raises(ConvergenceError, match=r"inadmissible states: e: spring shorter") as info:
+        solve_static(admissible_only(assemble, 0.5), e_start, free, f_ext)
+    assert 0.0 < info.value.load_level * 0.8 <= 0.5
+
+
+def test_every_trial_inadmissible_is_reported_as_no_admissible_state():
+    assemble, e_start, free, f_ext = chain_problem([hardening(1.0, 0.0)], 1.0)
+
+    def frozen(x):  # only e_start itself is admissible
+        if not np.array_equal(x, e_start):
+            raise InadmissibleStateError("e: moved")
+        return assemble(x)
+    with pytest.raises(ConvergenceError, match=r"^no admissible state was found beyond load level 0:"
+                       r" .*\(inadmissible state") as info:
+        solve_static(frozen, e_start, free, f_ext)
+    assert info.value.reason == "inadmissible state"
+
+
+def test_inadmissible_start_is_refused():
+    assemble, e_start, free, f_ext = chain_problem([hardening(1.0, 0.0)], 1.0)
+    with pytest.raises(ValueError, match=r"^e_start: expected absolute coordinates of an "
+                       r"admissible state .* spring shorter"):
+        solve_static(admissible_only(assemble, 1.5), e_start, free, f_ext)
+
+
+def test_stability_of_the_converged_state():
+    # A spring of negative stiffness -1 carries the load at d = -P: a maximum of the energy.
+    assemble, e_start, free, f_ext = chain_problem([hardening(-1.0, 0.0), hardening(3.0, 0.0)], 1.0)
+    result = solve_static(assemble, e_start, free, f_ext)
+    assert (result.stability.negative, result.stability.zero, result.stability.positive) == (1, 0, 1)
+    assert result.stability.method == "dense" and not result.stability.stable
+    with pytest.raises(UnstableEquilibriumError, match=r"unstable: the free tangent has 1 negative "
+                       r"and 0 zero eigenvalue\(s\) \(dense inertia") as info:
+        solve_static(assemble, e_start, free, f_ext, require_stable=True)
+    np.testing.assert_array_equal(info.value.result.e, result.e)
+    stable = solve_static(*chain_problem(HARDENING, P), require_stable=True)
+    assert stable.stability.stable and stable.stability.positive == 3
