@@ -36,14 +36,21 @@ class ConvergenceError(RuntimeError):
     reason : str
         Why that attempt failed, e.g. ``"iteration limit reached"`` or
         ``"inadmissible state"``.
+    accepted_steps, rejected_steps, total_iterations : int
+        The cost of the run up to the failure: load steps accepted and
+        rejected, Newton iterations of all attempts.
     """
 
-    def __init__(self, message, *, load_level, failed_step, residual_norm, reason):
+    def __init__(self, message, *, load_level, failed_step, residual_norm, reason,
+                 accepted_steps=0, rejected_steps=0, total_iterations=0):
         super().__init__(message)
         self.load_level = load_level
         self.failed_step = failed_step
         self.residual_norm = residual_norm
         self.reason = reason
+        self.accepted_steps = accepted_steps
+        self.rejected_steps = rejected_steps
+        self.total_iterations = total_iterations
 
 
 class UnstableEquilibriumError(RuntimeError):

@@ -7,7 +7,8 @@ The solver finds equilibrium states of
 for a load factor ``lam`` increasing from 0 to 1 (dead loads). It is
 element-agnostic: the system is seen only through a callback
 ``assemble(e) -> (f_int, K)`` returning the internal force vector and its
-Jacobian ``K = d f_int / d e`` as a scipy sparse matrix.
+Jacobian ``K = d f_int / d e`` as a scipy sparse matrix. The load step
+adapts to the Newton iteration counts (see :func:`solve_static`, Notes).
 """
 
 from __future__ import annotations
@@ -201,11 +202,16 @@ def _free_indices(free, n: int) -> np.ndarray:
     return idx.astype(np.intp)
 
 
+def _growth(iterations: int, desired_iterations: int, max_growth: float) -> float:
+    """Growth factor ``clip(desired_iterations / iterations, 1, max_growth)`` of an accepted step."""
+    return min(max(desired_iterations / iterations, 1.0), max_growth)
+
+
 def solve_static(assemble: Assemble, e_start, free, f_ext, *,
                  initial_step: float = 0.25, min_step: float = 1e-4,
                  max_step: float = 1.0, max_iterations: int = 25,
                  residual_tol: float = 1e-8, increment_tol: float = 1e-10,
-                 grow: float = 1.5, easy_iterations: int = 4,
+                 desired_iterations: int | None = None, max_growth: float = 2.0,
                  divergence_factor: float = 1e6, keep_history: bool = False,
                  describe_modes: Callable[[np.ndarray], str] | None = None,
                  require_stable: bool = False, verbose: bool = False) -> StaticResult:
@@ -229,15 +235,18 @@ def solve_static(assemble: Assemble, e_start, free, f_ext, *,
         A failed step is halved; if the halved step is below ``min_step``,
         :class:`ConvergenceError` is raised.
     max_step : float in [initial_step, 1]
-        Upper bound for the step when it grows.
+        Upper bound for every step. Under load control a large step may
+        converge to a neighbouring equilibrium where several lie close
+        together; ``max_step`` bounds how far one step can reach.
     max_iterations : int >= 1
         Newton iterations (linear solves) allowed per step.
     residual_tol, increment_tol : float > 0
         Relative tolerances of the two convergence tests (see Notes).
-    grow : float >= 1
-        Step growth factor after an easy step.
-    easy_iterations : int >= 0
-        A step converged in at most this many iterations is easy.
+    desired_iterations : int in [1, max_iterations], optional
+        Newton iterations per step the step control aims at; default
+        ``max(1, max_iterations // 2)`` (12 for the default 25).
+    max_growth : float >= 1
+        Largest factor by which the step grows after an accepted step.
     divergence_factor : float > 1
         A step fails as diverging when ``||R_free||`` exceeds
         ``divergence_factor * max(||R_free|| at the step start, F)``.
@@ -253,8 +262,10 @@ def solve_static(assemble: Assemble, e_start, free, f_ext, *,
         has a negative or zero eigenvalue (see ``StaticResult.stability``).
     verbose : bool
         Print (with ``print``, to stdout) one line per Newton iteration
-        (load level, step, iteration, residual norm, increment norm) and
-        one line per accepted or rejected step.
+        (load level, step, iteration, residual norm, increment norm and,
+        when an inadmissible iterate was cut back, the step length), one
+        line per accepted or rejected step and a last line with the
+        stability of the result.
 
     Returns
     -------
@@ -309,9 +320,34 @@ def solve_static(assemble: Assemble, e_start, free, f_ext, *,
     ``divergence_factor``), or ``max_iterations`` reached. The last converged
     state is then restored and the step halved. Each step starts from the
     last converged state (whose first Newton correction is the tangent
-    predictor). After an easy step the step is multiplied by ``grow``,
-    capped by ``max_step``; a step is also clipped so that ``lam`` ends at
-    exactly 1.
+    predictor).
+
+    Step control: a step ``d`` accepted after ``I`` Newton iterations sets
+    the next step to
+
+        ``h = min(d * clip(desired_iterations / I, 1, max_growth), max_step)``,
+
+    except right after a rejected attempt, when ``h = d`` (the size that
+    just failed is not tried again at once). The step grows in proportion
+    to how much faster than desired the last one converged, is kept when
+    that took ``desired_iterations`` or more, and shrinks only by halving
+    after a failure. The step tried from ``lam`` is ``h``, except that the
+    rest ``1 - lam`` is taken at once when it is at most
+    ``min(1.5 h, max_step)``: no step leaves a remainder below ``h / 2``,
+    and ``lam`` ends at exactly 1.
+
+    Rationale: in absolute-coordinate beams the iterations per step grow
+    only slowly with the step (about as ``d**0.35`` to ``d**0.6`` in the
+    hard cases, which need 5 or more iterations even for tiny steps), so
+    the iterations per unit load fall as the step grows and a step that
+    converged is not worth giving up. For ``I ~ d**g`` the factor
+    ``(desired_iterations / I)**(1/g)`` would hit the target in one step;
+    the exponent 1 (Crisfield's rule uses 1/2) under-relaxes it for
+    ``g < 1``: the distance to the target shrinks every step without
+    overshooting, and the noise of a few iterations in the counts is not
+    amplified. Aiming at half of ``max_iterations`` leaves room for that
+    noise before an attempt fails, and a failed attempt costs up to
+    ``max_iterations`` iterations.
     """
     e0 = vector("e_start", e_start)
     n = e0.size
@@ -322,10 +358,15 @@ def solve_static(assemble: Assemble, e_start, free, f_ext, *,
     max_step = number_in("max_step", max_step, initial_step, 1.0, closed_low=True)
     residual_tol = number_in("residual_tol", residual_tol, 0.0)
     increment_tol = number_in("increment_tol", increment_tol, 0.0)
-    grow = number_in("grow", grow, 1.0, closed_low=True)
+    max_growth = number_in("max_growth", max_growth, 1.0, closed_low=True)
     divergence_factor = number_in("divergence_factor", divergence_factor, 1.0)
     max_iterations = positive_int("max_iterations", max_iterations, 1)
-    easy_iterations = positive_int("easy_iterations", easy_iterations, 0)
+    if desired_iterations is None:
+        desired_iterations = max(1, max_iterations // 2)
+    desired_iterations = positive_int("desired_iterations", desired_iterations, 1)
+    if desired_iterations > max_iterations:
+        raise ValueError("desired_iterations: expected an integer <= max_iterations = "
+                         f"{max_iterations}, got {desired_iterations!r}")
 
     e = e0.copy()
     try:
@@ -344,11 +385,14 @@ def solve_static(assemble: Assemble, e_start, free, f_ext, *,
                      bool(verbose))
 
     result = StaticResult(e, [], [], 0, 0, [] if keep_history else None)
-    lam, step = 0.0, initial_step
+    lam, step = 0.0, initial_step  # step <= max_step
+    after_rejection = False
     inadmissible = ""  # the last inadmissible state met since the last accepted step
     while lam < 1.0:
-        step = min(step, 1.0 - lam)
-        target = 1.0 if step == 1.0 - lam else lam + step
+        rest = 1.0 - lam
+        if rest <= min(1.5 * step, max_step):
+            step = rest
+        target = 1.0 if step == rest else lam + step
         attempt = newton.solve(e, f_int, K, target, step)
         result.total_iterations += attempt.iterations
         if attempt.failure is None:
@@ -361,8 +405,10 @@ def solve_static(assemble: Assemble, e_start, free, f_ext, *,
             if verbose:
                 print(f"accepted load {lam:.6g} (step {step:.3g}, "
                       f"{attempt.iterations} iterations)")
-            if attempt.iterations <= easy_iterations:
-                step = min(step * grow, max_step)
+            if not after_rejection:
+                step = min(step * _growth(attempt.iterations, desired_iterations, max_growth),
+                           max_step)
+            after_rejection = False
             continue
         result.rejected_steps += 1
         inadmissible = attempt.detail or inadmissible
@@ -378,10 +424,17 @@ def solve_static(assemble: Assemble, e_start, free, f_ext, *,
                 + (f"; the attempts beyond it met inadmissible states: {inadmissible}"
                    if inadmissible else ""),
                 load_level=lam, failed_step=step,
-                residual_norm=attempt.residual_norm, reason=attempt.failure)
+                residual_norm=attempt.residual_norm, reason=attempt.failure,
+                accepted_steps=len(result.load_levels), rejected_steps=result.rejected_steps,
+                total_iterations=result.total_iterations)
         step /= 2
+        after_rejection = True
     result.e = e
     result.stability = inertia(K[free_idx][:, free_idx])
+    if verbose:
+        counts = result.stability
+        print(f"stability: {counts.negative} negative and {counts.zero} zero eigenvalue(s) of the "
+              f"free tangent ({counts.method}, {counts.seconds:.3g} s)")
     if require_stable and not result.stability.stable:
         counts = result.stability
         raise UnstableEquilibriumError(

@@ -17,3 +17,15 @@ def test_assembly_benchmark_row():
     # Fast and stock tangents agree to round-off.
     assert row["relative_difference"] < 1e-12
     assert bench_assembly.run(10, stock=False)["t_stock_s"] is None
+
+
+def test_load_stepping_benchmark_row():
+    import bench_load_stepping
+    row = bench_load_stepping.run("arc_in_plane", 1)
+    json.dumps(row)
+    assert row["converged"] and row["load_level_reached"] == 1.0
+    # Measured 18 steps (4 rejected), 273 iterations; the foundation's step rule
+    # (grow only after <= 4 iterations) took 64 steps and 515 iterations.
+    assert row["load_steps"] <= 20 and row["newton_iterations"] < 300
+    # The closed arc is an unstable equilibrium (measured 6 negative eigenvalues).
+    assert row["negative_eigenvalues"] > 0

@@ -115,14 +115,17 @@ def test_compression_beyond_the_limit_load_finds_no_inverted_beam(nu):
     """The uniaxial SVK force E A l (l^2 - 1) / 2 is at least -E A / (3 sqrt 3) = -0.19 E A:
     0.5 E A has no admissible equilibrium. With nu = 0 Newton used to converge to an
     inverted beam (det = -1.32 on 4 elements); now such iterates are cut back and the
-    error names the limit. With nu = 0.3 Newton stalls at the limit point itself."""
+    error names the limit, which bounds the load level reached. With nu = 0.3 Newton
+    stalls at the limit point itself; the clamp, which keeps the root section from
+    contracting, raises it above the uniaxial value (measured by 1.3e-4)."""
     mesh = MeshLine1.init_tensor(np.linspace(0.0, 1.0, 5))
     beam = Beam(mesh, straight_beam(mesh), SECTION, Material(E=STEEL.E, nu=nu, rho=STEEL.rho))
     match = r"inadmissible states: .* at most E / \(3 sqrt 3\)" if nu == 0 else r"stalled"
     with pytest.raises(ConvergenceError, match=match) as info:
         solve_static(beam.internal_force_and_tangent, beam.e0,
                      free_coordinates(beam, clamp(beam, 0)), beam.point_force(1.0, (-0.5 * EA, 0, 0)))
-    assert 0.0 < info.value.load_level * 0.5 < 1 / (3 * np.sqrt(3))
+    reached = info.value.load_level * 0.5 * 3 * np.sqrt(3)  # in units of the uniaxial limit
+    assert 0.0 < reached < 1.0 if nu == 0 else reached == pytest.approx(1.0, abs=1e-3)
 
 
 # 3. Stability of the converged state -------------------------------------------------------

@@ -32,10 +32,14 @@ def locking(k, d_lock):
 
 
 def softening(f_max, d_peak):
-    """Cohesive-type spring f = f_max (d/d_peak) exp(1 - d/d_peak), peak f_max at d_peak."""
+    """Cohesive-type spring f = f_max (d/d_peak) exp(1 - d/d_peak), peak f_max at d_peak.
+
+    Far-off Newton iterates (d << 0) overflow to inf, which the solver rejects.
+    """
     def law(d):
         s = d / d_peak
-        return f_max * s * np.exp(1 - s), f_max / d_peak * (1 - s) * np.exp(1 - s)
+        with np.errstate(over="ignore", invalid="ignore"):
+            return f_max * s * np.exp(1 - s), f_max / d_peak * (1 - s) * np.exp(1 - s)
     return law
 
 
@@ -153,18 +157,55 @@ def test_residual_test_forces_iterations_when_increment_test_is_loose():
 
 def test_growth_and_max_step_shape_the_load_levels():
     # Linear springs: every step takes exactly 2 iterations (the second checks the
-    # increment), which is "easy" unless easy_iterations < 2.
+    # increment), so the step grows by clip(desired_iterations / 2, 1, max_growth), and
+    # the rest 1 - lam is taken at once when it is at most min(1.5 h, max_step).
     assemble, e_start, free, f_ext = chain_problem([hardening(1.0, 0.0)] * 2, 1.0)
     cases = [
-        (dict(initial_step=0.1, grow=2.0), [0.1, 0.3, 0.7, 1.0]),
-        (dict(initial_step=0.1, grow=2.0, max_step=0.25), [0.1, 0.3, 0.55, 0.8, 1.0]),
-        (dict(initial_step=0.25, grow=2.0, easy_iterations=1), [0.25, 0.5, 0.75, 1.0]),
+        # default desired_iterations = 25 // 2 = 12: growth 6 clipped to max_growth = 2;
+        # at 0.7 the rest 0.3 <= 1.5 * 0.8 is taken at once
+        (dict(initial_step=0.1), [0.1, 0.3, 0.7, 1.0]),
+        (dict(initial_step=0.1, max_step=0.25), [0.1, 0.3, 0.55, 0.8, 1.0]),
+        # growth desired / 2 = 1.5: steps 0.1, 0.15, 0.225, 0.3375, then the rest
+        # 0.1875 <= 1.5 * 0.50625
+        (dict(initial_step=0.1, desired_iterations=3), [0.1, 0.25, 0.475, 0.8125, 1.0]),
+        (dict(initial_step=0.1, desired_iterations=6, max_growth=1.5),
+         [0.1, 0.25, 0.475, 0.8125, 1.0]),
+        # desired <= 2 iterations: no growth; a step is never cut after converging
+        (dict(initial_step=0.25, desired_iterations=2), [0.25, 0.5, 0.75, 1.0]),
+        (dict(initial_step=0.25, desired_iterations=1), [0.25, 0.5, 0.75, 1.0]),
+        (dict(initial_step=0.25, max_growth=1.0), [0.25, 0.5, 0.75, 1.0]),
+        # the rest 0.55 <= 1.5 * 0.45 is taken at once, unless it exceeds max_step
+        (dict(initial_step=0.45, max_growth=1.0), [0.45, 1.0]),
+        (dict(initial_step=0.45, max_growth=1.0, max_step=0.5), [0.45, 0.9, 1.0]),
     ]
     for options, expected in cases:
         result = solve_static(assemble, e_start, free, f_ext, **options)
-        assert result.iterations == [2] * len(expected)
+        assert result.iterations == [2] * len(expected), options
         np.testing.assert_allclose(result.load_levels, expected, rtol=1e-14)
         assert result.load_levels[-1] == 1.0
+
+
+@pytest.mark.parametrize("options", [
+    dict(), dict(desired_iterations=8), dict(desired_iterations=7, max_growth=1.25),
+    dict(initial_step=0.05, desired_iterations=9), dict(initial_step=0.01, max_step=0.3),
+])
+def test_step_follows_the_iteration_counts_exactly(options):
+    # A stiff cubic term makes the iteration counts vary from step to step; without
+    # rejections every step is fixed by the previous one and its iterations.
+    assemble, e_start, free, f_ext = chain_problem([hardening(1.0, 50.0)] * 3, 200.0)
+    result = solve_static(assemble, e_start, free, f_ext, **options)
+    assert result.rejected_steps == 0
+    assert len(set(result.iterations)) > 1
+    desired = options.get("desired_iterations", 12)
+    growth = options.get("max_growth", 2.0)
+    max_step = options.get("max_step", 1.0)
+    lam, h = 0.0, options.get("initial_step", 0.25)
+    for level, iterations in zip(result.load_levels, result.iterations):
+        rest = 1.0 - lam
+        d = rest if rest <= min(1.5 * h, max_step) else h
+        assert level == (1.0 if d == rest else lam + d)
+        lam, h = level, min(d * min(max(desired / iterations, 1.0), growth), max_step)
+    assert lam == 1.0
 
 
 def test_rejected_steps_recover_when_full_step_overshoots():
@@ -175,8 +216,12 @@ def test_rejected_steps_recover_when_full_step_overshoots():
     assemble, e_start, free, f_ext = chain_problem(laws, load)
     tol = 1e-10
     result = solve_static(assemble, e_start, free, f_ext, initial_step=1.0, residual_tol=tol)
-    assert result.rejected_steps >= 2
+    assert result.rejected_steps == 2
     assert result.load_levels[0] == 0.25
+    # The step right after a rejection does not grow, although it took fewer than
+    # the desired 12 iterations; the next one does.
+    assert result.iterations[0] < 12 and result.load_levels[1] == 0.5
+    assert result.load_levels[2] > 0.75
     assert result.load_levels[-1] == 1.0
     assert result.total_iterations >= sum(result.iterations)
     d_exact = load * d_lock / (k * d_lock + load)
@@ -184,13 +229,14 @@ def test_rejected_steps_recover_when_full_step_overshoots():
     assert abs(result.e[1] - (X0 + 1.0 + d_exact)) <= tol * load / k
 
 
-def test_load_beyond_limit_point_raises_near_the_limit():
+def test_load_beyond_limit_point_raises_near_the_limit(capsys):
     f_max, min_step, tol = 1.0, 1e-4, 1e-10
     laws = [hardening(2.0, 0.0), softening(f_max, 0.5)]
     load = 1.25 * f_max  # no equilibrium exists: the softening spring carries at most f_max
     assemble, e_start, free, f_ext = chain_problem(laws, load)
     with pytest.raises(ConvergenceError) as info:
-        solve_static(assemble, e_start, free, f_ext, min_step=min_step, residual_tol=tol)
+        solve_static(assemble, e_start, free, f_ext, min_step=min_step, residual_tol=tol,
+                     verbose=True)
     err = info.value
     # An accepted state has |f(d) - lam P| <= tol * P, hence lam P <= f_max + tol P.
     assert 0.0 < err.load_level * load <= f_max + tol * load
@@ -199,6 +245,11 @@ def test_load_beyond_limit_point_raises_near_the_limit():
     assert err.load_level * load > f_max - 2 * min_step * load
     assert min_step <= err.failed_step < 2 * min_step
     assert isinstance(err, RuntimeError)
+    # The cost up to the failure, as the verbose log counts it.
+    lines = capsys.readouterr().out.splitlines()
+    assert err.accepted_steps == sum(line.startswith("accepted") for line in lines) > 0
+    assert err.rejected_steps == sum(line.startswith("rejected") for line in lines) > 0
+    assert err.total_iterations == sum(line.lstrip().startswith("load") for line in lines)
     assert f"{err.load_level:.6g}" in str(err)
     assert err.reason in str(err)
     assert err.residual_norm > tol * load or not np.isfinite(err.residual_norm)
@@ -242,7 +293,8 @@ def test_verbose_output(capsys):
     assert len(iteration_lines) == result.total_iterations
     assert sum(line.startswith("accepted") for line in lines) == len(result.load_levels)
     assert sum(line.startswith("rejected") for line in lines) == result.rejected_steps
-    assert len(lines) == len(iteration_lines) + len(result.load_levels) + result.rejected_steps
+    assert lines[-1].startswith("stability: 0 negative and 0 zero eigenvalue(s)")
+    assert len(lines) == len(iteration_lines) + len(result.load_levels) + result.rejected_steps + 1
     assert "|R|" in iteration_lines[0] and "|de|" in iteration_lines[0]
 
     solve_static(assemble, e_start, free, f_ext, initial_step=1.0)
@@ -266,18 +318,22 @@ def _linear_problem():
     (dict(residual_tol=np.nan), ValueError, "residual_tol"),
     (dict(increment_tol=-1e-10), ValueError, "increment_tol"),
     (dict(increment_tol=np.inf), ValueError, "increment_tol"),
-    (dict(grow="2"), TypeError, "grow"),
+    (dict(max_growth="2"), TypeError, "max_growth"),
     (dict(initial_step=0.0), ValueError, "initial_step"),
     (dict(initial_step=1.5), ValueError, "initial_step"),
     (dict(min_step=0.0), ValueError, "min_step"),
     (dict(min_step=0.5), ValueError, "min_step"),
     (dict(max_step=0.1), ValueError, "max_step"),
     (dict(max_step=2.0), ValueError, "max_step"),
-    (dict(grow=0.5), ValueError, "grow"),
+    (dict(max_growth=0.5), ValueError, "max_growth"),
+    (dict(max_growth=np.inf), ValueError, "max_growth"),
     (dict(divergence_factor=1.0), ValueError, "divergence_factor"),
     (dict(max_iterations=0), ValueError, "max_iterations"),
     (dict(max_iterations=2.5), TypeError, "max_iterations"),
-    (dict(easy_iterations=-1), ValueError, "easy_iterations"),
+    (dict(desired_iterations=0), ValueError, "desired_iterations"),
+    (dict(desired_iterations=2.0), TypeError, "desired_iterations"),
+    (dict(desired_iterations=26), ValueError, "desired_iterations"),
+    (dict(desired_iterations=6, max_iterations=5), ValueError, "desired_iterations"),
 ])
 def test_bad_arguments_are_named(change, error, name):
     assemble, e_start, free, f_ext = _linear_problem()
