@@ -4,12 +4,14 @@ By Sylvester's law of inertia congruent matrices have the same counts, so
 they are taken on the Jacobi-scaled matrix S = D K D with D = diag(|K_ii|)^-1/2.
 The scaling removes the units of mixed coordinates (positions in metres,
 gradients without unit) and makes the zero threshold a relative one: an
-eigenvalue counts as zero when |lambda| <= zero_tol * max |lambda(S)|.
+eigenvalue counts as zero when |lambda| <= zero_tol * ||S||_inf, the largest
+absolute row sum of S (an upper bound of max |lambda(S)|, and at least 1).
 
 Round-off puts a true zero mode (an unsupported rigid-body motion) near
-1e-16 relative; the lowest mode of a clamped 16-element cantilever scales
-with (h/L)^2 and is at 1.6e-11 for L/h = 1e4 (1.6e-7 for L/h = 100), so the
-default ``zero_tol`` 1e-13 separates the two up to L/h of about 1e5.
+1e-16 ||S||; the lowest mode of a clamped 16-element cantilever scales with
+(h/L)^2 and is at 5.1e-11 for L/h = 1e4 (5.1e-7 for L/h = 100, with
+||S||_inf = 3.5), so the default ``zero_tol`` 1e-13 separates the two up to
+L/h of about 1e5.
 
 Two methods, both giving counts (not only the parity that the sign of a
 determinant gives):
@@ -18,8 +20,9 @@ determinant gives):
   (``scipy.linalg.eigh``), O(n^3);
 * ``"sparse"``: Sturm counts, the number of negative pivots of the LDL^T
   factorization of S - sigma I (SuperLU with symmetric diagonal pivoting,
-  fill-reducing ordering of S + S^T) for sigma = -+ zero_tol * max |lambda|;
-  two sparse factorizations, about the cost of two Newton iterations.
+  fill-reducing ordering of S + S^T) for sigma = -+ zero_tol * ||S||_inf;
+  two sparse factorizations, measured at 0.3 to 0.7 times the cost of one
+  Newton iteration of a 3243 beam (``benchmarks/bench_assembly.py``).
 """
 
 import time
@@ -75,10 +78,9 @@ def _method(method, n):
     return method
 
 
-def _largest_magnitude(S):
-    if S.shape[0] <= 2:
-        return float(np.abs(np.linalg.eigvalsh(S.toarray())).max())
-    return float(np.abs(eigsh(S, k=1, which="LM", return_eigenvectors=False)[0]))
+def _row_sum_norm(S):
+    """||S||_inf: the largest absolute row sum, an upper bound of max |lambda(S)|."""
+    return float(abs(S).sum(axis=1).max())
 
 
 def _count_below(S, shift):
@@ -103,13 +105,12 @@ def inertia(K, zero_tol=ZERO_TOL, method="auto"):
     S, _ = _scaled(K)
     n = S.shape[0]
     method = _method(method, n)
+    threshold = zero_tol * _row_sum_norm(S)
     if method == "dense":
         eigenvalues = eigh(S.toarray(), eigvals_only=True)
-        threshold = zero_tol * np.abs(eigenvalues).max()
         negative = int(np.count_nonzero(eigenvalues < -threshold))
         zero = int(np.count_nonzero(np.abs(eigenvalues) <= threshold))
     else:
-        threshold = zero_tol * _largest_magnitude(S)
         negative = _count_below(S, -threshold)
         zero = _count_below(S, threshold) - negative
     return Inertia(negative, zero, n - negative - zero, method, time.perf_counter() - start)
@@ -128,6 +129,6 @@ def zero_modes(K, count, method="auto"):
         eigenvalues, vectors = eigh(S.toarray())
         vectors = vectors[:, np.argsort(np.abs(eigenvalues))[:count]]
     else:
-        shift = -1e-8 * _largest_magnitude(S)  # S - shift I is positive definite when S >= 0
+        shift = -1e-8 * _row_sum_norm(S)  # S - shift I is positive definite when S >= 0
         vectors = eigsh(S, k=count, sigma=shift, which="LM")[1]
     return np.linalg.qr(d[:, None] * vectors)[0]
