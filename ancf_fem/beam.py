@@ -119,7 +119,8 @@ class Beam:
             laws = [(forms.st_venant_kirchhoff(E, nu, local=transverse == "nodal"), self.basis)]
         else:
             k2, k3 = (positive(f"shear_factors[{k}]", f) for k, f in enumerate(
-                _pair("shear_factors", shear_factors or section.shear_factors(nu))))
+                _pair("shear_factors",
+                      section.shear_factors(nu) if shear_factors is None else shear_factors)))
             full, centre = forms.enhanced_continuum(E, nu, k2, k3)
             laws = [(full, self.basis),
                     (centre, self._basis(centreline_quadrature(section, n_axial)))]

@@ -53,7 +53,7 @@ class RectangularSection:
         half = np.array([self.height, self.width]) / 2
         if np.any(np.abs(x) > half * (1 + 1e-12)):
             raise ValueError(f"section_point: expected (x2, x3) with |x2| <= {half[0]:g} and "
-                             f"|x3| <= {half[1]:g}, got {tuple(x)}")
+                             f"|x3| <= {half[1]:g}, got ({x[0]:g}, {x[1]:g})")
         return x
 
     def quadrature(self, n):

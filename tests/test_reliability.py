@@ -215,7 +215,7 @@ def test_overlapping_elements_are_refused():
 
 
 @pytest.mark.parametrize("point, match", [
-    ((0.006, 0.0), r"expected \(x2, x3\) with \|x2\| <= 0.005"),
+    ((0.006, 0.0), r"expected \(x2, x3\) with \|x2\| <= 0.005 and \|x3\| <= 0.005, got \(0.006, 0\)$"),
     ((0.0, 0.0, 1.0), r"expected shape \(2,\)"),
     ((np.nan, 0.0), r"expected finite entries"),
     ("centre", r"expected an array of numbers"),
@@ -287,7 +287,8 @@ def test_numpy_scalars_are_numbers():
     material = Material(E=np.float32(2.1e11), nu=np.float32(0.3), rho=np.int64(7850))
     section = RectangularSection(np.float64(0.01), np.float32(0.01))
     mesh = MeshLine1.init_tensor(np.linspace(0.0, 1.0, 3))
-    beam = Beam(mesh, straight_beam(mesh), section, material)
+    beam = Beam(mesh, straight_beam(mesh), section, material,
+                shear_factors=np.array([0.8, 0.9], dtype=np.float32))
     assert beam.position(beam.e0, np.float32(0.5))[0] == pytest.approx(0.5)
     assert clamp(beam, np.int64(2)).tolist() == clamp(beam, 2).tolist()
 
