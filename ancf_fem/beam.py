@@ -1,7 +1,5 @@
 """A 3243 ANCF beam model: mesh, reference geometry, section, material, forms."""
 
-import numbers
-
 import numpy as np
 from scipy.sparse import csr_matrix, kron, identity
 from skfem import CellBasis, ElementVector, MeshLine1, asm
@@ -15,7 +13,7 @@ from .material import Material
 from .quadrature import (ELASTIC_POINTS, beam_quadrature, centreline_quadrature,
                          mass_quadrature, nodal_quadrature)
 from .stability import inertia
-from .validation import float_array, instance, number_in, positive, real, vector3
+from .validation import float_array, instance, positive, real, vector3
 
 ELASTICITY = ("svk", "ecm")
 TRANSVERSE = ("gauss", "nodal")

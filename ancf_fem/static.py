@@ -158,8 +158,8 @@ class _Newton:
     def _admissible_iterate(self, e, de):
         """Newton iterate e + t de, halving t from 1 while ``assemble`` finds it inadmissible.
 
-        The last accepted state is admissible and det F is continuous, so a
-        short enough step is admissible too. Returns ``((e_new, (f_int, K)), t,
+        The previous iterate ``e`` is admissible and det F is continuous in
+        the coordinates, so a short enough step is admissible too. Returns ``((e_new, (f_int, K)), t,
         message)`` with the message of the last refusal ("" if none), or
         ``(None, t, message)`` after :data:`MAX_BACKTRACKS` halvings.
         """
