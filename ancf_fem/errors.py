@@ -56,7 +56,7 @@ class ConvergenceError(RuntimeError):
 class UnstableEquilibriumError(RuntimeError):
     """A converged equilibrium whose free tangent has negative or zero eigenvalues.
 
-    ``result`` is the converged :class:`~ancf_fem.static.StaticResult`, with
+    ``result`` is the converged :class:`~ancf_fem.solvers.static.StaticResult`, with
     its ``stability`` (the inertia of the free tangent).
     """
 

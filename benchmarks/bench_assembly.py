@@ -26,7 +26,7 @@ from skfem import MeshLine1, asm
 from scipy.sparse.linalg import splu
 
 from ancf_fem import Beam, Material, RectangularSection, forms, straight_beam
-from ancf_fem.constraints import clamp, free_coordinates
+from ancf_fem.model.constraints import clamp, free_coordinates
 from ancf_fem.stability import inertia
 
 

@@ -1,4 +1,4 @@
-"""Load-step control of :func:`ancf_fem.static.solve_static` on three hard static cases.
+"""Load-step control of :func:`ancf_fem.solvers.static.solve_static` on three hard static cases.
 
 All cases are 3243 beams of the default model (ECM, nodal transverse
 strains, the section's Timoshenko shear factors), E = 2.1e11, nu = 0.3,
@@ -37,8 +37,8 @@ import numpy as np
 from skfem import MeshLine1
 
 from ancf_fem import Beam, Material, RectangularSection, circular_arc, straight_beam
-from ancf_fem.constraints import clamp, free_coordinates
-from ancf_fem.static import ConvergenceError, solve_static
+from ancf_fem.model.constraints import clamp, free_coordinates
+from ancf_fem.solvers.static import ConvergenceError, solve_static
 
 MATERIAL = Material(E=2.1e11, nu=0.3, rho=7850.0)
 N_ELEMENTS = 16

@@ -24,10 +24,10 @@ import numpy as np
 from skfem import MeshLine1
 
 from ancf_fem import Beam, Material, RectangularSection, straight_beam
-from ancf_fem.constraints import clamp, free_coordinates
+from ancf_fem.model.constraints import clamp, free_coordinates
 from ancf_fem.elastica import elastica_tip_load
-from ancf_fem.io import write_vtu
-from ancf_fem.static import solve_static
+from ancf_fem.model.io import write_vtu
+from ancf_fem.solvers.static import solve_static
 
 LENGTH = 1.0
 SECTION = RectangularSection(height=0.01, width=0.01)

@@ -8,9 +8,9 @@ import pytest
 from skfem import MeshLine1
 
 from ancf_fem import Beam, Material, RectangularSection, straight_beam
-from ancf_fem.constraints import clamp, free_coordinates
+from ancf_fem.model.constraints import clamp, free_coordinates
 from ancf_fem.elastica import elastica_tip_load
-from ancf_fem.static import solve_static
+from ancf_fem.solvers.static import solve_static
 
 sys.path.insert(0, str(Path(__file__).parents[1] / "demos"))
 import cantilever  # noqa: E402

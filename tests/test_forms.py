@@ -79,7 +79,7 @@ def test_tangent_is_symmetric(build, model):
 @pytest.mark.parametrize("model", sorted(MODELS))
 def test_clamped_reference_tangent_is_positive_definite(build, model):
     """No zero-energy or indefinite modes, also with split integration rules."""
-    from ancf_fem.constraints import clamp
+    from ancf_fem.model.constraints import clamp
     beam = build(**MODELS[model])
     K = beam.internal_force_and_tangent(beam.e0)[1].toarray()
     free = beam.basis.complement_dofs(clamp(beam, 0))

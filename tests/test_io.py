@@ -3,7 +3,7 @@
 import meshio
 import numpy as np
 
-from ancf_fem.io import beam_volume_mesh, write_vtu
+from ancf_fem.model.io import beam_volume_mesh, write_vtu
 
 from conftest import deformed, straight
 

@@ -47,7 +47,7 @@ def test_tangent_matches_central_differences(solid):
 
 def test_structured_fast_path_reproduces_forms_on_hex2(solid):
     """The fast kernel only needs a vector basis: it also runs on Hex2."""
-    from ancf_fem.assembly import StructuredAssembler
+    from ancf_fem.model.assembly import StructuredAssembler
     e = solid.project(lambda x: x) + 0.05 * np.random.default_rng(4).standard_normal(solid.N)
     f, K = StructuredAssembler([(LAW, solid, None)]).internal_force_and_tangent(e)
     K_forms = asm(forms.tangent(LAW), solid, position=solid.interpolate(e))

@@ -11,7 +11,7 @@ import scipy.sparse as sp
 from scipy.optimize import brentq
 
 from ancf_fem.errors import InadmissibleStateError
-from ancf_fem.static import (ConvergenceError, StaticResult, UnconstrainedModesError,
+from ancf_fem.solvers.static import (ConvergenceError, StaticResult, UnconstrainedModesError,
                              UnstableEquilibriumError, solve_static)
 
 X0 = 0.3  # position of the fixed end; nonzero so that "kept exactly" is meaningful

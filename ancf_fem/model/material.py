@@ -2,7 +2,7 @@
 
 from dataclasses import dataclass
 
-from .validation import number_in, positive
+from ..validation import number_in, positive
 
 
 @dataclass(frozen=True)

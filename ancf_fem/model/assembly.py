@@ -13,9 +13,9 @@ the sparsity pattern fixed.
 import numpy as np
 from scipy.sparse import csr_matrix
 
-from .errors import InadmissibleStateError
-from .forms.strain import VOIGT_PAIRS
-from .mapping import nodal_vectors
+from ..errors import InadmissibleStateError
+from ..forms.strain import VOIGT_PAIRS
+from ..mapping import nodal_vectors
 
 _P, _Q = np.array(VOIGT_PAIRS).T
 

@@ -4,7 +4,7 @@ import meshio
 import numpy as np
 
 from .beam import Beam
-from .validation import instance, positive_int
+from ..validation import instance, positive_int
 
 # Corners of the section in (x2, x3), counter-clockwise, in units of the
 # half height and half width.

@@ -10,7 +10,7 @@ nodes.
 import numpy as np
 from skfem import MeshLine1
 
-from .validation import positive, positive_int, vector3
+from ..validation import positive, positive_int, vector3
 
 
 def _unit(name, vectors):

@@ -4,7 +4,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .validation import positive, positive_int, vector
+from ..validation import positive, positive_int, vector
 
 
 @dataclass(frozen=True)

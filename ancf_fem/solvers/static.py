@@ -20,10 +20,10 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.linalg import splu
 
-from .errors import (ConvergenceError, InadmissibleStateError, UnconstrainedModesError,
+from ..errors import (ConvergenceError, InadmissibleStateError, UnconstrainedModesError,
                      UnstableEquilibriumError)
-from .stability import Inertia, inertia, zero_modes
-from .validation import number_in, positive_int, vector
+from ..stability import Inertia, inertia, zero_modes
+from ..validation import number_in, positive_int, vector
 
 __all__ = ["ConvergenceError", "StaticResult", "UnconstrainedModesError",
            "UnstableEquilibriumError", "solve_static"]

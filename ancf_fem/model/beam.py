@@ -5,15 +5,15 @@ from scipy.sparse import csr_matrix, kron, identity
 from skfem import CellBasis, ElementVector, MeshLine1, asm
 from skfem.assembly import Dofs
 
-from . import forms
+from .. import forms
 from .assembly import StructuredAssembler
-from .elements import ElementBeamANCF3243
-from .mapping import MappingANCF, nodal_vectors
+from ..elements import ElementBeamANCF3243
+from ..mapping import MappingANCF, nodal_vectors
 from .material import Material
-from .quadrature import (ELASTIC_POINTS, beam_quadrature, centreline_quadrature,
+from ..quadrature import (ELASTIC_POINTS, beam_quadrature, centreline_quadrature,
                          mass_quadrature, nodal_quadrature)
-from .stability import inertia
-from .validation import float_array, instance, positive, real, vector3
+from ..stability import inertia
+from ..validation import float_array, instance, positive, real, vector3
 
 ELASTICITY = ("svk", "ecm")
 TRANSVERSE = ("gauss", "nodal")
@@ -34,14 +34,14 @@ class Beam:
         ``skfem.MeshLine1`` in parameter space: node coordinates are the
         reference arc length x1 (elements must not overlap).
     e0
-        Reference nodal coordinates (12 per node, see :mod:`ancf_fem.geometry`):
+        Reference nodal coordinates (12 per node, see :mod:`ancf_fem.model.geometry`):
         unit gradients r_x1, r_x2, r_x3 at the nodes, and a centreline whose
         arc length in each element matches the mesh (``geometry_tolerance``).
         The beam keeps a read-only copy.
     section
-        Cross-section, e.g. :class:`~ancf_fem.section.RectangularSection`.
+        Cross-section, e.g. :class:`~ancf_fem.model.section.RectangularSection`.
     material
-        :class:`~ancf_fem.material.Material`.
+        :class:`~ancf_fem.model.material.Material`.
     elasticity
         ``"ecm"`` (default): the enhanced continuum split of
         :func:`ancf_fem.forms.enhanced_continuum`, free of Poisson locking;
@@ -50,7 +50,7 @@ class Beam:
         deflection x 0.743 at nu = 0.3).
     shear_factors
         Timoshenko factors (k2, k3) of the ECM shear terms; default the
-        section's (:meth:`~ancf_fem.section.RectangularSection.shear_factors`,
+        section's (:meth:`~ancf_fem.model.section.RectangularSection.shear_factors`,
         Cowper's 10 (1 + nu) / (12 + 11 nu) for a rectangle). Only with
         ``elasticity="ecm"``.
     transverse

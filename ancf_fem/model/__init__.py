@@ -1,0 +1,1 @@
+"""Models: bodies (ANCF beams, ...), their reference geometry, sections, materials, supports."""

@@ -1,0 +1,1 @@
+"""Solvers that see a model only through callbacks: static Newton, time integrators."""
