@@ -1,12 +1,14 @@
 """A 3243 ANCF beam model: mesh, reference geometry, section, material, forms."""
 
 import numpy as np
+import scipy.sparse as sp
 from scipy.sparse import csr_matrix, kron, identity
 from skfem import CellBasis, ElementVector, MeshLine1, asm
 from skfem.assembly import Dofs
 
 from .. import forms
 from .assembly import StructuredAssembler
+from .constraints import node_index
 from ..elements import ElementBeamANCF3243
 from ..mapping import MappingANCF, nodal_vectors
 from .material import Material
@@ -287,6 +289,25 @@ class Beam:
         for k, omega in enumerate(np.eye(3)):
             modes[..., 3 + k] = np.cross(omega, nodal)
         return modes.reshape(self.n_dofs, 6)
+
+    def point_rows(self, node):
+        """Rows (3, N) that pick the position r of ``node`` from e: r = rows @ e (for joints)."""
+        k = node_index(self, node, None)
+        return sp.csr_matrix((np.ones(3), (np.arange(3), 12 * k + np.arange(3))),
+                             shape=(3, self.n_dofs))
+
+    def direction_rows(self, node, direction):
+        """Rows (3, N) giving J J0^-1 d at ``node``: the image of the reference direction d.
+
+        J = [r_x1, r_x2, r_x3] at the node, J0 its reference value: the rows
+        hold the constant weights w = J0^-1 d of the gradients (eq. 1, 9).
+        """
+        k = node_index(self, node, None)
+        J0 = self._e0[12 * k + 3:12 * k + 12].reshape(3, 3).T
+        w = np.linalg.solve(J0, vector3("direction", direction))
+        columns = 12 * k + 3 + 3 * np.arange(3)[:, None] + np.arange(3)  # [gradient, component]
+        return sp.csr_matrix((np.repeat(w, 3), (np.tile(np.arange(3), 3), columns.ravel())),
+                             shape=(3, self.n_dofs))
 
     def dof_label(self, dof):
         """``"node 3 r_x2.y"``: the node, nodal vector and component of a global DOF."""

@@ -7,7 +7,7 @@ from ..validation import integer, real
 POSITION = ["u^1", "u^2", "u^3"]
 
 
-def _node(beam, node, at):
+def node_index(beam, node, at=None):
     """The node index given either by ``node`` (index) or ``at`` (its mesh coordinate x1)."""
     if (node is None) == (at is None):
         raise TypeError(f"node, at: expected exactly one of a node index or a node coordinate, "
@@ -37,7 +37,7 @@ def clamp(beam, node=None, *, at=None):
     strain at the node relative to the fixed state (seed sec. 5.10).
     Returns sorted global DOF indices.
     """
-    k = _node(beam, node, at)
+    k = node_index(beam, node, at)
     return np.sort(beam.basis.get_dofs(nodes=np.array([k])).all())
 
 
@@ -47,7 +47,7 @@ def clamp_position(beam, node=None, *, at=None):
     The node is given as in :func:`clamp`. The gradients stay free, so the
     node may rotate and strain. Returns sorted global DOF indices.
     """
-    k = _node(beam, node, at)
+    k = node_index(beam, node, at)
     return np.sort(beam.basis.get_dofs(nodes=np.array([k])).all(POSITION))
 
 

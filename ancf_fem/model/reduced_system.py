@@ -1,0 +1,276 @@
+"""The equations of a System in its independent coordinates: e = T q + g(t).
+
+    T^T M T q'' + T^T (f_int(e) - f_ext(e, t) + M g'') + C_q^T lambda = 0,   C(e(q, t), t) = 0
+
+with C_q = C_e T. This is the :class:`~ancf_fem.solvers.problem.DynamicProblem`
+that the integrators see, and it gives the static solver its callbacks.
+Constraint rows that the elimination makes trivial (0 = 0: orthonormality of a
+column fixed by a joint, the constraints of a fully prescribed body) or
+duplicated are dropped at t0 and reported; contradictory ones raise.
+"""
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.linalg import qr
+
+from .linear_constraints import RANK_TOL, LinearConstraint, eliminate
+from .nonlinear_constraints import NonlinearConstraint
+
+#: Residual below which a constraint row counts as satisfied (relative to the coordinates).
+CONSISTENCY_TOL = 1e-10
+
+
+class _LinearRows(NonlinearConstraint):
+    """A linear constraint A e = b(t) kept with multipliers: C = A x - b(t)."""
+
+    def __init__(self, linear):
+        A = linear.A.tocsr()
+        indices = np.unique(A.indices)
+        super().__init__(indices, A.shape[0], linear.name)
+        self.A, self.rhs = A[:, indices].toarray(), linear.rhs
+
+    def residual(self, x, t):
+        return self.A @ x - self.rhs(t)[0]
+
+    def jacobian(self, x, t):
+        return self.A
+
+    def hessian(self, x, multipliers, t):
+        return np.zeros((x.size, x.size))
+
+    def rate(self, x, t):
+        return -self.rhs(t)[1]
+
+    def gamma(self, x, xdot, t):
+        return self.rhs(t)[2]
+
+
+class ReducedSystem:
+    """A :class:`~ancf_fem.model.system.System` after eliminating its linear constraints at ``t0``.
+
+    Attributes: ``T`` (N, n) and ``elimination`` (the map), ``n_coordinates``
+    (n independent coordinates), ``n_constraints`` (rows kept with
+    multipliers), ``report`` (coordinate counts and what was eliminated,
+    kept or dropped, per constraint kind).
+    """
+
+    def __init__(self, system, t0=0.0):
+        if not system.bodies:
+            raise ValueError("system: expected at least one body, got none")
+        self.system, self.t0 = system, float(t0)
+        e0 = system.e0
+        self.elimination = eliminate([c for c in system.linear if c.eliminate],
+                                     system.n_coordinates, self.t0)
+        _check_satisfied(system.linear, e0, self.t0)
+        self.T = self.elimination.T
+        self._Tt = self.T.T.tocsr()
+        self._M = system.mass_matrix()
+        self._mass = (self._Tt @ self._M @ self.T).tocsr()
+        self._gravity = system.gravity_force()
+        self.n_coordinates = self.T.shape[1]
+        self.q0 = e0[self.elimination.independent]
+        kept = [_LinearRows(c) for c in system.linear if not c.eliminate] + system.nonlinear
+        _check_satisfied(kept, e0, self.t0)
+        dropped = self._prune(kept)
+        self.n_constraints = sum(int(mask.sum()) for _, mask in self._rows)
+        self.report = self._report(dropped)
+
+    # Coordinates -------------------------------------------------------------------------
+
+    def coordinates(self, q, t):
+        """e = T q + g(t)."""
+        return self.T @ q + self.elimination.particular(t)[0]
+
+    def velocities(self, v, t):
+        """e' = T q' + g'(t)."""
+        return self.T @ v + self.elimination.particular(t)[1]
+
+    def initial_state(self, e=None, edot=None, t=None):
+        """(q0, v0) of the coordinates ``e`` (default e0) and velocities ``edot`` (default 0).
+
+        Both must satisfy the eliminated constraints at ``t`` (default t0),
+        A e = b(t) and A e' = b'(t); otherwise ValueError names the constraint.
+        """
+        t = self.t0 if t is None else float(t)
+        e = self.system.e0 if e is None else np.asarray(e, dtype=float)
+        edot = np.zeros_like(e) if edot is None else np.asarray(edot, dtype=float)
+        for name, value in (("e", e), ("edot", edot)):
+            if value.shape != (self.system.n_coordinates,):
+                raise ValueError(f"{name}: expected shape ({self.system.n_coordinates},), "
+                                 f"got {value.shape}")
+        _check_satisfied(self.elimination.constraints, e, t)
+        _check_satisfied(self.elimination.constraints, edot, t, level=1, name="edot")
+        return e[self.elimination.independent].copy(), edot[self.elimination.independent].copy()
+
+    # The DynamicProblem protocol ----------------------------------------------------------
+
+    def mass_matrix(self):
+        return self._mass
+
+    def forces(self, q, v, t):
+        e = self.coordinates(q, t)
+        f_int, K = self.system.internal_force_and_tangent(e)
+        residual = f_int - self.system.external_force(t) + self._M @ self.elimination.particular(t)[2]
+        return self._Tt @ residual, (self._Tt @ K @ self.T).tocsr(), None
+
+    def _evaluate(self, e, t):
+        """(C, C_e) of the kept rows at the full coordinates ``e``."""
+        values, blocks = [], []
+        for constraint, mask in self._rows:
+            x = e[constraint.indices]
+            values.append(constraint.residual(x, t)[mask])
+            J = sp.csr_matrix(constraint.jacobian(x, t)[mask])
+            blocks.append(sp.csr_matrix((J.data, constraint.indices[J.indices], J.indptr),
+                                        shape=(J.shape[0], e.size)))
+        if not blocks:
+            return np.zeros(0), sp.csr_matrix((0, e.size))
+        return np.concatenate(values), sp.vstack(blocks).tocsr()
+
+    def constraints(self, q, t):
+        C, C_e = self._evaluate(self.coordinates(q, t), t)
+        return C, (C_e @ self.T).tocsr()
+
+    def constraint_hessian(self, q, multipliers, t):
+        e = self.coordinates(q, t)
+        H = sp.csr_matrix((e.size, e.size))
+        start = 0
+        for constraint, mask in self._rows:
+            lam = np.zeros(constraint.n_equations)
+            lam[mask] = multipliers[start:start + mask.sum()]
+            start += mask.sum()
+            block = sp.coo_matrix(constraint.hessian(e[constraint.indices], lam, t))
+            H = H + sp.csr_matrix((block.data, (constraint.indices[block.row],
+                                                constraint.indices[block.col])), shape=H.shape)
+        return (self._Tt @ H @ self.T).tocsr()
+
+    def constraint_rates(self, q, v, t):
+        e, edot = self.coordinates(q, t), self.velocities(v, t)
+        _, C_e = self._evaluate(e, t)
+        _, g1, g2 = self.elimination.particular(t)
+        rates, gammas = [], []
+        for constraint, mask in self._rows:
+            x, xdot = e[constraint.indices], edot[constraint.indices]
+            rates.append(constraint.rate(x, t)[mask])
+            gammas.append(constraint.gamma(x, xdot, t)[mask])
+        if not rates:
+            return np.zeros(0), np.zeros(0)
+        return C_e @ g1 + np.concatenate(rates), np.concatenate(gammas) - C_e @ g2
+
+    def energies(self, q, v, t):
+        """Kinetic e'^T M e' / 2, gravitational -Q_g . e (zero at e = 0) and strain energy."""
+        e, edot = self.coordinates(q, t), self.velocities(v, t)
+        return {"kinetic": 0.5 * edot @ (self._M @ edot),
+                "gravitational": -self._gravity @ e,
+                "strain": self.system.strain_energy(e)}
+
+    # Static analysis and reactions -------------------------------------------------------
+
+    def static_problem(self, t=None):
+        """(assemble, q0, free, f_ext) for :func:`~ancf_fem.solvers.static.solve_static`.
+
+        The loads are taken at ``t`` (default t0). Constraints kept with
+        multipliers have no place in the static solver: they raise.
+        """
+        if self.n_constraints:
+            raise ValueError("system: the static solver needs every constraint eliminated, got "
+                             f"{self.n_constraints} rows kept with multipliers")
+        t = self.t0 if t is None else float(t)
+        g = self.elimination.particular(t)[0]
+
+        def assemble(q):
+            f_int, K = self.system.internal_force_and_tangent(self.T @ q + g)
+            return self._Tt @ f_int, (self._Tt @ K @ self.T).tocsr()
+        return assemble, self.q0.copy(), np.arange(self.n_coordinates), \
+            self._Tt @ self.system.external_force(t)
+
+    def reactions(self, q, a, multipliers, t):
+        """Multipliers of every constraint at a state: {name: lambda}.
+
+        Kept constraints report their multipliers; eliminated ones are
+        computed from the equations of the eliminated coordinates,
+        A^T lambda = -(M e'' + f_int - f_ext + C_e^T lambda_kept). With the
+        sign of M e'' + ... + C_e^T lambda = 0, the generalized reaction of a
+        constraint is -C_e^T lambda (seed eq. 11).
+        """
+        e = self.coordinates(q, t)
+        eddot = self.T @ a + self.elimination.particular(t)[2]
+        f_int, _ = self.system.internal_force_and_tangent(e)
+        _, C_e = self._evaluate(e, t)
+        residual = -(self._M @ eddot + f_int - self.system.external_force(t) + C_e.T @ multipliers)
+        out = self.elimination.reactions(residual)
+        start = 0
+        for constraint, mask in self._rows:
+            out[constraint.name] = multipliers[start:start + mask.sum()]
+            start += mask.sum()
+        return out
+
+    # Preprocessing -------------------------------------------------------------------------
+
+    def _prune(self, kept):
+        """Keep the rows of ``kept`` that are neither trivial (C_q = 0) nor duplicated at t0.
+
+        Sets ``self._rows`` (constraint, row mask) and returns the dropped rows
+        as (name, row, why). The rows were checked to hold at t0 before.
+        """
+        e0 = self.system.e0
+        self._rows = rows = [(c, np.ones(c.n_equations, dtype=bool)) for c in kept]
+        dropped = []
+        for constraint, mask in rows:
+            J = constraint.jacobian(e0[constraint.indices], self.t0)
+            reduced = sp.csr_matrix((J.ravel(), (np.repeat(np.arange(J.shape[0]), J.shape[1]),
+                                                 np.tile(constraint.indices, J.shape[0]))),
+                                    shape=(J.shape[0], e0.size)) @ self.T
+            norms = np.sqrt(np.asarray(reduced.multiply(reduced).sum(axis=1))).ravel()
+            trivial = norms <= RANK_TOL * max(np.abs(J).max(), 1.0)
+            mask[trivial] = False
+            dropped += [(constraint.name, int(k), "trivial") for k in np.flatnonzero(trivial)]
+        _, C_q = self._evaluate(e0, self.t0)
+        C_q = (C_q @ self.T).toarray()
+        if C_q.shape[0]:
+            _, R, pivots = qr(C_q.T, mode="economic", pivoting=True)
+            diagonal = np.abs(np.diag(R))
+            rank = int(np.count_nonzero(diagonal > RANK_TOL * diagonal.max()))
+            duplicated = set(pivots[rank:].tolist())
+            position = 0
+            for constraint, mask in rows:
+                for k in np.flatnonzero(mask):
+                    if position in duplicated:
+                        mask[k] = False
+                        dropped.append((constraint.name, int(k), "duplicated"))
+                    position += 1
+        return dropped
+
+    def _report(self, dropped):
+        """Coordinate counts before and after elimination, and the rows per constraint kind."""
+        kinds = {}
+        for c in self.system.linear:
+            entry = kinds.setdefault(c.kind, {"eliminated": 0, "multipliers": 0})
+            entry["eliminated" if c.eliminate else "multipliers"] += c.n_equations
+        for c in self.system.nonlinear:
+            entry = kinds.setdefault(c.name.split(" ")[0], {"eliminated": 0, "multipliers": 0})
+            entry["multipliers"] += c.n_equations
+        return {"coordinates": int(self.system.n_coordinates),
+                "independent_coordinates": int(self.n_coordinates),
+                "multiplier_rows": self.n_constraints,
+                "kinds": kinds,
+                "dropped_rows": dropped}
+
+
+def _check_satisfied(constraints, e, t, level=0, name="e"):
+    """Raise ValueError naming the first constraint that the state ``e`` violates.
+
+    ``level`` 0 checks A e = b(t) (or C = 0), 1 checks A e' = b'(t) for linear ones.
+    """
+    scale = max(np.abs(e).max(initial=0.0), 1.0)
+    for constraint in constraints:
+        if isinstance(constraint, LinearConstraint):
+            value = constraint.A @ e - constraint.rhs(t)[level]
+        elif level == 0:
+            value = constraint.residual(e[constraint.indices], t)
+        else:
+            continue
+        if np.abs(value).max(initial=0.0) > CONSISTENCY_TOL * scale:
+            what = "positions" if level == 0 else "velocities"
+            raise ValueError(f"{name}: expected initial {what} that satisfy the constraint "
+                             f"{constraint.name!r}, got a residual of "
+                             f"{np.abs(value).max():.3g}")

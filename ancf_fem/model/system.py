@@ -1,0 +1,259 @@
+"""A multibody system: bodies in absolute coordinates, loads, joints (seed sec. 5.10, 5.11, 6.3).
+
+Each body owns a block of the global coordinates e. Joints that are linear in
+e (fixed and clamped nodes, spherical and revolute joints, rigid connections,
+prescribed motions) are eliminated before the run, e = T q + g(t), unless
+asked to keep them with Lagrange multipliers; nonlinear constraints (rigid-body
+orthonormality, distances, user constraints) always use multipliers.
+:meth:`System.reduce` returns the :class:`ReducedSystem` that the solvers see.
+
+A body provides ``n_dofs``, ``e0``, ``mass_matrix()``,
+``internal_force_and_tangent(e)``, ``gravity(g)``, ``strain_energy(e)``, and
+for joints ``point_rows(point)`` (and ``direction_rows(point, direction)`` if
+it has gradients); a body with constraints of its own (a rigid body) has
+``orthonormality(offset)``.
+"""
+
+import numpy as np
+import scipy.sparse as sp
+
+from ..validation import float_array, vector3
+from .constraints import clamp as clamp_dofs
+from .linear_constraints import LinearConstraint, constant
+from .reduced_system import ReducedSystem
+from .nonlinear_constraints import NonlinearConstraint, QuadraticConstraint
+
+
+def _is_point(value):
+    """True for a body point (body, point); False for a position in space (the ground)."""
+    return isinstance(value, tuple) and len(value) == 2 and hasattr(value[0], "n_dofs")
+
+
+def _rotation(axis, angle):
+    """Rotation matrix by ``angle`` about the unit ``axis`` and the skew matrix W of the axis."""
+    W = np.cross(np.eye(3), axis).T * -1  # W v = axis x v
+    return np.eye(3) + np.sin(angle) * W + (1 - np.cos(angle)) * W @ W, W
+
+
+class System:
+    """Bodies, loads and constraints of a multibody model.
+
+    ``gravity`` is the uniform acceleration acting on every body.
+    """
+
+    def __init__(self, gravity=(0.0, 0.0, 0.0)):
+        self.gravity = vector3("gravity", gravity)
+        self.bodies, self._offsets = [], [0]
+        self.linear, self.nonlinear, self.loads = [], [], []
+
+    # Bodies and coordinates -------------------------------------------------------------
+
+    def add(self, body):
+        """Add ``body`` (a Beam, RigidBody, SolidBody); returns it. Its constraints come along."""
+        if any(body is b for b in self.bodies):
+            raise ValueError("body: expected a body not yet in this system, got one added before")
+        for name in ("n_dofs", "e0", "mass_matrix", "internal_force_and_tangent", "gravity"):
+            if not hasattr(body, name):
+                raise TypeError(f"body: expected a body with {name}, got {type(body).__name__}")
+        offset = self._offsets[-1]
+        self.bodies.append(body)
+        self._offsets.append(offset + body.n_dofs)
+        if hasattr(body, "orthonormality"):
+            self.nonlinear.append(body.orthonormality(offset))
+            self.nonlinear[-1].name = f"orthonormality of body {len(self.bodies) - 1}"
+        return body
+
+    def block(self, body):
+        """Slice of the global coordinates that ``body`` owns."""
+        for k, b in enumerate(self.bodies):
+            if b is body:
+                return slice(self._offsets[k], self._offsets[k + 1])
+        raise ValueError(f"body: expected a body added to this system, got a "
+                         f"{type(body).__name__} that is not in it")
+
+    @property
+    def n_coordinates(self):
+        return self._offsets[-1]
+
+    @property
+    def e0(self):
+        """Reference coordinates of all bodies."""
+        return np.concatenate([body.e0 for body in self.bodies])
+
+    def mass_matrix(self):
+        """Constant block-diagonal mass matrix of the bodies."""
+        return sp.block_diag([body.mass_matrix() for body in self.bodies], format="csr")
+
+    def internal_force_and_tangent(self, e):
+        """Internal force and tangent of all bodies (block diagonal)."""
+        parts = [body.internal_force_and_tangent(e[self.block(body)]) for body in self.bodies]
+        return (np.concatenate([f for f, _ in parts]),
+                sp.block_diag([K for _, K in parts], format="csr"))
+
+    def gravity_force(self):
+        """Generalized gravity force of all bodies."""
+        return np.concatenate([body.gravity(self.gravity) for body in self.bodies])
+
+    def external_force(self, t):
+        """Gravity and the loads at time ``t``."""
+        force = self.gravity_force()
+        for load in self.loads:
+            force = force + (load(t) if callable(load) else load)
+        return force
+
+    def strain_energy(self, e):
+        return sum(body.strain_energy(e[self.block(body)]) for body in self.bodies)
+
+    def add_load(self, load):
+        """A generalized force: a vector (N,) or a function of time returning one."""
+        if not callable(load):
+            load = float_array("load", load)
+            if load.shape != (self.n_coordinates,):
+                raise ValueError(f"load: expected shape ({self.n_coordinates},), got {load.shape}")
+        self.loads.append(load)
+
+    # Constraints -------------------------------------------------------------------------
+
+    def _global(self, body, rows):
+        """Rows (k, n_body) of one body as sparse rows (k, N) of the system."""
+        block = self.block(body)
+        rows = sp.csr_matrix(rows)
+        out = sp.lil_matrix((rows.shape[0], self.n_coordinates))
+        out[:, block] = rows
+        return out.tocsr()
+
+    def _add_linear(self, kind, name, A, rhs, eliminate):
+        name = name or f"{kind} {sum(c.kind == kind for c in self.linear)}"
+        if any(c.name == name for c in self.linear + self.nonlinear):
+            raise ValueError(f"name: expected a constraint name not used yet, got {name!r}")
+        self.linear.append(LinearConstraint(name, kind, sp.csr_matrix(A), rhs, bool(eliminate)))
+        return self.linear[-1]
+
+    def _rows(self, endpoint, parts):
+        """Stacked rows of ``endpoint = (body, point)`` for ``parts``: [(method, extra args)]."""
+        body, point = endpoint
+        return sp.vstack([self._global(body, getattr(body, method)(point, *args))
+                          for method, args in parts]).tocsr()
+
+    def _joint(self, kind, a, b, parts, ground, name, eliminate):
+        """rows(a) = rows(b), or rows(a) = ``ground`` values when ``b`` is not (body, point)."""
+        rows = self._rows(a, parts)
+        if _is_point(b):
+            return self._add_linear(kind, name, rows - self._rows(b, parts),
+                                    constant(np.zeros(rows.shape[0])), eliminate)
+        return self._add_linear(kind, name, rows, constant(ground), eliminate)
+
+    def fix(self, body, dofs, name=None, eliminate=True, kind="fixed"):
+        """Fix the body's coordinates ``dofs`` (local indices) at their reference values."""
+        return self.prescribe(body, dofs, constant(body.e0[np.asarray(dofs, dtype=np.intp)]),
+                              name, eliminate, kind)
+
+    def clamp(self, beam, node=None, *, at=None, name=None, eliminate=True):
+        """Fully clamp a beam node (position and gradients), :func:`~ancf_fem.model.constraints.clamp`."""
+        return self.fix(beam, clamp_dofs(beam, node, at=at), name, eliminate, kind="clamp")
+
+    def spherical(self, a, b, name=None, eliminate=True):
+        """r_a = r_b: a spherical joint between two points (body, point), or a point and the ground.
+
+        A point is a node index of a beam or solid, or body coordinates u of
+        a rigid body (r = r0 + A u, linear in the reference-node coordinates).
+        ``b`` may be a position (3,) in space instead.
+        """
+        ground = None if _is_point(b) else vector3("b", b)
+        return self._joint("spherical", a, b, [("point_rows", ())], ground, name, eliminate)
+
+    def revolute(self, a, b, axis, name=None, eliminate=True):
+        """Spatial revolute joint, eq. (9): r_a = r_b and equal gradients along ``axis``.
+
+        ``axis`` is a reference (global) direction; at each point its image
+        J J0^-1 axis is linear in the coordinates (the constant coordinate-line
+        transformation), so any axis direction gives six linear equations.
+        ``b`` may be a position in space: the axis then keeps its direction.
+        """
+        axis = vector3("axis", axis)
+        axis = axis / np.linalg.norm(axis)
+        ground = None if _is_point(b) else np.concatenate([vector3("b", b), axis])
+        return self._joint("revolute", a, b, [("point_rows", ()), ("direction_rows", (axis,))],
+                           ground, name, eliminate)
+
+    def rigid_connection(self, a, b, name=None, eliminate=True):
+        """Two points moving as one: equal positions and equal J J0^-1 (gradient transformation, eq. 1).
+
+        At a discontinuity (an L-shaped frame) the gradients of the two
+        elements differ, but r_x^a = r_y^b (dy/dx) with the constant
+        dy/dx = J0_b^-1 J0_a; equivalently J_a J0_a^-1 = J_b J0_b^-1: nine
+        linear equations besides the three of the position.
+        """
+        parts = [("point_rows", ())] + [("direction_rows", (d,)) for d in np.eye(3)]
+        return self._joint("rigid connection", a, b, parts, None, name, eliminate)
+
+    def prescribe(self, body, dofs, motion, name=None, eliminate=True, kind="prescribed"):
+        """Prescribed coordinates: e[dofs](t) = x(t), with ``motion(t) -> (x, x', x'')``."""
+        dofs = np.asarray(dofs, dtype=np.intp)
+        if dofs.ndim != 1 or dofs.size == 0 or dofs.min() < 0 or dofs.max() >= body.n_dofs:
+            raise ValueError(f"dofs: expected a non-empty 1D array of indices in "
+                             f"[0, {body.n_dofs}), got {dofs!r}")
+        rows = sp.csr_matrix((np.ones(dofs.size), (np.arange(dofs.size), dofs)),
+                             shape=(dofs.size, body.n_dofs))
+        return self._add_linear(kind, name, self._global(body, rows), motion, eliminate)
+
+    def prescribed_rotation(self, beam, node, angle, axis=(0.0, 0.0, 1.0), centre=(0.0, 0.0, 0.0),
+                            name=None, eliminate=True):
+        """A clamped beam node driven by a rotation R(theta(t)) about ``axis`` through ``centre``.
+
+        r(t) = c + R (r0 - c), r_xk(t) = R r_xk0: twelve coordinates that are
+        linear functions of time-dependent rotations (the spin-up drive).
+        ``angle(t) -> (theta, theta', theta'')``.
+        """
+        axis = vector3("axis", axis)
+        axis = axis / np.linalg.norm(axis)
+        centre = vector3("centre", centre)
+        dofs = clamp_dofs(beam, node)
+        reference = beam.e0[dofs].reshape(4, 3) - np.vstack([centre, np.zeros((3, 3))])
+
+        def motion(t):
+            theta, rate, acceleration = angle(t)
+            R, W = _rotation(axis, theta)
+            x = reference @ R.T
+            x[0] += centre
+            velocity = rate * reference @ (W @ R).T
+            accel = reference @ ((acceleration * W + rate**2 * W @ W) @ R).T
+            return x.ravel(), velocity.ravel(), accel.ravel()
+        return self.prescribe(beam, dofs, motion, name or f"prescribed rotation {len(self.linear)}",
+                              eliminate)
+
+    def distance(self, a, b, length=None, name=None):
+        """|r_a - r_b|^2 = length^2 with multipliers (default: the reference distance).
+
+        ``b`` is a point (body, point) or a position in space.
+        """
+        rows = self._rows(a, [("point_rows", ())])
+        if _is_point(b):
+            rows, ground = rows - self._rows(b, [("point_rows", ())]), np.zeros(3)
+        else:
+            ground = vector3("b", b)
+        indices = np.unique(rows.indices)
+        D = rows[:, indices].toarray()  # r_a - r_b = D x - ground
+        if length is None:
+            length = float(np.linalg.norm(D @ self.e0[indices] - ground))
+        # |D x - p|^2 - L^2 = x^T (D^T D) x - 2 p^T D x + |p|^2 - L^2
+        H = (2 * D.T @ D)[None]
+        constraint = QuadraticConstraint(indices, H, (-2 * ground @ D)[None],
+                                         [ground @ ground - length**2],
+                                         name or f"distance {len(self.nonlinear)}")
+        return self.add_constraint(constraint)
+
+    def add_constraint(self, constraint):
+        """Add a :class:`~ancf_fem.model.nonlinear_constraints.NonlinearConstraint` (global indices)."""
+        if not isinstance(constraint, NonlinearConstraint):
+            raise TypeError(f"constraint: expected a NonlinearConstraint, got "
+                            f"{type(constraint).__name__}")
+        if any(c.name == constraint.name for c in self.linear + self.nonlinear):
+            raise ValueError(f"name: expected a constraint name not used yet, got "
+                             f"{constraint.name!r}")
+        self.nonlinear.append(constraint)
+        return constraint
+
+    def reduce(self, t0=0.0):
+        """The :class:`ReducedSystem` with the linear constraints eliminated at time ``t0``."""
+        return ReducedSystem(self, t0)
