@@ -9,6 +9,7 @@ from skfem.assembly import Dofs
 from .. import forms
 from .assembly import StructuredAssembler
 from .constraints import node_index
+from .rigid_modes import rigid_motion_modes
 from ..elements import ElementBeamANCF3243
 from ..mapping import MappingANCF, nodal_vectors
 from .material import Material
@@ -283,12 +284,7 @@ class Beam:
         rotate about the x, y, z axes through the origin: every nodal vector
         v, position or gradient, changes by omega x v.
         """
-        nodal = (self._e0 if e is None else self._coordinates(e)).reshape(self.n_nodes, 4, 3)
-        modes = np.zeros((self.n_nodes, 4, 3, 6))
-        modes[:, 0, :, :3] = np.eye(3)
-        for k, omega in enumerate(np.eye(3)):
-            modes[..., 3 + k] = np.cross(omega, nodal)
-        return modes.reshape(self.n_dofs, 6)
+        return rigid_motion_modes(self._e0 if e is None else self._coordinates(e), 4)
 
     def point_rows(self, node):
         """Rows (3, N) that pick the position r of ``node`` from e: r = rows @ e (for joints)."""

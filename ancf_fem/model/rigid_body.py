@@ -13,6 +13,7 @@ from scipy.sparse import csr_matrix
 
 from ..validation import float_array, positive, positive_int, vector, vector3
 from .nonlinear_constraints import QuadraticConstraint
+from .rigid_modes import rigid_motion_modes
 
 #: Order of the orthonormality constraints a_i . a_j - delta_ij = 0 (0-based i, j).
 PAIRS = ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))
@@ -169,12 +170,7 @@ class RigidBody:
         Columns 0-2 translate along x, y, z (r only); columns 3-5 rotate about
         the x, y, z axes through the origin: r and every a_i change by omega x v.
         """
-        vectors = (self._e0 if e is None else self._coordinates("e", e)).reshape(4, 3)
-        modes = np.zeros((4, 3, 6))
-        modes[0, :, :3] = np.eye(3)
-        for k, omega in enumerate(np.eye(3)):
-            modes[..., 3 + k] = np.cross(omega, vectors)
-        return modes.reshape(self.n_dofs, 6)
+        return rigid_motion_modes(self._e0 if e is None else self._coordinates("e", e), 4)
 
     def orthonormality(self, offset=0):
         """The six constraints a_i . a_j - delta_ij = 0 in the order of :data:`PAIRS`.
