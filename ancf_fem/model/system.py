@@ -45,6 +45,7 @@ class System:
         self.gravity = vector3("gravity", gravity)
         self.bodies, self._offsets = [], [0]
         self.linear, self.nonlinear, self.loads = [], [], []
+        self._gravity_force = None
 
     # Bodies and coordinates -------------------------------------------------------------
 
@@ -56,6 +57,7 @@ class System:
             if not hasattr(body, name):
                 raise TypeError(f"body: expected a body with {name}, got {type(body).__name__}")
         offset = self._offsets[-1]
+        self._gravity_force = None
         self.bodies.append(body)
         self._offsets.append(offset + body.n_dofs)
         if hasattr(body, "orthonormality"):
@@ -91,8 +93,11 @@ class System:
                 sp.block_diag([K for _, K in parts], format="csr"))
 
     def gravity_force(self):
-        """Generalized gravity force of all bodies."""
-        return np.concatenate([body.gravity(self.gravity) for body in self.bodies])
+        """Generalized gravity force of all bodies (constant: computed once)."""
+        if self._gravity_force is None:
+            self._gravity_force = np.concatenate([body.gravity(self.gravity)
+                                                  for body in self.bodies])
+        return self._gravity_force
 
     def external_force(self, t):
         """Gravity and the loads at time ``t``."""

@@ -1,0 +1,150 @@
+"""Outcome of a time integration and the checkpoint a run can be continued from.
+
+:class:`DynamicsResult` is the record of :func:`ancf_fem.solvers.generalized_alpha.integrate`
+in the style of scipy's ``solve_ivp`` result; :class:`Checkpoint` holds the
+complete integrator state (including the algorithmic accelerations and the step
+control), so that a run continued from it gives the same states as an
+uninterrupted one.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from dataclasses import dataclass, fields
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["Checkpoint", "DynamicsResult"]
+
+
+@dataclass
+class DynamicsResult:
+    """States stored by a time integration, its cost and its diagnostics.
+
+    Attributes
+    ----------
+    t : ndarray, shape (n_stored,)
+        Times of the stored states: the first and the last state and every
+        ``store_every``-th step in between.
+    q, v, a : ndarray, shape (n_stored, n_coordinates)
+        Coordinates, velocities and physical accelerations q'' (not the
+        algorithmic accelerations of the scheme, which are in the checkpoint).
+    multipliers : ndarray, shape (n_stored, n_constraints)
+        Lagrange multipliers lambda of ``M q'' + R + C_q^T lambda = 0``.
+    success : bool
+        True if the run reached ``t_end``.
+    message : str
+        Why the run ended.
+    n_steps, rejected_steps : int
+        Accepted and rejected (retried or fatal) time steps of this run.
+    newton_iterations : int
+        Linear solves of all Newton attempts, rejected ones included.
+    force_evaluations, tangent_evaluations : int
+        Calls of ``problem.forces``; each returns the forces and their
+        tangents (K, D) together, so the two counts are equal.
+    factorizations : int
+        Sparse LU factorizations (one per Newton iteration, one at the start).
+    energies : dict of str to ndarray, shape (n_stored,)
+        ``problem.energies`` at the stored states (no total is formed: only
+        the caller knows whether the energies add up to a conserved one).
+    constraint_residual, velocity_residual : ndarray, shape (n_stored,)
+        Drift of the stored states: ``max |C(q, t)|`` and
+        ``max |C_q v + C_t|`` (zero without constraints).
+    seconds : float
+        Wall time of the run.
+    """
+
+    t: np.ndarray
+    q: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
+    multipliers: np.ndarray
+    success: bool
+    message: str
+    n_steps: int
+    rejected_steps: int
+    newton_iterations: int
+    force_evaluations: int
+    tangent_evaluations: int
+    factorizations: int
+    energies: dict[str, np.ndarray]
+    constraint_residual: np.ndarray
+    velocity_residual: np.ndarray
+    seconds: float
+
+
+@dataclass(frozen=True)
+class Checkpoint:
+    """The complete state of a generalized-alpha run after an accepted step.
+
+    Attributes
+    ----------
+    t : float
+        Time of the state.
+    h : float
+        Nominal step of the run (the ``h`` argument).
+    step : float
+        Step the step control tries next (``h`` unless it was reduced).
+    streak : int
+        Accepted steps since the step was last changed (for its growth).
+    index : int
+        Accepted steps since the start of the original run (aligns
+        ``store_every`` and ``checkpoint_every`` across restarts).
+    q, v, a, qdd : ndarray, shape (n_coordinates,)
+        Coordinates, velocities, algorithmic accelerations a and physical
+        accelerations q''.
+    multipliers : ndarray, shape (n_constraints,)
+        Lagrange multipliers lambda.
+    scheme : tuple of 4 floats
+        ``(alpha_m, alpha_f, beta, gamma)``.
+    scales : tuple of 3 floats
+        ``(force, length, constraint)`` scales of the convergence tests,
+        fixed at the start of the original run.
+    """
+
+    t: float
+    h: float
+    step: float
+    streak: int
+    index: int
+    q: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
+    qdd: np.ndarray
+    multipliers: np.ndarray
+    scheme: tuple[float, float, float, float]
+    scales: tuple[float, float, float]
+
+    def save(self, path) -> None:
+        """Write an .npz file atomically: a temporary file in the same folder, then os.replace.
+
+        A reader never sees a partly written checkpoint, and an interrupted
+        write leaves the previous one intact.
+        """
+        path = Path(path)
+        handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=path.name, suffix=".tmp")
+        try:
+            with os.fdopen(handle, "wb") as file:
+                np.savez(file, **{field.name: np.asarray(getattr(self, field.name))
+                                  for field in fields(self)})
+            os.replace(temporary, path)
+        except BaseException:
+            os.unlink(temporary)
+            raise
+
+    @classmethod
+    def load(cls, path) -> Checkpoint:
+        """Read a checkpoint written by :meth:`save`."""
+        with np.load(path) as data:
+            missing = {field.name for field in fields(cls)} - set(data.files)
+            if missing:
+                raise ValueError(f"restart: expected a checkpoint file, got {path!s} "
+                                 f"without {sorted(missing)}")
+            return cls(t=float(data["t"]), h=float(data["h"]), step=float(data["step"]),
+                       streak=int(data["streak"]), index=int(data["index"]),
+                       q=data["q"], v=data["v"], a=data["a"], qdd=data["qdd"],
+                       multipliers=data["multipliers"],
+                       scheme=tuple(float(x) for x in data["scheme"]),
+                       scales=tuple(float(x) for x in data["scales"]))

@@ -1,0 +1,136 @@
+"""Time integration of systems: rigid bodies, joints eliminated or with multipliers, solids."""
+
+import numpy as np
+import pytest
+from skfem import MeshHex
+
+from ancf_fem import Material
+from ancf_fem.model.rigid_body import RigidBody
+from ancf_fem.model.solid import SolidBody
+from ancf_fem.model.system import System
+from ancf_fem.solvers.generalized_alpha import Scheme, integrate
+
+G = 9.81
+MASS, LENGTH, WIDTH = 2.0, 1.0, 0.1
+#: A slender box (length along x) with its reference point at one end.
+BOX_INERTIA = MASS / 12 * np.diag([2 * WIDTH**2, LENGTH**2 + WIDTH**2, LENGTH**2 + WIDTH**2])
+
+
+def rigid_pendulum(eliminate):
+    """The box pinned at its reference point (the origin), released horizontally."""
+    body = RigidBody(MASS, BOX_INERTIA, centre_of_mass=(LENGTH / 2, 0.0, 0.0))
+    system = System(gravity=(0.0, -G, 0.0))
+    system.add(body)
+    system.spherical((body, (0.0, 0.0, 0.0)), (0.0, 0.0, 0.0), name="pin", eliminate=eliminate)
+    return body, system.reduce()
+
+
+def run(reduced, t_end, h, rho_inf=0.8, **options):
+    q0, v0 = reduced.initial_state()
+    return integrate(reduced, q0, v0, t_end, h, scheme=Scheme.generalized_alpha(rho_inf),
+                     progress=False, **options)
+
+
+def pivot_force(theta, omega):
+    """Force of the pin on a compound pendulum (centre at distance c, moment of inertia J_O).
+
+    theta is the angle below the horizontal; the centre moves on a circle: the pin
+    force is m (a_centre - g), with a_centre = c (alpha t_perp - omega^2 r_hat).
+    """
+    c, J_O = LENGTH / 2, BOX_INERTIA[2, 2] + MASS * (LENGTH / 2) ** 2
+    alpha = MASS * G * c * np.cos(theta) / J_O
+    r_hat = np.array([np.cos(theta), -np.sin(theta), 0.0])
+    t_perp = np.array([-np.sin(theta), -np.cos(theta), 0.0])
+    return MASS * (c * (alpha * t_perp - omega**2 * r_hat) - np.array([0.0, -G, 0.0]))
+
+
+@pytest.fixture(scope="module")
+def pendulum_runs():
+    return {eliminate: run(rigid_pendulum(eliminate)[1], 0.5, 2e-3, store_every=25)
+            for eliminate in (True, False)}
+
+
+def test_rigid_pendulum_multiplier_is_the_pin_force(pendulum_runs):
+    body, reduced = rigid_pendulum(eliminate=False)
+    result = pendulum_runs[False]
+    assert result.success
+    # Constraints hold at position level after every stored step (Newton tolerance).
+    assert result.constraint_residual.max() < 1e-10
+    for k in range(1, len(result.t)):
+        e, edot = reduced.coordinates(result.q[k], result.t[k]), reduced.velocities(result.v[k], 0)
+        A = body.orientation(e)
+        theta = -np.arctan2(A[1, 0], A[0, 0])
+        omega = -(body.orientation(edot) @ np.array([1.0, 0, 0]))[1] / np.cos(theta)
+        # M q'' + ... + C_q^T lambda = 0 with C = r: the pin pushes with -lambda.
+        pin = -reduced.reactions(result.q[k], result.a[k], result.multipliers[k], result.t[k])["pin"]
+        # Integration error O(h^2) of the multipliers against the analytic force of the
+        # computed (theta, omega): measured 2.3e-5 m g at h = 2e-3.
+        np.testing.assert_allclose(pin, pivot_force(theta, omega), atol=1e-4 * MASS * G)
+    # Index-3 generalized-alpha leaves a velocity-level drift (measured 1.0e-4 m/s).
+    assert 0 < result.velocity_residual.max() < 1e-3
+
+
+def test_eliminated_pin_reports_the_same_reaction_and_motion(pendulum_runs):
+    _, kept = rigid_pendulum(eliminate=False)
+    _, eliminated = rigid_pendulum(eliminate=True)
+    a, b = pendulum_runs[False], pendulum_runs[True]
+    assert eliminated.report["independent_coordinates"] == 9 and kept.n_constraints == 9
+    np.testing.assert_array_equal(a.t, b.t)
+    for k in range(len(a.t)):
+        ea, eb = kept.coordinates(a.q[k], a.t[k]), eliminated.coordinates(b.q[k], b.t[k])
+        # The same equations in different coordinates, each solved to the Newton tolerance
+        # 1e-10 (measured differences 1.6e-15 in e, 2e-10 m g in the reaction).
+        np.testing.assert_allclose(ea, eb, atol=1e-10)
+        pin_a = kept.reactions(a.q[k], a.a[k], a.multipliers[k], a.t[k])["pin"]
+        pin_b = eliminated.reactions(b.q[k], b.a[k], b.multipliers[k], b.t[k])["pin"]
+        np.testing.assert_allclose(pin_a, pin_b, atol=1e-8 * MASS * G)
+
+
+def spinning_top(h, t_end=1.0):
+    """A free rigid body spinning about an axis near its middle principal axis: no gravity."""
+    body = RigidBody(1.0, np.diag([0.2, 0.3, 0.4]))
+    system = System()
+    system.add(body)
+    reduced = system.reduce()
+    omega = np.array([0.1, 2.0, 0.2])
+    edot = np.r_[np.zeros(3), np.cross(omega, np.eye(3)).ravel() * -1]  # a_i' = omega x a_i
+    q0, v0 = reduced.initial_state(edot=edot)
+    result = integrate(reduced, q0, v0, t_end, h, scheme=Scheme.generalized_alpha(0.9),
+                       progress=False, store_every=10**6)
+    return body, reduced, result
+
+
+def test_free_spinning_body_keeps_orthonormality_energy_and_momentum():
+    errors = []
+    for h in (0.02, 0.01, 0.005):
+        body, reduced, result = spinning_top(h)
+        assert result.success and result.constraint_residual.max() < 1e-10
+        e = [reduced.coordinates(q, 0.0) for q in result.q]  # no elimination: e = q
+        A = body.orientation(e[-1])
+        np.testing.assert_allclose(A.T @ A, np.eye(3), atol=1e-10)
+        energy = result.energies["kinetic"]
+        L0 = body.angular_momentum(e[0], result.v[0])
+        L1 = body.angular_momentum(e[-1], result.v[-1])
+        errors.append((abs(energy[-1] - energy[0]) / energy[0],
+                       np.linalg.norm(L1 - L0) / np.linalg.norm(L0)))
+    errors = np.array(errors)
+    orders = np.log2(errors[:-1] / errors[1:])
+    # Second-order scheme: both drifts fall like h^2 (measured orders 2.00 to 2.08; at
+    # h = 0.005 energy 2.8e-7 and angular momentum 1.6e-6 relative).
+    assert np.all(np.abs(orders - 2) < 0.2), orders
+    assert errors[-1].max() < 5e-6
+
+
+def test_solid_falls_like_a_rigid_body():
+    """Unconstrained under gravity the Hex2 body translates: e(t) = e0 + g t^2 / 2 for every node,
+    which the Newmark-type update integrates exactly (constant acceleration)."""
+    mesh = MeshHex.init_tensor(np.linspace(0, 2, 3), np.linspace(0, 1, 2), np.linspace(0, 0.5, 2))
+    solid = SolidBody(mesh, Material(1e3, 0.3, 2.0))
+    system = System(gravity=(0.0, 0.0, -G))
+    system.add(solid)
+    reduced = system.reduce()
+    result = run(reduced, 0.5, 0.05)
+    assert result.success
+    expected = solid.e0.reshape(-1, 3) + np.array([0.0, 0.0, -G / 2 * 0.5**2])
+    # Zero strain along the motion: only round-off (the residual of e0's projection).
+    np.testing.assert_allclose(result.q[-1].reshape(-1, 3), expected, atol=1e-10)
