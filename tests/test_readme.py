@@ -25,3 +25,21 @@ def test_readme_user_script_runs(capsys):
                                atol=1e-3)
     assert "accepted load 1" in capsys.readouterr().out
     assert namespace["result"].stability.stable
+
+
+def test_readme_pendulum_script_runs(capsys):
+    script = re.search(r"## A flexible pendulum in ten lines\s+```python\n(.*?)```",
+                       README.read_text(), re.S).group(1)
+    assert len(script.strip().splitlines()) <= 13
+    namespace = {}
+    exec(compile(script, str(README), "exec"), namespace)
+    result, pendulum, beam = namespace["result"], namespace["pendulum"], namespace["beam"]
+    assert result.success and result.t[-1] == 1.0
+    e = pendulum.coordinates(result.q[-1], 1.0)
+    np.testing.assert_array_equal(beam.position(e, 0.0), 0.0)  # the eliminated pin, exactly
+    energy = sum(result.energies[name] for name in ("kinetic", "gravitational", "strain"))
+    m, g, L = 5540.0 * 0.0018 * 1.2, 9.81, 1.2
+    # Released at rest with the pin as datum: E(0) = 0; rho_inf = 0.8 at h = 4e-3 dissipates
+    # a little (measured max |E - E(0)| = 6.3e-3 m g L / 2).
+    assert abs(energy[0]) < 1e-15 * m * g * L and np.abs(energy).max() < 1e-2 * m * g * L / 2
+    assert "[" in capsys.readouterr().out

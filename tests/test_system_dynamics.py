@@ -134,3 +134,67 @@ def test_solid_falls_like_a_rigid_body():
     expected = solid.e0.reshape(-1, 3) + np.array([0.0, 0.0, -G / 2 * 0.5**2])
     # Zero strain along the motion: only round-off (the residual of e0's projection).
     np.testing.assert_allclose(result.q[-1].reshape(-1, 3), expected, atol=1e-10)
+
+
+def test_distance_constraint_keeps_a_spherical_pendulum_on_its_sphere():
+    """A small solid ball on a massless string of length 1 from the origin, kept with a
+    multiplier on |r|^2 = 1, started with a velocity normal to the string."""
+    ball = RigidBody(1.0, 0.4 * 0.05**2 * np.eye(3), position=(1.0, 0.0, 0.0))
+    system = System(gravity=(0.0, -G, 0.0))
+    system.add(ball)
+    string = system.distance((ball, (0.0, 0.0, 0.0)), (0.0, 0.0, 0.0), name="string")
+    reduced = system.reduce()
+    x, h = reduced.q0 + 0.1, 1e-6
+    # The squared distance is quadratic: its Jacobian and multiplier term are exact.
+    J = string.jacobian(x[string.indices], 0.0)
+    fd = np.array([(string.residual(x[string.indices] + h * d, 0.0)
+                    - string.residual(x[string.indices] - h * d, 0.0)) / (2 * h)
+                   for d in np.eye(len(string.indices))]).T
+    np.testing.assert_allclose(J, fd, atol=1e-8)
+    edot = np.zeros(12)
+    edot[2] = 1.0  # the ball moves along z, normal to the string
+    q0, v0 = reduced.initial_state(edot=edot)
+    result = integrate(reduced, q0, v0, 1.0, 5e-3, scheme=Scheme.generalized_alpha(0.8),
+                       progress=False, store_every=20)
+    assert result.success
+    for q in result.q:
+        assert abs(np.linalg.norm(reduced.coordinates(q, 0.0)[:3]) - 1.0) < 1e-10
+    energy = result.energies["kinetic"] + result.energies["gravitational"]
+    # rho_inf = 0.8 dissipates little at h = 5e-3 (measured 2.1e-4 of m g L).
+    assert np.abs(energy - energy[0]).max() < 1e-3 * G
+
+
+def test_series_writer_leaves_a_complete_index_after_every_state(tmp_path):
+    """A killed run leaves every file readable: the .pvd is rewritten after each state."""
+    import xml.etree.ElementTree as ElementTree
+
+    import meshio
+    from skfem import MeshLine1
+
+    from ancf_fem import Beam, RectangularSection, straight_beam
+    from ancf_fem.model.io import beam_volume_mesh
+    from ancf_fem.model.output import SeriesWriter
+    mesh = MeshLine1.init_tensor(np.linspace(0.0, 1.0, 5))
+    beam = Beam(mesh, straight_beam(mesh), RectangularSection(0.01, 0.01), Material(1e7, 0.0, 1e3))
+    box = RigidBody(MASS, BOX_INERTIA)
+    system = System(gravity=(0.0, -G, 0.0))
+    system.add(beam), system.add(box)
+    system.clamp_position(beam, 0)
+    reduced = system.reduce()
+    assert reduced.report["kinds"]["partial clamp"] == {"eliminated": 3, "multipliers": 0}
+    seen = []
+
+    def writer(t, q, v):
+        series(t, q, v)
+        index = ElementTree.parse(tmp_path / "state.pvd").getroot()  # complete XML every time
+        seen.append([d.get("file") for d in index.iter("DataSet")])
+    series = SeriesWriter(reduced, tmp_path)
+    result = run(reduced, 0.02, 0.005, callback=writer)
+    assert len(seen) == len(result.t) == 5
+    # One VTU per stored state for the beam (part 0); the rigid body has no drawing.
+    assert seen[-1] == [f"state_{k:06d}_body0.vtu" for k in range(5)]
+    last = meshio.read(tmp_path / seen[-1][-1])
+    e = reduced.coordinates(result.q[-1], result.t[-1])
+    np.testing.assert_allclose(last.point_data["displacement"],
+                               last.points - meshio.read(tmp_path / seen[0][0]).points, atol=1e-12)
+    np.testing.assert_allclose(last.points, beam_volume_mesh(beam, e[:beam.n_dofs])[0], atol=1e-14)

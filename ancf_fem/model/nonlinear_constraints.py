@@ -22,12 +22,16 @@ class NonlinearConstraint(ABC):
     """
 
     name = "constraint"
+    #: what the constraint is, for the System's report ("orthonormality", "distance", ...)
+    kind = "user"
 
-    def __init__(self, indices, n_equations, name=None):
+    def __init__(self, indices, n_equations, name=None, kind=None):
         self.indices = np.asarray(indices, dtype=np.intp)
         self.n_equations = int(n_equations)
         if name is not None:
             self.name = name
+        if kind is not None:
+            self.kind = kind
 
     @abstractmethod
     def residual(self, x, t):
@@ -59,9 +63,9 @@ class QuadraticConstraint(NonlinearConstraint):
     ``c`` (k,).
     """
 
-    def __init__(self, indices, H, b, c, name=None):
+    def __init__(self, indices, H, b, c, name=None, kind=None):
         H, b, c = (np.asarray(a, dtype=float) for a in (H, b, c))
-        super().__init__(indices, len(c), name)
+        super().__init__(indices, len(c), name, kind)
         self.H, self.b, self.c = H, b, c
 
     def residual(self, x, t):

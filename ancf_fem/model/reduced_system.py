@@ -26,7 +26,7 @@ class _LinearRows(NonlinearConstraint):
     def __init__(self, linear):
         A = linear.A.tocsr()
         indices = np.unique(A.indices)
-        super().__init__(indices, A.shape[0], linear.name)
+        super().__init__(indices, A.shape[0], linear.name, linear.kind)
         self.A, self.rhs = A[:, indices].toarray(), linear.rhs
 
     def residual(self, x, t):
@@ -247,7 +247,7 @@ class ReducedSystem:
             entry = kinds.setdefault(c.kind, {"eliminated": 0, "multipliers": 0})
             entry["eliminated" if c.eliminate else "multipliers"] += c.n_equations
         for c in self.system.nonlinear:
-            entry = kinds.setdefault(c.name.split(" ")[0], {"eliminated": 0, "multipliers": 0})
+            entry = kinds.setdefault(c.kind, {"eliminated": 0, "multipliers": 0})
             entry["multipliers"] += c.n_equations
         return {"coordinates": int(self.system.n_coordinates),
                 "independent_coordinates": int(self.n_coordinates),

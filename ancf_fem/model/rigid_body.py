@@ -185,4 +185,5 @@ class RigidBody:
         H = np.array([P[i].T @ P[j] + P[j].T @ P[i] for i, j in PAIRS])
         c = -np.array([float(i == j) for i, j in PAIRS])
         return QuadraticConstraint(offset + np.arange(self.n_dofs), H,
-                                   np.zeros((len(PAIRS), self.n_dofs)), c, name="orthonormality")
+                                   np.zeros((len(PAIRS), self.n_dofs)), c, name="orthonormality",
+                                   kind="orthonormality")

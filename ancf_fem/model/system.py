@@ -19,6 +19,7 @@ import scipy.sparse as sp
 
 from ..validation import float_array, vector3
 from .constraints import clamp as clamp_dofs
+from .constraints import clamp_position as clamp_position_dofs
 from .linear_constraints import LinearConstraint, constant
 from .reduced_system import ReducedSystem
 from .nonlinear_constraints import NonlinearConstraint, QuadraticConstraint
@@ -157,6 +158,11 @@ class System:
         """Fully clamp a beam node (position and gradients), :func:`~ancf_fem.model.constraints.clamp`."""
         return self.fix(beam, clamp_dofs(beam, node, at=at), name, eliminate, kind="clamp")
 
+    def clamp_position(self, beam, node=None, *, at=None, name=None, eliminate=True):
+        """Partially clamp a beam node (its position only), :func:`~ancf_fem.model.constraints.clamp_position`."""
+        return self.fix(beam, clamp_position_dofs(beam, node, at=at), name, eliminate,
+                        kind="partial clamp")
+
     def spherical(self, a, b, name=None, eliminate=True):
         """r_a = r_b: a spherical joint between two points (body, point), or a point and the ground.
 
@@ -245,7 +251,7 @@ class System:
         H = (2 * D.T @ D)[None]
         constraint = QuadraticConstraint(indices, H, (-2 * ground @ D)[None],
                                          [ground @ ground - length**2],
-                                         name or f"distance {len(self.nonlinear)}")
+                                         name or f"distance {len(self.nonlinear)}", "distance")
         return self.add_constraint(constraint)
 
     def add_constraint(self, constraint):
