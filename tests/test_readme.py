@@ -10,12 +10,17 @@ from ancf_fem.elastica import elastica_tip_load
 README = Path(__file__).parents[1] / "README.md"
 
 
-def test_readme_user_script_runs(capsys):
-    script = re.search(r"## A static analysis in ten lines\s+```python\n(.*?)```",
-                       README.read_text(), re.S).group(1)
+def run_readme_script(heading):
+    """Run the python block under ``## heading`` (at most 13 lines); return its namespace."""
+    script = re.search(rf"## {heading}\s+```python\n(.*?)```", README.read_text(), re.S).group(1)
     assert len(script.strip().splitlines()) <= 13
     namespace = {}
     exec(compile(script, str(README), "exec"), namespace)
+    return namespace
+
+
+def test_readme_user_script_runs(capsys):
+    namespace = run_readme_script("A static analysis in ten lines")
     beam = namespace["beam"]
     tip = beam.position(namespace["result"].e, 1.0)
     k = 500.0 / (beam.material.E * beam.section.second_moments[1])  # P L^2 / EI = 2.86
@@ -28,11 +33,7 @@ def test_readme_user_script_runs(capsys):
 
 
 def test_readme_pendulum_script_runs(capsys):
-    script = re.search(r"## A flexible pendulum in ten lines\s+```python\n(.*?)```",
-                       README.read_text(), re.S).group(1)
-    assert len(script.strip().splitlines()) <= 13
-    namespace = {}
-    exec(compile(script, str(README), "exec"), namespace)
+    namespace = run_readme_script("A flexible pendulum in ten lines")
     result, pendulum, beam = namespace["result"], namespace["pendulum"], namespace["beam"]
     assert result.success and result.t[-1] == 1.0
     e = pendulum.coordinates(result.q[-1], 1.0)
