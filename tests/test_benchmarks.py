@@ -29,3 +29,18 @@ def test_load_stepping_benchmark_row():
     assert row["load_steps"] <= 20 and row["newton_iterations"] < 300
     # The closed arc is an unstable equilibrium (measured 6 negative eigenvalues).
     assert row["negative_eigenvalues"] > 0
+
+
+def test_dynamics_benchmark_row():
+    import bench_dynamics
+    row = bench_dynamics.run("generalized-alpha rho_inf=0.8", 4e-3, 1, t_end=0.05,
+                             reference_step=1e-3)
+    json.dumps(row)
+    # 17 nodes x 12 coordinates minus the 3 of the eliminated pin.
+    assert row["n_dofs"] == 201 and row["dt"] == 4e-3 and row["t_end"] == 0.05
+    # One factorization per Newton iteration and one for the start accelerations.
+    assert row["factorizations"] == row["newton_iterations"] + 1
+    # 13 steps of the smooth start of the fall (the tip drops 1.2 cm): measured a tip error
+    # of 4.8e-9 L against the reference at 1e-3 and an energy error of 1.5e-6 m g L / 2.
+    assert row["tip_error"] < 1e-7 and row["energy_error"] < 1e-5
+    assert row["t_s"] > 0

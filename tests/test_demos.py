@@ -3,9 +3,12 @@
 import sys
 from pathlib import Path
 
+import numpy as np
+import pytest
+
 DEMOS = Path(__file__).parents[1] / "demos"
 sys.path.insert(0, str(DEMOS))
-TESTED = {"cantilever"}
+TESTED = {"cantilever", "pendulum", "spin_up"}
 
 
 def test_every_demo_has_a_test():
@@ -23,3 +26,63 @@ def test_cantilever_demo_quick(tmp_path):
     assert errors["nodal"] < 2.5e-3 < 0.05 < errors["gauss"] < 0.1
     assert (tmp_path / "cantilever.png").stat().st_size > 0
     assert (tmp_path / "cantilever_k3.vtu").stat().st_size > 0
+
+
+def test_pendulum_demo_quick(tmp_path):
+    import pendulum
+    out = pendulum.main(quick=True, output_dir=tmp_path)
+    # 9 nodes x 12 coordinates; the eliminated pin removes the 3 of node 0's position.
+    assert (out["coordinates"], out["independent_coordinates"]) == (108, 105)
+    rows = {(row["rho_inf"], row["dt"]): row for row in out["rows"]}
+    assert list(rows) == [(rho, h) for rho in (1.0, 0.8) for h in (4e-3, 2e-3)]
+    # The system is conservative; the trapezoidal rule (rho_inf = 1) keeps the energy up to
+    # O(h^2) on a nonlinear problem: measured 5.1e-5 m g L / 2 at h = 4e-3 over 0.2 s (1.3e-5
+    # at 2e-3, order 2.0).
+    assert rows[(1.0, 4e-3)]["energy_error"] < 1e-4
+    assert rows[(1.0, 2e-3)]["energy_error"] < rows[(1.0, 4e-3)]["energy_error"] / 3
+    # Both schemes are second order; measured tip errors 5.5e-5 L and 5.7e-5 L at 4e-3,
+    # observed orders 2.8 and 2.7 against the reference at 5e-4 (whose own error adds to
+    # the ratio over such a short run).
+    for rho in (1.0, 0.8):
+        assert rows[(rho, 4e-3)]["tip_error"] < 1e-4
+        assert rows[(rho, 2e-3)]["tip_error"] < rows[(rho, 4e-3)]["tip_error"] / 2**1.5
+        assert out["orders"]["tip_error"][rho][0] > 1.5
+    assert (tmp_path / "pendulum.png").stat().st_size > 0
+    assert (tmp_path / "pendulum_vtu" / "pendulum.pvd").stat().st_size > 0
+
+
+def test_spin_up_drive_derivatives():
+    import spin_up
+    omega, T = 6.0, spin_up.SPIN_UP_TIME
+    angle = spin_up.hub_angle(omega)
+    assert angle(0.0) == (0.0, 0.0, 0.0)  # starts from rest
+    # theta, theta' and theta'' are continuous at T_s (the ramp ends with theta'' = 0).
+    np.testing.assert_allclose(angle(T), (omega * T / 2, omega, 0.0), atol=1e-12)
+    np.testing.assert_allclose(angle(T * (1 + 1e-12)), angle(T), atol=1e-9)
+    # Central differences: truncation d^2 theta''' / 6 ~ 1e-11, round-off eps theta / d ~ 1e-9.
+    d = 1e-5
+    for t in (1e-3, 3.7, 7.5, 14.9, T, 15.2, 22.0):
+        _, rate, acceleration = angle(t)
+        assert rate == pytest.approx((angle(t + d)[0] - angle(t - d)[0]) / (2 * d), abs=1e-7)
+        assert acceleration == pytest.approx((angle(t + d)[1] - angle(t - d)[1]) / (2 * d),
+                                             abs=1e-7)
+
+
+def test_spin_up_demo_quick(tmp_path):
+    import spin_up
+    out = spin_up.main(quick=True, output_dir=tmp_path)
+    assert out["first_bending_frequency"] == pytest.approx(3.80, abs=5e-3)
+    (run,) = out["runs"]
+    # 5 nodes x 12 coordinates; the hub drive eliminates the 12 of node 0.
+    assert (run["coordinates"], run["independent_coordinates"]) == (60, 48)
+    assert run["omega_s"] == 4.0 and run["t"][-1] == pytest.approx(20.0)
+    assert run["deflection"][0] == pytest.approx(0.0, abs=1e-12)
+    # The beam lags behind the hub: the peak angular acceleration 2 omega_s / T_s loads it with
+    # rho A alpha x, a quasi-static tip deflection 11 rho A alpha L^4 / (120 EI) = 0.42 m
+    # (measured 0.393 m with h = 0.04, 0.392 m with h = 0.02).
+    assert 0.3 < run["max_deflection"] < 0.5
+    # After the spin-up only a small residual vibration is left, and it does not grow
+    # (measured 4.1e-3 m; a linear model without centrifugal stiffening would diverge).
+    assert run["max_deflection_after"] < 1e-2
+    assert run["max_deflection_final"] <= run["max_deflection_after"]
+    assert (tmp_path / "spin_up.png").stat().st_size > 0

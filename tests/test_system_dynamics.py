@@ -198,3 +198,17 @@ def test_series_writer_leaves_a_complete_index_after_every_state(tmp_path):
     np.testing.assert_allclose(last.point_data["displacement"],
                                last.points - meshio.read(tmp_path / seen[0][0]).points, atol=1e-12)
     np.testing.assert_allclose(last.points, beam_volume_mesh(beam, e[:beam.n_dofs])[0], atol=1e-14)
+
+
+def test_solvers_see_models_only_through_the_protocol():
+    """The layering of DESIGN.md: nothing in ancf_fem.solvers imports the model or elements."""
+    import ast
+    from pathlib import Path
+
+    import ancf_fem.solvers
+    for path in Path(ancf_fem.solvers.__file__).parent.glob("*.py"):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.ImportFrom):
+                module = "." * node.level + (node.module or "")
+                assert not any(part in ("model", "elements") for part in module.split(".")), \
+                    (path.name, module)
