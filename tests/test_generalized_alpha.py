@@ -14,6 +14,7 @@ import pytest
 import scipy.sparse as sp
 from scipy.integrate import solve_ivp
 
+from ancf_fem.errors import InadmissibleStateError
 from ancf_fem.solvers.generalized_alpha import (Checkpoint, Scheme, integrate,
                                                 iteration_matrix)
 from dynamics_problems import Oscillator, Pendulum, Shaker, Wall
@@ -448,3 +449,37 @@ def test_bad_input_raises_before_any_output(tmp_path, change, kind, match):
     with pytest.raises(kind, match=match):
         integrate(problem, q0, v0, t_end, h, progress=False, **arguments)
     assert calls == [] and os.listdir(tmp_path) == []
+
+
+class CubicSpring(Oscillator):
+    """q'' + q^3 = 0, a hardening spring: Newton needs several iterations per large step.
+
+    ``band`` (low, high) of q values where forces raise InadmissibleStateError, to put a
+    refused Newton iterate between admissible ones; ``seen`` records every q evaluated.
+    """
+
+    def __init__(self, band=None):
+        super().__init__([1.0])
+        self.band, self.seen = band, []
+
+    def forces(self, q, v, t):
+        self.seen.append(float(q[0]))
+        if self.band is not None and self.band[0] < q[0] < self.band[1]:
+            raise InadmissibleStateError(f"q = {q[0]:.6g} refused")
+        return q**3, sp.csr_matrix([[3 * q[0] ** 2]]), None
+
+
+def test_inadmissible_newton_iterate_is_cut_back():
+    """A refused iterate is replaced by half the increment from the last admissible one, as
+    in the static solver, and Newton still converges to the same step solution."""
+    free = CubicSpring()
+    reference = integrate(free, [2.0], [0.0], 0.5, 0.5, progress=False)
+    # Evaluations: start, predictor, then the Newton iterates of the single step.
+    first_iterate = free.seen[2]
+    assert abs(first_iterate - free.seen[1]) > 1e-3  # a real Newton increment
+    refused = CubicSpring(band=(first_iterate - 1e-9, first_iterate + 1e-9))
+    result = integrate(refused, [2.0], [0.0], 0.5, 0.5, progress=False)
+    assert result.success and result.rejected_steps == 0
+    assert refused.seen[3] == pytest.approx((free.seen[1] + first_iterate) / 2, abs=1e-12)
+    # Both runs solve the same step equations to the Newton tolerance 1e-10.
+    np.testing.assert_allclose(result.q[-1], reference.q[-1], atol=1e-10)

@@ -44,6 +44,7 @@ from scipy.sparse.linalg import LinearOperator, onenormest, splu
 from tqdm import tqdm
 
 from ..errors import InadmissibleStateError
+from .static import MAX_BACKTRACKS
 from ..validation import instance, number_in, positive, positive_int, real, vector
 from .dynamics_result import Checkpoint, DynamicsResult
 from .problem import DynamicProblem
@@ -266,12 +267,29 @@ class _Newton:
         q = s.q + h * s.v + h * h * ((0.5 - beta) * s.a + beta * a)
         v = s.v + h * ((1 - gamma) * s.a + gamma * a)
         b_prime, g_prime = (1 - am) / (bh2 * (1 - af)), gamma / (beta * h)
+
+        def advance(unknowns, x):
+            """Unknowns (q, v, a, q'', lambda) after the scaled Newton increment x."""
+            q, v, a, qdd, lam = unknowns
+            dq = x[:n]
+            return q + dq, v + g_prime * dq, a + dq / bh2, qdd + b_prime * dq, lam + x[n:] / bh2
         dq_norm, start = np.inf, None  # inf: no convergence before the first solve
+        last, backtracks = None, 0  # unknowns before the last increment, and that increment
         for iteration in range(self.max_iterations + 1):
             try:
                 R, K, D = self.calls.forces(q, v, t)
             except InadmissibleStateError as error:
-                return None, f"inadmissible state: {error}"
+                # The last Newton iterate was admissible and det F is continuous: halve the
+                # increment (at most MAX_BACKTRACKS times), as the static solver does; the
+                # Newmark relations between q, v, a and q'' stay exact. An inadmissible
+                # predictor fails the step (the adaptive step control halves it).
+                if last is None or backtracks == MAX_BACKTRACKS:
+                    return None, f"inadmissible state: {error}"
+                backtracks += 1
+                last = (last[0], last[1] / 2)
+                q, v, a, qdd, lam = advance(*last)
+                dq_norm = np.inf  # a shortened increment never counts as converged
+                continue
             C, C_q = self.calls.constraints(q, t)
             r = self.M @ qdd + R + C_q.T @ lam
             size = max(_norm(r) / self.scales.force, _norm(C) / self.scales.constraint)
@@ -295,9 +313,9 @@ class _Newton:
             x = lu.solve(-np.concatenate([bh2 * r, C]))
             if not np.all(np.isfinite(x)):
                 return None, "non-finite Newton increment"
-            dq, dq_norm = x[:n], _norm(x[:n])
-            q, v, a = q + dq, v + g_prime * dq, a + dq / bh2
-            qdd, lam = qdd + b_prime * dq, lam + x[n:] / bh2
+            dq_norm = _norm(x[:n])
+            last = ((q, v, a, qdd, lam), x)
+            q, v, a, qdd, lam = advance(*last)
         return None, f"no convergence in max_iterations={self.max_iterations} iterations"
 
     def _converged(self, r, C, K, C_q, q, qdd, lam, dq_norm) -> bool:
