@@ -324,12 +324,18 @@ def test_rules_that_leave_zero_energy_modes_are_refused(n_axial, n_section, extr
 
 
 def test_smallest_full_rank_rule_works():
-    # 3 x 2 x 2 is not exact on the elastic forms but leaves no spurious mode.
-    beam = beam_along_x(8, n_axial=3, n_section=2)
-    result = solve_static(beam.internal_force_and_tangent, beam.e0,
-                          free_coordinates(beam, clamp(beam, 0)),
-                          beam.point_force(1.0, (0.0, -1e-4 * EI, 0.0)))
-    assert -beam.position(result.e, 1.0)[1] == pytest.approx(1e-4 / 3, rel=1e-2)
+    """3 x 2 x 2 is not exact on the elastic forms but leaves no spurious mode: in the
+    small-load (linear) regime of a straight beam it gives the default rule's tip (measured
+    equal to 1e-10) and Euler-Bernoulli within the 8-element discretization error (0.4 %)."""
+    tips = []
+    for rule in ({"n_axial": 3, "n_section": 2}, {}):
+        beam = beam_along_x(8, **rule)
+        result = solve_static(beam.internal_force_and_tangent, beam.e0,
+                              free_coordinates(beam, clamp(beam, 0)),
+                              beam.point_force(1.0, (0.0, -1e-4 * EI, 0.0)))
+        tips.append(-beam.position(result.e, 1.0)[1])
+    assert tips[0] == pytest.approx(tips[1], rel=1e-8)
+    assert tips[0] == pytest.approx(1e-4 / 3, rel=1e-2)
 
 
 # 10. Supports and free coordinates --------------------------------------------------------------

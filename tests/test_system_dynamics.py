@@ -93,7 +93,7 @@ def spinning_top(h, t_end=1.0):
     system.add(body)
     reduced = system.reduce()
     omega = np.array([0.1, 2.0, 0.2])
-    edot = np.r_[np.zeros(3), np.cross(omega, np.eye(3)).ravel() * -1]  # a_i' = omega x a_i
+    edot = np.r_[np.zeros(3), np.cross(omega, np.eye(3)).ravel()]  # a_i' = omega x e_i (A0 = I)
     q0, v0 = reduced.initial_state(edot=edot)
     result = integrate(reduced, q0, v0, t_end, h, scheme=Scheme.generalized_alpha(0.9),
                        progress=False, store_every=10**6)
@@ -110,13 +110,14 @@ def test_free_spinning_body_keeps_orthonormality_energy_and_momentum():
         np.testing.assert_allclose(A.T @ A, np.eye(3), atol=1e-10)
         energy = result.energies["kinetic"]
         L0 = body.angular_momentum(e[0], result.v[0])
+        np.testing.assert_allclose(L0, [0.02, 0.6, 0.08], atol=1e-15)  # I_C omega
         L1 = body.angular_momentum(e[-1], result.v[-1])
         errors.append((abs(energy[-1] - energy[0]) / energy[0],
                        np.linalg.norm(L1 - L0) / np.linalg.norm(L0)))
     errors = np.array(errors)
     orders = np.log2(errors[:-1] / errors[1:])
-    # Second-order scheme: both drifts fall like h^2 (measured orders 2.00 to 2.08; at
-    # h = 0.005 energy 2.8e-7 and angular momentum 1.6e-6 relative).
+    # Second-order scheme: both drifts fall like h^2 (measured orders 2.00 to 2.06; at
+    # h = 0.005 energy 2.8e-7 and angular momentum 1.2e-6 relative).
     assert np.all(np.abs(orders - 2) < 0.2), orders
     assert errors[-1].max() < 5e-6
 
@@ -212,3 +213,38 @@ def test_solvers_see_models_only_through_the_protocol():
                 module = "." * node.level + (node.module or "")
                 assert not any(part in ("model", "elements") for part in module.split(".")), \
                     (path.name, module)
+
+
+def test_rheonomic_drive_with_multipliers_converges_to_the_eliminated_drive():
+    """A hub rotation prescribed on a clamped beam node, kept with multipliers
+    (C = A e - b(t), whose rate -b' and gamma = b'' enter the start) or eliminated (g, g',
+    g'' in e = T q + g). Eliminated, the prescribed inertia M g'' is exact; kept, the
+    prescribed coordinates move with the scheme's accelerations. So the two motions agree
+    to the integration error: O(h^2) (measured 8.2e-7, 2.2e-7, 5.7e-8 at t = 0.3)."""
+    from skfem import MeshLine1
+
+    from ancf_fem import Beam, RectangularSection, straight_beam
+    mesh = MeshLine1.init_tensor(np.linspace(0.0, 1.0, 3))
+    beam = Beam(mesh, straight_beam(mesh), RectangularSection(0.01, 0.01), Material(1e7, 0.0, 1e3))
+
+    def angle(t):
+        return t**3, 3 * t**2, 6 * t  # starts from rest, with a growing acceleration
+
+    differences = []
+    for h in (0.02, 0.01, 0.005):
+        final = {}
+        for eliminate in (True, False):
+            system = System()
+            system.add(beam)
+            system.prescribed_rotation(beam, 0, angle, name="hub", eliminate=eliminate)
+            reduced = system.reduce()
+            result = run(reduced, 0.3, h, store_every=10**6)
+            assert result.success and result.constraint_residual.max() < 1e-10
+            assert reduced.n_constraints == (0 if eliminate else 12)
+            final[eliminate] = reduced.coordinates(result.q[-1], 0.3)
+        # Both hold the hub node on the prescribed rotation (0.027 rad at t = 0.3).
+        for e in final.values():
+            np.testing.assert_allclose(e[3:6], [np.cos(0.027), np.sin(0.027), 0.0], atol=1e-10)
+        differences.append(np.abs(final[True] - final[False]).max())
+    orders = np.log2(np.array(differences[:-1]) / differences[1:])
+    assert np.all(np.abs(orders - 2) < 0.2) and differences[-1] < 1e-7, (differences, orders)

@@ -9,7 +9,7 @@ from skfem.assembly import Dofs
 from .. import forms
 from .assembly import StructuredAssembler
 from .constraints import node_index
-from .rigid_modes import rigid_motion_modes
+from .rigid_modes import rigid_motion_modes, skew
 from ..elements import ElementBeamANCF3243
 from ..mapping import MappingANCF, nodal_vectors
 from .material import Material
@@ -362,7 +362,7 @@ def _rigid_motions(coefficients):
                 "rotation about the axis along " + " and ".join(_vector_text(a) for a in axes))
         if not translations.shape[1]:
             # All the rotations fix the points c with t + omega x c = 0: locate one.
-            A = np.vstack([np.cross(np.eye(3), w).T * -1 for w in rotating[3:].T])
+            A = np.vstack([skew(w) for w in rotating[3:].T])
             c = np.linalg.lstsq(A, -rotating[:3].T.ravel(), rcond=None)[0]
             text += f" through {_vector_text(c)}"
         words.append(text)

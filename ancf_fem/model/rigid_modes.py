@@ -3,6 +3,11 @@
 import numpy as np
 
 
+def skew(w):
+    """The cross-product matrix [w]_x: [w]_x v = w x v."""
+    return -np.cross(np.eye(3), w).T
+
+
 def rigid_motion_modes(e, vectors_per_node):
     """The six rigid motions (N, 6) of coordinates made of nodes [r, v_1, ..., v_k].
 

@@ -22,6 +22,7 @@ from .constraints import clamp as clamp_dofs
 from .constraints import clamp_position as clamp_position_dofs
 from .linear_constraints import LinearConstraint, constant
 from .reduced_system import ReducedSystem
+from .rigid_modes import skew
 from .nonlinear_constraints import NonlinearConstraint, QuadraticConstraint
 
 
@@ -32,7 +33,7 @@ def _is_point(value):
 
 def _rotation(axis, angle):
     """Rotation matrix by ``angle`` about the unit ``axis`` and the skew matrix W of the axis."""
-    W = np.cross(np.eye(3), axis).T * -1  # W v = axis x v
+    W = skew(axis)
     return np.eye(3) + np.sin(angle) * W + (1 - np.cos(angle)) * W @ W, W
 
 
