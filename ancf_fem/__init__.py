@@ -1,19 +1,23 @@
 """ancf_fem: absolute nodal coordinate formulation finite elements on scikit-fem."""
 
-from .elements import ElementBeamANCF3243, ElementCableANCF2222, ElementCableANCF3223
+from .elements import (ElementBeamANCF2232, ElementBeamANCF3243, ElementCableANCF2222,
+                       ElementCableANCF3223)
 from .mapping import MappingANCF
 from .model.beam import Beam
 from .model.cable import Cable
-from .model.geometry import circular_arc, curved_beam, straight_beam
+from .model.geometry import (circular_arc, curved_beam, curved_planar_beam, straight_beam,
+                             straight_planar_beam)
 from .model.material import Material
+from .model.planar_beam import PlanarBeam
 from .model.rigid_body import RigidBody
-from .model.section import RectangularSection, timoshenko_shear_factor
+from .model.section import PlanarSection, RectangularSection, timoshenko_shear_factor
 from .model.solid import SolidBody
 from .model.system import System
 
 __all__ = [
-    "Beam", "Cable", "ElementBeamANCF3243", "ElementCableANCF2222", "ElementCableANCF3223",
-    "MappingANCF", "Material", "RectangularSection", "RigidBody",
-    "SolidBody", "System", "circular_arc", "curved_beam", "straight_beam",
+    "Beam", "Cable", "ElementBeamANCF2232", "ElementBeamANCF3243", "ElementCableANCF2222",
+    "ElementCableANCF3223", "MappingANCF", "Material", "PlanarBeam", "PlanarSection",
+    "RectangularSection", "RigidBody", "SolidBody", "System", "circular_arc", "curved_beam",
+    "curved_planar_beam", "straight_beam", "straight_planar_beam",
     "timoshenko_shear_factor",
 ]

@@ -1,4 +1,4 @@
-"""Reference geometry of ANCF elements as a scikit-fem mapping, X = S(x) e0."""
+"""Reference geometry of ANCF elements as a scikit-fem mapping, X = S(x) e0 (3D or planar)."""
 
 from collections import OrderedDict
 
@@ -11,11 +11,12 @@ from .local_points import local_points
 def nodal_vectors(e, element_dofs, n_shape_functions):
     """Element-wise nodal vectors of a global coordinate vector.
 
-    Returns an array (n_elements, n_shape_functions, 3): entry [t, i] is the
-    3-vector multiplying the scalar shape function s_i in element t.
+    Returns an array (n_elements, n_shape_functions, d): entry [t, i] is the
+    d-vector multiplying the scalar shape function s_i in element t, with
+    d = len(element_dofs) / n_shape_functions (3, or 2 for a planar element).
     """
-    local = np.asarray(e)[element_dofs]  # (3 n_shape_functions, n_elements)
-    return local.T.reshape(-1, n_shape_functions, 3)
+    local = np.asarray(e)[element_dofs]  # (d n_shape_functions, n_elements)
+    return local.T.reshape(-1, n_shape_functions, len(element_dofs) // n_shape_functions)
 
 
 class MappingANCF(Mapping):
@@ -30,6 +31,12 @@ class MappingANCF(Mapping):
     DF = J0 diag(l, 1, 1) with J0 = dX/dx the reference position-gradient
     matrix (seed eq. 8), and basis gradients are material gradients d/dX:
     grad of the position field is F = J J0^-1.
+
+    A planar element (:class:`~ancf_fem.elements.ElementBeamANCF2232`,
+    ``ElementVector(element, dim=2)``) works the same way in two dimensions:
+    the dimension :attr:`dim` is that of the nodal vectors of e0 on ``dofs``
+    (``len(element_dofs) / n_shape_functions``), local points are (xi, x2),
+    DF = J0 diag(l, 1) is 2 x 2.
 
     DF, invDF and detDF are cached for the :data:`CACHE_SIZE` most recently
     used point sets, so that sampling many points (positions in a time loop)
@@ -68,6 +75,8 @@ class MappingANCF(Mapping):
             raise ValueError("e0: all reference coordinates must be finite")
         self.nodal = nodal_vectors(e0, dofs.element_dofs,
                                    element.n_shape_functions)
+        #: Dimension of the reference geometry (3, or 2 for a planar element).
+        self.dim = self.nodal.shape[-1]
         self._cache = OrderedDict()
 
     def element_lengths(self, tind=None):
@@ -78,27 +87,27 @@ class MappingANCF(Mapping):
         return self.nodal if tind is None else self.nodal[tind]
 
     def evaluate(self, nodal, X, tind=None):
-        """Position sum_i s_i(X) nodal_i and its derivative w.r.t. (xi, x2, x3).
+        """Position sum_i s_i(X) nodal_i and its derivative w.r.t. (xi, x2, x3) (planar: (xi, x2)).
 
-        ``nodal`` (n_elements, n_shape_functions, 3) as returned by
-        :func:`nodal_vectors`. Returns arrays (3, n_elements, n_points) and
-        (3, 3, n_elements, n_points).
+        ``nodal`` (n_elements, n_shape_functions, d) as returned by
+        :func:`nodal_vectors`. Returns arrays (d, n_elements, n_points) and
+        (d, d, n_elements, n_points).
         """
         lengths = self.element_lengths(tind)
         position = 0.0
         derivative = 0.0
         for i in range(self.element.n_shape_functions):
             value, dvalue = self.element.shape_function(i, X, lengths)
-            vector = nodal[:, i, :].T[:, :, None]  # (3, n_elements, 1)
+            vector = nodal[:, i, :].T[:, :, None]  # (d, n_elements, 1)
             position = position + vector * value
             derivative = derivative + vector[:, None] * dvalue[None]
         return position, derivative
 
     def F(self, X, tind=None):
-        return self.evaluate(self._select(tind), local_points(X), tind)[0]
+        return self.evaluate(self._select(tind), local_points(X, self.dim), tind)[0]
 
     def _jacobian(self, X, tind):
-        X = local_points(X)
+        X = local_points(X, self.dim)
         key = (X.shape, X.tobytes(),
                None if tind is None else np.asarray(tind).tobytes())
         if key in self._cache:
@@ -110,11 +119,13 @@ class MappingANCF(Mapping):
             scale = np.prod(np.linalg.norm(DFt, axis=-2), axis=-1)
             if not np.all(det > 1e-12 * scale):
                 t, q = np.unravel_index(np.argmin(det / scale), det.shape)
+                coordinates = ", ".join(f"x{k + 1}" for k in range(self.dim))
+                gradients = ", ".join(f"r_x{k + 1}" for k in range(self.dim))
                 raise ValueError(
-                    "e0: the reference Jacobian dX/d(x1, x2, x3) is singular or "
+                    f"e0: the reference Jacobian dX/d({coordinates}) is singular or "
                     f"inverted (det = {det[t, q]:.3e}) in element {t} at "
                     f"local point {q}; "
-                    "the gradient vectors r_x1, r_x2, r_x3 must be "
+                    f"the gradient vectors {gradients} must be "
                     "independent and right-handed")
             invDF = np.moveaxis(np.linalg.inv(DFt), (-2, -1), (0, 1))
             self._cache[key] = (DF, invDF, det)
@@ -125,8 +136,8 @@ class MappingANCF(Mapping):
     def centreline_lengths(self, n_points=8):
         """Arc length of the reference centreline X(xi, 0, 0) in each element (Gauss rule)."""
         x, w = np.polynomial.legendre.leggauss(n_points)
-        X = np.vstack([0.5 * (x + 1), np.zeros((2, n_points))])
-        tangent = self.evaluate(self.nodal, X)[1][:, 0]  # dX/dxi, (3, n_elements, n_points)
+        X = np.vstack([0.5 * (x + 1), np.zeros((self.dim - 1, n_points))])
+        tangent = self.evaluate(self.nodal, X)[1][:, 0]  # dX/dxi, (d, n_elements, n_points)
         return np.linalg.norm(tangent, axis=0) @ (0.5 * w)
 
     def DF(self, X, tind=None):
@@ -139,14 +150,17 @@ class MappingANCF(Mapping):
         return self._jacobian(X, tind)[2]
 
     def frame(self, X, tind=None):
-        """Orthonormal beam frame Q = [t, n2, n3] (3, 3, n_elements, n_points).
+        """Orthonormal beam frame Q = [t, n2, n3] (3, 3, n_elements, n_points), planar [t, n2].
 
         Gram-Schmidt of the reference gradients: t along r_x1, n2 the part of
-        r_x2 normal to t, n3 = t x n2. Strain and stress in this frame are
-        Q^T E Q; for a straight beam Q = J0.
+        r_x2 normal to t, n3 = t x n2 (3D only). Strain and stress in this
+        frame are Q^T E Q; for a straight beam Q = J0. In the plane Q is
+        (2, 2, n_elements, n_points), and n2 is t turned by +90 degrees
+        (det DF > 0).
         """
         DF = self.DF(X, tind)
         t = DF[:, 0] / np.linalg.norm(DF[:, 0], axis=0)
         n2 = DF[:, 1] - np.sum(DF[:, 1] * t, axis=0) * t
         n2 = n2 / np.linalg.norm(n2, axis=0)
-        return np.stack([t, n2, np.cross(t, n2, axis=0)], axis=1)
+        columns = [t, n2] if self.dim == 2 else [t, n2, np.cross(t, n2, axis=0)]
+        return np.stack(columns, axis=1)

@@ -2,7 +2,10 @@
 
 Points have three rows (xi, x2, x3) with xi in [0, 1]; the axial weights sum
 to 1, the section weights to the section area, so with the mapping's
-detDF = l det(J0) the weights integrate over the element volume.
+detDF = l det(J0) the weights integrate over the element volume. With a
+:class:`~ancf_fem.model.section.PlanarSection` (one row x2 across the height,
+weights summing to the area b h) the same functions give the rules (xi, x2)
+of a planar beam, whose degree counts are those below without x3.
 """
 
 import numpy as np
@@ -13,7 +16,8 @@ from .validation import positive_int
 # s_i is cubic in xi and linear in (x2, x3). The mass integrand s_i s_j has
 # degree 6 in xi and 2 in each of x2, x3: 4 x 2 x 2 Gauss points are exact.
 # The St. Venant-Kirchhoff force and tangent have degree 8 in xi and 4 in
-# (x2, x3): 5 x 3 x 3 points are exact.
+# (x2, x3): 5 x 3 x 3 points are exact. The 3333 (quadratic in xi, F quadratic
+# like the 3243's) has mass degree 4 and the same elastic degrees.
 MASS_POINTS = (4, 2)
 ELASTIC_POINTS = (5, 3)
 
@@ -43,16 +47,17 @@ def centreline_quadrature(section, n_axial=ELASTIC_POINTS[0]):
     return tensor_rule(axial_gauss(n_axial), section.centre())
 
 
-def nodal_quadrature(section, n_section=ELASTIC_POINTS[1]):
-    """Two-point Lobatto rule at the nodes (xi = 0, 1) x section Gauss rule.
+def nodal_quadrature(section, nodal_rule, n_section=ELASTIC_POINTS[1]):
+    """An axial rule at the element's nodes x section Gauss rule.
 
-    Exact for integrands linear in xi; it samples quantities where the 3243
-    interpolation of the section gradients is exact (at the nodes).
+    ``nodal_rule`` (points, weights) in xi, e.g. the 3243's two-point
+    Lobatto rule at xi = 0, 1 (exact for integrands linear in xi) or the
+    3333's three-point rule at its three nodes: it samples quantities where
+    the element's interpolation of the section gradients is exact.
     """
-    return tensor_rule((np.array([0.0, 1.0]), np.array([0.5, 0.5])),
-                       section.quadrature(n_section))
+    return tensor_rule(nodal_rule, section.quadrature(n_section))
 
 
 def mass_quadrature(section):
-    """Rule that integrates the 3243 mass matrix exactly on a straight reference."""
+    """Rule that integrates the 3243 and 3333 mass matrices exactly on a straight reference."""
     return beam_quadrature(section, *MASS_POINTS)

@@ -3,8 +3,9 @@
 Every form is a scikit-fem ``BilinearForm``, ``LinearForm`` or ``Functional``
 built by a factory from its parameters. The nonlinear state enters as the
 assembly keyword ``position`` (the interpolated position field r, so that
-grad(position) = F), and the optional keyword ``frame`` (3, 3, n_elements,
-n_points) holds the local orthonormal frame that local material laws use.
+grad(position) = F), and the optional keyword ``frame`` (d, d, n_elements,
+n_points) holds the local orthonormal frame that local material laws use
+(d = 3, or 2 for a planar body with plane-stress laws).
 The two-state forms of the energy-conserving integrator also take the field
 of the previous state as ``previous``.
 The same forms assemble on an ANCF beam basis and on a scikit-fem Lagrange
@@ -18,7 +19,8 @@ from .elasticity import (discrete_gradient_force, discrete_gradient_tangent, int
                          strain_energy, tangent)
 from .inertia import mass
 from .loads import distributed_force, gravity, point_force
-from .materials import LinearElasticLaw, enhanced_continuum, st_venant_kirchhoff
+from .materials import (LinearElasticLaw, enhanced_continuum, planar_enhanced_continuum,
+                        st_venant_kirchhoff)
 from .strain import green_lagrange
 
 __all__ = [
@@ -26,6 +28,6 @@ __all__ = [
     "bending_internal_force", "bending_strain_energy", "bending_tangent",
     "discrete_gradient_force", "discrete_gradient_tangent", "distributed_force",
     "enhanced_continuum", "gravity", "green_lagrange",
-    "internal_force", "mass", "point_force", "st_venant_kirchhoff",
+    "internal_force", "mass", "planar_enhanced_continuum", "point_force", "st_venant_kirchhoff",
     "strain_energy", "tangent",
 ]

@@ -1,9 +1,10 @@
-"""Linear stress-strain laws S = D : E (St. Venant-Kirchhoff type).
+"""Linear stress-strain laws S = D : E (St. Venant-Kirchhoff type), in 3D and in the plane.
 
-A law holds a 6 x 6 Voigt matrix D, order (11, 22, 33, 23, 13, 12) with
-engineering shear strains, and acts either in the material frame of the
-basis (``local=False``) or in a local orthonormal frame Q supplied by the
-assembly keyword ``frame`` (``local=True``): E_loc = Q^T E Q,
+A law holds a Voigt matrix D with engineering shear strains: 6 x 6 in 3D,
+order (11, 22, 33, 23, 13, 12), or 3 x 3 in the plane, order (11, 22, 12)
+(plane stress, :func:`plane_stress_voigt`). It acts either in the material
+frame of the basis (``local=False``) or in a local orthonormal frame Q
+supplied by the assembly keyword ``frame`` (``local=True``): E_loc = Q^T E Q,
 S = Q (D E_loc) Q^T.
 """
 
@@ -16,6 +17,10 @@ from .strain import from_voigt, to_voigt
 
 #: Voigt rows of the transverse strains E22, E33, 2 E23 of a beam (local frame).
 TRANSVERSE = (1, 2, 3)
+#: Voigt row of the transverse strain E22 of a planar beam (local frame, order (11, 22, 12)).
+TRANSVERSE_PLANAR = (1,)
+#: Dimension of the strain tensor for each size of the Voigt matrix.
+_DIMENSION = {3: 2, 6: 3}
 
 
 def isotropic_voigt(E, nu):
@@ -29,20 +34,51 @@ def isotropic_voigt(E, nu):
     return D
 
 
+def plane_stress_voigt(E, nu):
+    """Voigt matrix (11, 22, 12) of the isotropic law in plane stress (S33 = S13 = S23 = 0).
+
+        D = E / (1 - nu^2) [[1, nu, 0], [nu, 1, 0], [0, 0, (1 - nu) / 2]],
+
+    the 3D law with the out-of-plane normal strain eliminated; its shear
+    entry is G = E / (2 (1 + nu)).
+    """
+    D = np.array([[1.0, nu, 0.0], [nu, 1.0, 0.0], [0.0, 0.0, (1 - nu) / 2]])
+    return E / (1 - nu**2) * D
+
+
 @dataclass(frozen=True)
 class LinearElasticLaw:
-    """S = D E in the material frame, or in a local frame if ``local``."""
+    """S = D E in the material frame, or in a local frame if ``local``.
+
+    ``voigt`` is 6 x 6 (3D strains) or 3 x 3 (planar strains); :attr:`dim` is
+    the dimension of the strain tensors it acts on.
+    """
 
     voigt: np.ndarray
     local: bool = False
 
+    def __post_init__(self):
+        shape = np.shape(self.voigt)
+        if len(shape) != 2 or shape[0] != shape[1] or shape[0] not in _DIMENSION:
+            raise ValueError(f"voigt: expected a 3 x 3 (planar) or 6 x 6 (3D) Voigt matrix, got "
+                             f"shape {shape}")
+
+    @property
+    def dim(self):
+        """Dimension d of the strain and stress tensors (d, d, ...): 2 or 3."""
+        return _DIMENSION[len(self.voigt)]
+
     def stress(self, E, frame=None):
-        """Second Piola-Kirchhoff stress of the Green-Lagrange strain E (3, 3, ...)."""
+        """Second Piola-Kirchhoff stress of the Green-Lagrange strain E (d, d, ...)."""
+        if np.shape(E)[:2] != (self.dim, self.dim):
+            raise ValueError(f"E: expected a strain of shape ({self.dim}, {self.dim}, ...) for "
+                             f"this {len(self.voigt)} x {len(self.voigt)} law, got shape "
+                             f"{np.shape(E)}")
         if not self.local:
             return from_voigt(np.tensordot(self.voigt, to_voigt(E), axes=1))
         if frame is None:
-            raise ValueError("frame: a local law needs the assembly keyword "
-                             "'frame' (3, 3, n_elements, n_points), got None")
+            raise ValueError(f"frame: a local law needs the assembly keyword "
+                             f"'frame' ({self.dim}, {self.dim}, n_elements, n_points), got None")
         Q = np.asarray(frame)
         E_local = np.einsum('ai...,ab...,bj...->ij...', Q, E, Q)
         S_local = from_voigt(np.tensordot(self.voigt, to_voigt(E_local), axes=1))
@@ -52,14 +88,14 @@ class LinearElasticLaw:
         """``(rest, block)``: ``block`` keeps D[rows][:, rows], ``rest`` = D - block.
 
         Used to integrate a group of strains with its own rule (see
-        :data:`TRANSVERSE`). Both parts act in the local frame, so the law
+        :data:`TRANSVERSE`, :data:`TRANSVERSE_PLANAR`). Both parts act in the local frame, so the law
         must be local, and the rows must be decoupled from the other strains
         so that each part stays positive semi-definite.
         """
         if not self.local:
             raise ValueError("split: the strain rows refer to the local frame, "
                              "expected a law with local=True, got local=False")
-        others = [k for k in range(6) if k not in rows]
+        others = [k for k in range(len(self.voigt)) if k not in rows]
         if np.any(self.voigt[np.ix_(rows, others)] != 0):
             raise ValueError(
                 f"split: D couples the strain rows {tuple(rows)} to the others (e.g. an SVK "
@@ -76,13 +112,29 @@ class LinearElasticLaw:
         return 0.5 * np.einsum('ij...,ij...->...', self.stress(E, frame), E)
 
 
-def st_venant_kirchhoff(E, nu, local=False):
+def st_venant_kirchhoff(E, nu, local=False, plane_stress=False):
     """Isotropic St. Venant-Kirchhoff law S = lambda tr(E) I + 2 mu E.
 
-    Isotropy makes the result frame-independent; ``local=True`` only
-    matters when the law is :meth:`~LinearElasticLaw.split`.
+    With ``plane_stress`` the planar law of :func:`plane_stress_voigt` (3 x 3,
+    for 2 x 2 strains) instead of the 3D one. Isotropy makes the result
+    frame-independent; ``local=True`` only matters when the law is
+    :meth:`~LinearElasticLaw.split`.
     """
-    return LinearElasticLaw(isotropic_voigt(E, nu), local=local)
+    voigt = plane_stress_voigt(E, nu) if plane_stress else isotropic_voigt(E, nu)
+    return LinearElasticLaw(voigt, local=local)
+
+
+def _enhanced_split(E, voigt, shear):
+    """``(full, centre)`` of the locking-relieved split of ``voigt`` with the shear moduli ``shear``.
+
+    ``full`` = diag(E, ..., E, shear) over the normal strains and the shear
+    strains, ``centre`` = (normal block of ``voigt``) - E I; both local.
+    """
+    n_normal = len(voigt) - len(shear)
+    full = np.diag([E] * n_normal + list(shear))
+    centre = np.zeros_like(voigt)
+    centre[:n_normal, :n_normal] = voigt[:n_normal, :n_normal] - E * np.eye(n_normal)
+    return LinearElasticLaw(full, local=True), LinearElasticLaw(centre, local=True)
 
 
 def enhanced_continuum(E, nu, k2=1.0, k3=1.0):
@@ -96,10 +148,26 @@ def enhanced_continuum(E, nu, k2=1.0, k3=1.0):
     section centre only. For uniform strain their sum is the isotropic law.
     """
     G = E / (2 * (1 + nu))
-    full = np.diag([E, E, E, G, k2 * G, k3 * G])
-    centre = np.zeros((6, 6))
-    centre[:3, :3] = isotropic_voigt(E, nu)[:3, :3] - E * np.eye(3)
-    return LinearElasticLaw(full, local=True), LinearElasticLaw(centre, local=True)
+    return _enhanced_split(E, isotropic_voigt(E, nu), (G, k2 * G, k3 * G))
+
+
+def planar_enhanced_continuum(E, nu, k=1.0):
+    """The split of :func:`enhanced_continuum` for a planar beam in plane stress.
+
+    Returns ``(full, centre)`` in the local beam frame, order (11, 22, 12):
+    ``full`` = diag(E, E, k G), integrated over the whole section (k the
+    Timoshenko shear factor of 2 E12), and ``centre`` = (normal block of
+    :func:`plane_stress_voigt`) - diag(E, E), integrated at the section
+    centre only. For uniform strain (k = 1) their sum is the plane-stress
+    law; in bending the axial stress is E E11 across the height, the
+    uniaxial modulus of beam theory, instead of E / (1 - nu^2) of the
+    plane-stress law, whose transverse strain E22 is constant across the
+    height of a 2232 element (r_x2 does not depend on x2) and cannot relieve
+    it (Poisson locking; planar version of Nachbagauer, Gruber and Gerstmayr,
+    J. Comput. Nonlinear Dyn. 8 (2013) 021004).
+    """
+    G = E / (2 * (1 + nu))
+    return _enhanced_split(E, plane_stress_voigt(E, nu), (k * G,))
 
 
 def torsion_correction(E, nu, J, second_moments, k2=1.0, k3=1.0):

@@ -7,6 +7,7 @@ import pytest
 from skfem import MeshLine1
 
 from ancf_fem import Beam, Material, RectangularSection, circular_arc, straight_beam
+from ancf_fem.elements import ElementBeamANCF3243, ElementBeamANCF3333
 
 DATA = Path(__file__).parent / "data"
 SECTION = RectangularSection(height=0.05, width=0.03)
@@ -14,18 +15,22 @@ STEEL = Material(E=2.1e11, nu=0.3, rho=7850.0)
 STEEL_NU0 = Material(E=2.1e11, nu=0.0, rho=7850.0)
 
 
-def straight(n_elements=3, material=STEEL, **kwargs):
+def straight(n_elements=3, material=STEEL, element=None, **kwargs):
     """A straight beam of length 1 along a skew direction (the library's default model)."""
     mesh = MeshLine1.init_tensor(np.linspace(0.0, 1.0, n_elements + 1))
     e0 = straight_beam(mesh, origin=(0.1, -0.2, 0.3), direction=(1.0, 2.0, -0.5),
-                       section_axis=(0.0, 0.0, 1.0))
-    return Beam(mesh, e0, SECTION, material, **kwargs)
+                       section_axis=(0.0, 0.0, 1.0), element=element)
+    return Beam(mesh, e0, SECTION, material, element=element, **kwargs)
 
 
-def curved(n_elements=3, material=STEEL, **kwargs):
+def curved(n_elements=3, material=STEEL, element=None, **kwargs):
     """A quarter circle of radius 1 (the library's default model)."""
-    mesh, e0 = circular_arc(1.0, np.pi / 2, n_elements)
-    return Beam(mesh, e0, SECTION, material, **kwargs)
+    mesh, e0 = circular_arc(1.0, np.pi / 2, n_elements, element=element)
+    return Beam(mesh, e0, SECTION, material, element=element, **kwargs)
+
+
+#: The fully parameterized 3D beam elements: keyword ``element`` of straight() / curved().
+ELEMENTS = {"3243": ElementBeamANCF3243(), "3333": ElementBeamANCF3333()}
 
 
 #: Every elastic model of the 3243 beam, each named in full: keyword arguments of
@@ -56,15 +61,23 @@ def rotation(quaternion):
 def rigidly_moved(beam, R, c):
     """Coordinates of the reference beam after the rigid motion x -> R x + c.
 
-    Positions move with R and c, gradients rotate with R (12 numbers per node).
+    Positions move with R and c, gradients rotate with R.
     """
-    nodal = beam.e0.reshape(-1, 4, 3) @ R.T
+    nodal = beam.e0.reshape(-1, len(beam.nodal_vectors), 3) @ R.T
     nodal[:, 0] += c
     return nodal.ravel()
 
 
-def deformed(beam, amplitude=0.05, seed=0):
-    """A large, smooth, non-rigid state: a rigid motion plus random nodal perturbations."""
+def deformed(beam, amplitude=None, seed=0):
+    """A large, smooth, non-rigid state: a rigid motion plus random nodal perturbations.
+
+    Default amplitude 0.05, and a quarter of it for a 3333 beam: its axial
+    gradient is a difference of three positions over half an element, so the same
+    perturbation strains it about 4 times more.
+    """
+    if amplitude is None:
+        is_3333 = isinstance(getattr(beam, "scalar_element", None), ElementBeamANCF3333)
+        amplitude = 0.0125 if is_3333 else 0.05
     rng = np.random.default_rng(seed)
     e = rigidly_moved(beam, rotation(rng.standard_normal(4)), rng.standard_normal(3))
     return e + amplitude * rng.standard_normal(beam.n_dofs)

@@ -24,7 +24,7 @@ from skfem import MeshHex, asm
 from ancf_fem import Material, RigidBody, SolidBody, System, forms
 from ancf_fem.solvers import Checkpoint, EnergyConserving, Scheme, integrate
 
-from conftest import MODELS, central_differences, curved, deformed, straight
+from conftest import ELEMENTS, MODELS, central_differences, curved, deformed, straight
 from dynamics_problems import Oscillator, Pendulum
 
 sys.path.insert(0, str(Path(__file__).parents[1] / "demos"))
@@ -39,16 +39,17 @@ def solid():
 
 
 BODIES = {**{f"straight-{name}": (straight, kw) for name, kw in MODELS.items()},
-          "curved-ecm-nodal": (curved, MODELS["ecm-nodal"]), "solid-hex2": (solid, {})}
+          "curved-ecm-nodal": (curved, MODELS["ecm-nodal"]), "solid-hex2": (solid, {}),
+          "3333-curved-ecm-nodal": (curved, {**MODELS["ecm-nodal"], "element": ELEMENTS["3333"]})}
 
 
-def two_states(body, amplitude=0.05):
+def two_states(body):
     """Two large, different, admissible states (random smooth perturbations)."""
     if isinstance(body, SolidBody):
         rng = np.random.default_rng(3)
-        return (body.e0 + amplitude * 0.1 * rng.standard_normal(body.n_dofs),
-                body.e0 + amplitude * 0.1 * rng.standard_normal(body.n_dofs))
-    return deformed(body, amplitude, seed=1), deformed(body, amplitude, seed=2)
+        return (body.e0 + 0.005 * rng.standard_normal(body.n_dofs),
+                body.e0 + 0.005 * rng.standard_normal(body.n_dofs))
+    return deformed(body, seed=1), deformed(body, seed=2)
 
 
 @pytest.fixture(scope="module", params=sorted(BODIES))

@@ -1,4 +1,4 @@
-"""Form-level tests of the elastic forms on straight and curved 3243 beams."""
+"""Form-level tests of the elastic forms on straight and curved 3243 and 3333 beams."""
 
 import numpy as np
 import pytest
@@ -7,10 +7,13 @@ from skfem import asm
 
 from ancf_fem import forms
 
-from conftest import MODELS, central_differences, curved, deformed, rigidly_moved, rotation, straight
+from conftest import (ELEMENTS, MODELS, central_differences, curved, deformed, rigidly_moved,
+                      rotation, straight)
 
-BEAMS = {f"{name} {model}": build(**kwargs) for name, build in
-         (("straight", straight), ("curved", curved)) for model, kwargs in MODELS.items()}
+BEAMS = {f"{element} {name} {model}": build(element=ELEMENTS[element], **kwargs)
+         for element in ELEMENTS for name, build in (("straight", straight), ("curved", curved))
+         for model, kwargs in MODELS.items()}
+each_element = pytest.mark.parametrize("element", sorted(ELEMENTS))
 # Internal forces are sums of stresses ~ E |E| times gradients ~ 1/l; with
 # strains at the round-off level (~1e-15 for O(1) coordinates) a rigid state
 # leaves forces ~ 1e-15 E A / l: allow 1e-12 E A (n = 3 elements, l >= 1/3).
@@ -37,10 +40,11 @@ def test_rigid_motion_gives_zero_strain_and_force(name, quaternion, translation)
     assert abs(beam.strain_energy(e)) < 1e-20 * scale
 
 
+@each_element
 @pytest.mark.parametrize("build", [straight, curved])
 @pytest.mark.parametrize("model", sorted(MODELS))
-def test_tangent_matches_central_differences(build, model):
-    beam = build(**MODELS[model])
+def test_tangent_matches_central_differences(element, build, model):
+    beam = build(element=ELEMENTS[element], **MODELS[model])
     e = deformed(beam)
     K = beam.internal_force_and_tangent(e)[1].toarray()
     # f is a cubic polynomial in e: the central difference errs by h^2 f'''/6
@@ -49,7 +53,10 @@ def test_tangent_matches_central_differences(build, model):
                                atol=1e-7 * np.abs(K).max())
 
 
-def test_internal_force_is_energy_gradient(beam):
+@each_element
+@pytest.mark.parametrize("build", [straight, curved])
+def test_internal_force_is_energy_gradient(element, build):
+    beam = build(element=ELEMENTS[element])
     e = deformed(beam)
     f = beam.internal_force(e)
     # U is quartic in e: the central difference errs by h^2 U'''/6 plus eps |U| / h.
@@ -57,20 +64,22 @@ def test_internal_force_is_energy_gradient(beam):
                                atol=1e-7 * np.abs(f).max())
 
 
+@each_element
 @pytest.mark.parametrize("build", [straight, curved])
 @pytest.mark.parametrize("model", sorted(MODELS))
-def test_tangent_is_symmetric(build, model):
-    beam = build(**MODELS[model])
+def test_tangent_is_symmetric(element, build, model):
+    beam = build(element=ELEMENTS[element], **MODELS[model])
     K = beam.internal_force_and_tangent(deformed(beam))[1].toarray()
     assert np.abs(K - K.T).max() < 1e-13 * np.abs(K).max()
 
 
+@each_element
 @pytest.mark.parametrize("build", [straight, curved])
 @pytest.mark.parametrize("model", sorted(MODELS))
-def test_clamped_reference_tangent_is_positive_definite(build, model):
+def test_clamped_reference_tangent_is_positive_definite(element, build, model):
     """No zero-energy or indefinite modes, also with split integration rules."""
     from ancf_fem.model.constraints import clamp
-    beam = build(**MODELS[model])
+    beam = build(element=ELEMENTS[element], **MODELS[model])
     K = beam.internal_force_and_tangent(beam.e0)[1].toarray()
     free = beam.basis.complement_dofs(clamp(beam, 0))
     eigenvalues = np.linalg.eigvalsh(K[np.ix_(free, free)])
@@ -81,13 +90,14 @@ def test_clamped_reference_tangent_is_positive_definite(build, model):
 def translational_mass(beam):
     """u^T M u for the unit x translation u (r_x = 1 at every node)."""
     ones = np.zeros(beam.n_dofs)
-    ones[0::12] = 1.0
+    ones[0::len(beam.nodal_vectors) * 3] = 1.0
     return ones @ beam.mass_matrix() @ ones
 
 
-def test_total_mass_is_density_times_volume():
+@each_element
+def test_total_mass_is_density_times_volume(element):
     # Straight reference: det J0 = 1 and the 4 x 2 x 2 rule is exact.
-    beam = straight()
+    beam = straight(element=ELEMENTS[element])
     volume = beam.section.area * 1.0
     assert translational_mass(beam) == pytest.approx(beam.material.rho * volume, rel=1e-12)
 
@@ -105,8 +115,9 @@ def test_curved_mass_converges_to_density_times_arc_volume():
     assert np.all(np.abs(orders - 2) < 0.1), orders
 
 
+@each_element
 @pytest.mark.parametrize("model", sorted(MODELS))
-def test_uniform_stretch_patch(model):
+def test_uniform_stretch_patch(element, model):
     """A uniform axial stretch 1 + eps (nu = 0, sections unchanged) is represented
     exactly: E11 = ((1 + eps)^2 - 1)/2 everywhere, and the only nodal forces are
     the end forces -+ E E11 (1 + eps) A along the axis."""
@@ -114,20 +125,23 @@ def test_uniform_stretch_patch(model):
     from ancf_fem import Beam, straight_beam
     from conftest import SECTION, STEEL_NU0
     kwargs = {k: v for k, v in MODELS[model].items() if k != "material"}
+    element = ELEMENTS[element]
     mesh = MeshLine1.init_tensor(np.linspace(0.0, 1.0, 4))
-    beam = Beam(mesh, straight_beam(mesh), SECTION, STEEL_NU0, **kwargs)
+    beam = Beam(mesh, straight_beam(mesh, element=element), SECTION, STEEL_NU0, element=element,
+                **kwargs)
     eps = 0.2
-    nodal = beam.e0.reshape(-1, 4, 3).copy()
+    nodal = beam.e0.reshape(-1, len(beam.nodal_vectors), 3).copy()
     nodal[:, 0, 0] *= 1 + eps  # positions x -> (1 + eps) x
-    nodal[:, 1, 0] *= 1 + eps  # r_x1 = (1 + eps, 0, 0)
+    if "r_x1" in beam.nodal_vectors:
+        nodal[:, 1, 0] *= 1 + eps  # r_x1 = (1 + eps, 0, 0)
     e = nodal.ravel()
     E = forms.green_lagrange(beam.basis.interpolate(e).grad)
     expected = np.zeros((3, 3))
     expected[0, 0] = ((1 + eps) ** 2 - 1) / 2
     assert np.abs(E - expected[:, :, None, None]).max() < 1e-14
     force = STEEL_NU0.E * expected[0, 0] * (1 + eps) * SECTION.area
-    f = beam.internal_force(e).reshape(-1, 4, 3)
+    f = beam.internal_force(e).reshape(-1, len(beam.nodal_vectors), 3)
     reference = np.zeros_like(f)
-    reference[0, 0, 0], reference[-1, 0, 0] = -force, force
+    reference[0, 0, 0], reference[mesh.p.shape[1] - 1, 0, 0] = -force, force
     # Shear factors only scale shear terms, which vanish here.
     np.testing.assert_allclose(f, reference, atol=1e-12 * force)

@@ -2,10 +2,13 @@
 
 import meshio
 import numpy as np
+import pytest
 
 from ancf_fem.model.io import beam_volume_mesh, write_vtu
 
-from conftest import deformed, straight
+from conftest import ELEMENTS, deformed, straight
+
+each_element = pytest.mark.parametrize("element", sorted(ELEMENTS))
 
 
 def hexahedron_volume(corners):
@@ -14,8 +17,9 @@ def hexahedron_volume(corners):
     return abs(np.dot(np.cross(a, b), d))
 
 
-def test_reference_mesh_fills_the_beam_volume():
-    beam = straight(3)
+@each_element
+def test_reference_mesh_fills_the_beam_volume(element):
+    beam = straight(3, element=ELEMENTS[element])
     points, cells = beam_volume_mesh(beam, beam.e0, n_subdivisions=2)
     assert cells.shape == (3 * 2, 8)
     volume = sum(hexahedron_volume(points[c]) for c in cells)
@@ -23,8 +27,9 @@ def test_reference_mesh_fills_the_beam_volume():
     assert np.isclose(volume, beam.section.area * 1.0, rtol=1e-12)
 
 
-def test_write_and_read_back(tmp_path):
-    beam = straight(3)
+@each_element
+def test_write_and_read_back(tmp_path, element):
+    beam = straight(3, element=ELEMENTS[element])
     e = deformed(beam)
     path = tmp_path / "beam.vtu"
     write_vtu(beam, e, path, n_subdivisions=3)

@@ -6,10 +6,11 @@ from skfem import MeshLine1
 
 from ancf_fem import Beam, Material, RectangularSection, straight_beam
 from ancf_fem.model.constraints import clamp, free_coordinates
-from ancf_fem.model.moments import moment_force, nodal_moment, spin_matrix, tangent_moment
+from ancf_fem.model.moments import (moment_force, nodal_moment, section_frame, spin_matrix,
+                                    tangent_moment)
 from ancf_fem.solvers.static import solve_static
 
-from conftest import central_differences, rotation
+from conftest import ELEMENTS, central_differences, deformed, rigidly_moved, rotation, straight
 
 RNG = np.random.default_rng(7)
 GRADIENTS = [np.eye(3) + 0.3 * RNG.standard_normal((3, 3)) for _ in range(5)]  # invertible J
@@ -100,6 +101,54 @@ def test_state_load_is_checked():
                      state_load=lambda e: (np.zeros(3), None))
     with pytest.raises(ValueError, match="^moment: expected"):
         nodal_moment(beam, -1, (1.0, 2.0))
+    with pytest.raises(ValueError, match=r"^kind: expected one of \('dead', 'follower'\), got 'fixed'"):
+        nodal_moment(beam, -1, (1.0, 2.0, 3.0), kind="fixed")
+
+
+# --- follower moments ---------------------------------------------------------------------------
+
+@pytest.mark.parametrize("J", GRADIENTS)
+def test_section_frame_is_orthonormal_rotates_rigidly_and_has_the_fd_derivative(J):
+    Q, dQ = section_frame(J)
+    np.testing.assert_allclose(Q.T @ Q, np.eye(3), atol=1e-15)
+    assert np.linalg.det(Q) == pytest.approx(1.0, abs=1e-15)
+    R = rotation(RNG.standard_normal(4))
+    np.testing.assert_allclose(section_frame(R @ J)[0], R @ Q, atol=1e-15)
+    # Q is smooth in J (|J| ~ 1): truncation h^2 |Q'''| / 6 ~ 1e-12, round-off eps / h ~ 1e-10.
+    differences = central_differences(lambda x: section_frame(x.reshape(3, 3))[0].ravel(),
+                                      J.ravel())
+    np.testing.assert_allclose(differences, dQ.reshape(9, 9), atol=1e-8)
+
+
+@pytest.mark.parametrize("element", sorted(ELEMENTS))
+def test_follower_moment_jacobian_matches_central_differences(element):
+    beam = straight(2, element=ELEMENTS[element])
+    load = nodal_moment(beam, -1, (0.3, -0.2, 1.0), kind="follower")
+    e = deformed(beam)
+    dQ = load(e)[1].toarray()
+    np.testing.assert_allclose(central_differences(lambda x: load(x)[0], e), dQ,
+                               atol=1e-7 * np.abs(dQ).max())
+
+
+@pytest.mark.parametrize("element", sorted(ELEMENTS))
+def test_follower_moment_turns_with_a_rigid_rotation_and_the_dead_one_does_not(element):
+    beam = straight(2, element=ELEMENTS[element])
+    M = np.array([0.3, -0.2, 1.0])
+    R = rotation(RNG.standard_normal(4))
+    e = rigidly_moved(beam, R, RNG.standard_normal(3))
+    follower = nodal_moment(beam, -1, M, kind="follower")(e)[0]
+    np.testing.assert_allclose(follower, nodal_moment(beam, -1, R @ M)(e)[0],
+                               atol=1e-14 * np.abs(follower).max())
+    assert np.abs(follower - nodal_moment(beam, -1, M)(e)[0]).max() > 0.1 * np.abs(follower).max()
+
+
+def test_follower_and_dead_moments_agree_in_plane_bending():
+    """M normal to the plane of bending: the section frame turns about M, which it keeps."""
+    beam, result = end_moment(8, 0.25 * 2 * np.pi * EI)  # a quarter circle, dead moment
+    M = (0.0, 0.0, 0.25 * 2 * np.pi * EI)
+    dead, follower = (nodal_moment(beam, -1, M, kind)(result.e)[0] for kind in ("dead", "follower"))
+    # Equal up to the round-off of the frame products Q(J) Q(J0)^T M (measured 2.6e-14 |Q|).
+    np.testing.assert_allclose(follower, dead, atol=1e-13 * np.abs(dead).max())
 
 
 # --- cables: the moment on the tangent ---------------------------------------------------------

@@ -22,6 +22,7 @@ import pytest
 from skfem import MeshLine1, asm, condense, solve
 
 from ancf_fem import Beam, Material, RectangularSection, forms, straight_beam
+from ancf_fem.elements import ElementBeamANCF3333
 from ancf_fem.model.constraints import clamp, free_coordinates
 from ancf_fem.solvers.static import solve_static
 from ancf_fem.stability import inertia
@@ -33,18 +34,25 @@ STRIP = RectangularSection(height=0.04, width=0.01)  # 4:1
 LENGTH = 1.0
 
 
-def strip(n_elements=16, length=LENGTH, section=STRIP, material=STEEL, **model):
+def strip(n_elements=16, length=LENGTH, section=STRIP, material=STEEL, element=None, **model):
     """A straight cantilever along x, r_x2 = y (the long side), r_x3 = z."""
     mesh = MeshLine1.init_tensor(np.linspace(0.0, length, n_elements + 1))
-    return Beam(mesh, straight_beam(mesh), section, material, **model)
+    return Beam(mesh, straight_beam(mesh, element=element), section, material, element=element,
+                **model)
+
+
+def tip_section_dofs(beam):
+    """Global indices of r_x2.z and r_x3.y at the tip node."""
+    tip = beam.node_size * (beam.n_nodes - 1)
+    return (tip + 3 * beam.nodal_vectors.index("r_x2") + 2,
+            tip + 3 * beam.nodal_vectors.index("r_x3") + 1)
 
 
 def tip_torque(beam, T):
     """Generalized forces of a torque T about x at the tip: (T/2) e3 on r_x2, -(T/2) e2 on r_x3."""
     f = np.zeros(beam.n_dofs)
-    tip = 12 * (beam.n_nodes - 1)
-    f[tip + 8] = T / 2   # r_x2.z
-    f[tip + 10] = -T / 2  # r_x3.y
+    x2z, x3y = tip_section_dofs(beam)
+    f[x2z], f[x3y] = T / 2, -T / 2
     return f
 
 
@@ -56,9 +64,9 @@ def linear_solution(beam, f):
 
 def tip_twist(beam, e):
     """Small rotation of the tip section about x: (dr_x2.z - dr_x3.y) / 2 (linear solutions)."""
-    tip = 12 * (beam.n_nodes - 1)
+    x2z, x3y = tip_section_dofs(beam)
     u = e - beam.e0
-    return 0.5 * (u[tip + 8] - u[tip + 10])
+    return 0.5 * (u[x2z] - u[x3y])
 
 
 def twist_ratio(beam, T=1.0):
@@ -144,6 +152,16 @@ def test_strip_twists_by_saint_venant_with_the_correction(model):
     plain = strip(**model)
     k = model.get("shear_factors", STRIP.shear_factors(STEEL.nu))
     assert twist_ratio(plain) == pytest.approx(element_torsion_factor(STRIP, k), rel=2e-3)
+
+
+def test_the_3333_strip_twists_by_saint_venant_with_the_correction():
+    """The 3333's section field is linear in (x2, x3) too: the same correction applies.
+    Measured 1.00052 with it and 0.23380 without (the 3243: 1.00017, 0.23347)."""
+    element = ElementBeamANCF3333()
+    assert twist_ratio(strip(torsion="saint-venant", element=element)) == pytest.approx(1.0, abs=1e-3)
+    k = STRIP.shear_factors(STEEL.nu)
+    assert twist_ratio(strip(element=element)) == pytest.approx(element_torsion_factor(STRIP, k),
+                                                                rel=3e-3)
 
 
 def test_square_twist_of_the_princeton_beam():

@@ -1,14 +1,12 @@
 """The fully parameterized two-node 3D ANCF beam element (digit code 3243)."""
 
 import numpy as np
-from skfem.element import DiscreteField, Element
-from skfem.refdom import RefLine
-
 from ..local_points import local_points
+from .beam_element import ElementBeamANCF
 from .hermite_cubic import hermite_cubic
 
 
-class ElementBeamANCF3243(Element):
+class ElementBeamANCF3243(ElementBeamANCF):
     """Fully parameterized 3D ANCF beam, digit code 3243 (seed paper eq. 2-3).
 
     3 dimensions, 2 nodes, 4 vectors per node, 3 components: 24 coordinates
@@ -40,8 +38,13 @@ class ElementBeamANCF3243(Element):
     maxdeg = 3
     dofnames = ["u", "u_x1", "u_x2", "u_x3"]
     doflocs = np.array([[0.0]] * 4 + [[1.0]] * 4)
-    refdom = RefLine
     n_shape_functions = 8
+    #: Names of the nodal vectors, in DOF order.
+    nodal_vectors = ("r", "r_x1", "r_x2", "r_x3")
+    #: Smallest (n_axial, n_section) Gauss rule without zero-energy modes besides rigid motion.
+    minimum_rule = (3, 2)
+    #: The axial points where the interpolation of the section gradients is exact, with weights.
+    nodal_rule = (np.array([0.0, 1.0]), np.array([0.5, 0.5]))
 
     def shape_function(self, i, X, lengths):
         """Value of s_{i+1} and its derivatives with respect to (xi, x2, x3).
@@ -51,8 +54,6 @@ class ElementBeamANCF3243(Element):
         value (n_elements, n_points) and the derivatives (3, n_elements,
         n_points).
         """
-        if not 0 <= i < self.n_shape_functions:
-            self._index_error()
         X = local_points(X)
         shape = (len(lengths), X.shape[-1])
         xi, x2, x3 = (np.broadcast_to(X[k], shape) for k in range(3))
@@ -73,11 +74,3 @@ class ElementBeamANCF3243(Element):
                       linear if kind == 2 else np.zeros(shape),
                       linear if kind == 3 else np.zeros(shape))
         return value, np.array(dvalue)
-
-    def gbasis(self, mapping, X, i, tind=None):
-        """Global basis: grad = DF^-T d/d(xi, x2, x3), DF = dX/d(xi, x2, x3)."""
-        lengths = mapping.element_lengths(tind)
-        value, dvalue = self.shape_function(i, X, lengths)
-        invDF = mapping.invDF(X, tind)
-        return (DiscreteField(value=value,
-                              grad=np.einsum('ij...,i...->j...', invDF, dvalue)),)

@@ -7,8 +7,10 @@ material, a constant mass matrix and an assembler of its elastic terms. The
 element family supplies its specifics in a subclass: the names of the nodal
 vectors, the quadrature rules, the local point of a body point (the section
 coordinates of a beam), the mass density per parameter volume and the
-assembler (:class:`~ancf_fem.model.beam.Beam` for the 3243,
-:class:`~ancf_fem.model.cable.Cable` for the cables).
+assembler: :class:`~ancf_fem.model.cable.Cable` for the cables, and the
+fully parameterized beams of :mod:`ancf_fem.model.continuum_beam`
+(:class:`~ancf_fem.model.beam.Beam` for the 3243 and the 3333,
+:class:`~ancf_fem.model.planar_beam.PlanarBeam` for the planar 2232).
 """
 
 import numpy as np
@@ -186,7 +188,15 @@ class ANCFBody:
                                                   self.node_size * k + np.arange(self.dim))),
                              shape=(self.dim, self.n_dofs))
 
+    def point_name(self, point):
+        """``"node 3"``, or for a point after the mesh nodes (the interior DOFs of the
+        3333: one middle node per element) ``"the middle node of element 0"``."""
+        if point < self.n_nodes:
+            return f"node {point}"
+        return f"the middle node of element {point - self.n_nodes}"
+
     def dof_label(self, dof):
         """``"node 3 r_x.y"``: the node, nodal vector and component of a global DOF."""
-        node, rest = divmod(int(dof), self.node_size)
-        return f"node {node} {self.nodal_vectors[rest // self.dim]}.{'xyz'[rest % self.dim]}"
+        point, rest = divmod(int(dof), self.node_size)
+        return (f"{self.point_name(point)} {self.nodal_vectors[rest // self.dim]}."
+                f"{'xyz'[rest % self.dim]}")

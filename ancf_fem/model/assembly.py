@@ -1,12 +1,12 @@
 """Structured fast path for the elastic force and tangent of vector bases.
 
-For a basis ``ElementVector(e, dim=3)`` the shape-function matrix is
-S = s (x) I3, so the position gradient is F = sum_i x_i (x) grad s_i with
-the nodal 3-vectors x_i. The kernel below evaluates the internal force
-int (F S) : grad v and the tangent int (grad du S + F dS) : grad v of
-:mod:`ancf_fem.forms.elasticity` for all elements at once with the scalar
-gradients only (the stock form loop calls the form once per pair of the
-3n vector functions). It reproduces the form assembly to round-off and keeps
+For a basis ``ElementVector(e, dim=d)`` (d = 3, or 2 for a planar body)
+the shape-function matrix is S = s (x) I_d, so the position gradient is
+F = sum_i x_i (x) grad s_i with the nodal d-vectors x_i. The kernel below
+evaluates the internal force int (F S) : grad v and the tangent
+int (grad du S + F dS) : grad v of :mod:`ancf_fem.forms.elasticity` for all
+elements at once with the scalar gradients only (the stock form loop calls
+the form once per pair of the d n vector functions). It reproduces the form assembly to round-off and keeps
 the sparsity pattern fixed. :class:`FormAssembler` sums the stock assembly of
 forms: the reference path of elements with their own kernel (the cables,
 :mod:`ancf_fem.model.cable_assembly`).
@@ -17,36 +17,37 @@ from scipy.sparse import csr_matrix
 from skfem import asm
 
 from ..errors import InadmissibleStateError
-from ..forms.strain import VOIGT_PAIRS
+from ..forms.strain import voigt_pairs
 from ..mapping import nodal_vectors
 
-_P, _Q = np.array(VOIGT_PAIRS).T
 
-
-def _symmetric_index():
-    """Index into a Voigt vector giving the 3 x 3 symmetric tensor."""
-    index = np.empty((3, 3), dtype=int)
-    for k, (i, j) in enumerate(VOIGT_PAIRS):
+def _symmetric_index(dim):
+    """Index into a Voigt vector giving the dim x dim symmetric tensor."""
+    index = np.empty((dim, dim), dtype=int)
+    for k, (i, j) in enumerate(voigt_pairs(dim)):
         index[i, j] = index[j, i] = k
     return index
 
 
-_SYMMETRIC = _symmetric_index()
-
-
 class _Term:
-    """One (law, basis) pair: scalar gradients, weights and Voigt matrix."""
+    """One (law, basis) pair: scalar gradients, weights, Voigt matrix and its index pairs."""
 
     def __init__(self, law, basis, frame):
-        n_scalar = basis.Nbfun // 3
-        # Vector function 3 i is s_i e_1: its gradient row 0 is grad s_i.
-        G = np.stack([basis.basis[3 * i][0].grad[0] for i in range(n_scalar)])
+        dim = basis.elem.dim
+        if law.dim != dim:
+            raise ValueError(f"law: expected a law for {dim}D strains on this {dim}D basis, got a "
+                             f"{len(law.voigt)} x {len(law.voigt)} Voigt matrix ({law.dim}D)")
+        n_scalar = basis.Nbfun // dim
+        # Vector function d i is s_i e_1: its gradient row 0 is grad s_i.
+        G = np.stack([basis.basis[dim * i][0].grad[0] for i in range(n_scalar)])
         if law.local:
             # Material gradients in the local frame: Q^T grad s_i.
             G = np.einsum('ai...,na...->ni...', frame, G)
         self.G = np.ascontiguousarray(np.transpose(G, (2, 3, 1, 0)))  # (t, q, b, i)
         self.dx = basis.dx[..., None, None]
         self.D = law.voigt
+        self.P, self.Q = np.array(voigt_pairs(dim)).T
+        self.symmetric = _symmetric_index(dim)
 
 
 def _flat(A):
@@ -93,6 +94,9 @@ class StructuredAssembler:
     at that basis' points (used by local laws, may be None otherwise). All
     bases share the same mesh and Dofs. ``inadmissible_note`` is appended to
     the message of an inadmissible state (what the model knows about it).
+    The dimension d (3, or 2 for a planar body) is that of the vector basis,
+    ``basis.elem.dim``; the laws must be d-dimensional (6 x 6 or 3 x 3 Voigt
+    matrices).
     """
 
     def __init__(self, terms, inadmissible_note=""):
@@ -100,23 +104,25 @@ class StructuredAssembler:
         basis = terms[0][1]
         self.n_dofs = basis.N
         self.element_dofs = basis.element_dofs
-        self.n_scalar = basis.Nbfun // 3
+        self.dim = basis.elem.dim
+        self.n_scalar = basis.Nbfun // self.dim
         self.terms = [_Term(*term) for term in terms]
         self.scatter = ElementScatter(self.element_dofs, self.n_dofs)
 
     def _gradient(self, term, x, elements=slice(None)):
-        """F = sum_i x_i (x) grad s_i at every point: (t, q, 3, 3)."""
+        """F = sum_i x_i (x) grad s_i at every point: (t, q, d, d)."""
         return np.swapaxes(x, 1, 2)[:, None] @ np.swapaxes(term.G[elements], 2, 3)
 
     @staticmethod
     def _strain(F):
-        """Green-Lagrange strain E = (F^T F - I)/2: (t, q, 3, 3)."""
-        return 0.5 * (np.swapaxes(F, 2, 3) @ F - np.eye(3))
+        """Green-Lagrange strain E = (F^T F - I)/2: (t, q, d, d)."""
+        return 0.5 * (np.swapaxes(F, 2, 3) @ F - np.eye(F.shape[-1]))
 
     @staticmethod
     def _stress(term, E):
-        """S = D E: (t, q, 3, 3)."""
-        return ((E[..., _P, _Q] * (2 - (_P == _Q))) @ term.D.T)[..., _SYMMETRIC]
+        """S = D E: (t, q, d, d)."""
+        P, Q = term.P, term.Q
+        return ((E[..., P, Q] * (2 - (P == Q))) @ term.D.T)[..., term.symmetric]
 
     def _state(self, term, x, x_previous, elements):
         """(F_left, F, S, factor) of the force int (F_left S) : grad v and its tangent.
@@ -136,8 +142,15 @@ class StructuredAssembler:
         return 0.5 * (F + F_previous), F, self._stress(term, E_average), 0.5
 
     def _check_admissible(self, F):
-        """Raise InadmissibleStateError unless det F > 0 at every point (det = F_0 . F_1 x F_2)."""
-        det = np.einsum('...i,...i->...', F[..., 0], np.cross(F[..., 1], F[..., 2]))
+        """Raise InadmissibleStateError unless det F > 0 at every point.
+
+        det = F_0 . F_1 x F_2 for the columns F_k in 3D, F_00 F_11 - F_01 F_10
+        in the plane.
+        """
+        if F.shape[-1] == 2:
+            det = F[..., 0, 0] * F[..., 1, 1] - F[..., 0, 1] * F[..., 1, 0]
+        else:
+            det = np.einsum('...i,...i->...', F[..., 0], np.cross(F[..., 1], F[..., 2]))
         if not np.all(det > 0):
             t, q = np.unravel_index(np.argmin(np.where(np.isnan(det), -np.inf, det)), det.shape)
             raise InadmissibleStateError(
@@ -173,16 +186,17 @@ class StructuredAssembler:
         return energy
 
     def _strain_matrix(self, G, F):
-        """B[v, (i, a)] = dE_v / dx_ia with dE = sym(F^T (e_a (x) grad s_i)): (t, q, 6, n)."""
-        B = np.empty(G.shape[:2] + (6, self.n_scalar, 3))
-        for v, (p, r) in enumerate(VOIGT_PAIRS):
+        """B[v, (i, a)] = dE_v / dx_ia with dE = sym(F^T (e_a (x) grad s_i)): (t, q, 6 or 3, n)."""
+        pairs = voigt_pairs(self.dim)
+        B = np.empty(G.shape[:2] + (len(pairs), self.n_scalar, self.dim))
+        for v, (p, r) in enumerate(pairs):
             B[..., v, :, :] = G[..., r, :, None] * F[..., None, :, p]
             if p != r:
                 B[..., v, :, :] += G[..., p, :, None] * F[..., None, :, r]
-        return B.reshape(G.shape[:2] + (6, 3 * self.n_scalar))
+        return B.reshape(G.shape[:2] + (len(pairs), self.dim * self.n_scalar))
 
     def element_tangents(self, e, elements=slice(None), previous=None):
-        """Element forces (t, n_scalar, 3) and tangents (t, n, n) of the selected ``elements``.
+        """Element forces (t, n_scalar, d) and tangents (t, n, n) of the selected ``elements``.
 
         With ``previous`` (the coordinates e_n of the last step) the force is
         the discrete gradient f(e_n, e) of :meth:`discrete_gradient_force_and_tangent`
@@ -190,10 +204,10 @@ class StructuredAssembler:
         """
         x = self._nodal(e)[elements]
         x_previous = None if previous is None else self._nodal(previous)[elements]
-        n_elements, n = x.shape[0], 3 * self.n_scalar
-        f = np.zeros((n_elements, self.n_scalar, 3))
+        n_elements, n = x.shape[0], self.dim * self.n_scalar
+        f = np.zeros((n_elements, self.n_scalar, self.dim))
         K = np.zeros((n_elements, n, n))
-        blocks = K.reshape(n_elements, self.n_scalar, 3, self.n_scalar, 3)
+        blocks = K.reshape(n_elements, self.n_scalar, self.dim, self.n_scalar, self.dim)
         for term in self.terms:
             F_left, F, S, factor = self._state(term, x, x_previous, elements)
             f += self._force(term, F_left, S, elements)
@@ -202,7 +216,7 @@ class StructuredAssembler:
             B_left = B if F_left is F else self._strain_matrix(G, F_left)
             K += np.swapaxes(_flat(B_left), 1, 2) @ _flat((term.D @ B) * (factor * dx))
             geometric = np.swapaxes(_flat((S @ G) * (factor * dx)), 1, 2) @ _flat(G)
-            for a in range(3):
+            for a in range(self.dim):
                 blocks[:, :, a, :, a] += geometric
         return f, K
 

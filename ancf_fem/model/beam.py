@@ -1,35 +1,22 @@
-"""A 3243 ANCF beam model: mesh, reference geometry, section, material, forms."""
+"""A fully parameterized 3D ANCF beam model (3243 or 3333): mesh, reference geometry, section, material, forms."""
 
 import numpy as np
-import scipy.sparse as sp
-from skfem import ElementVector, MeshLine1, asm
+from skfem import ElementVector, MeshLine1
 
 from .. import forms
-from .ancf_body import ANCFBody
-from .assembly import StructuredAssembler
-from .constraints import node_index
+from .continuum_beam import ContinuumBeam, check_options
 from .rigid_modes import rigid_motion_modes, skew
 from ..elements import ElementBeamANCF3243
-from ..mapping import MappingANCF, nodal_vectors
+from ..elements.beam_element import ElementBeamANCF
 from .material import Material
-from ..quadrature import (ELASTIC_POINTS, axial_gauss, beam_quadrature, centreline_quadrature,
-                         mass_quadrature, nodal_quadrature, tensor_rule)
-from ..stability import inertia
-from ..validation import instance, positive, real, vector3
+from ..quadrature import ELASTIC_POINTS, axial_gauss, tensor_rule
+from ..validation import instance, positive, real
 
-ELASTICITY = ("svk", "ecm")
-TRANSVERSE = ("gauss", "nodal")
 TORSION = (None, "saint-venant")
-#: Names of the four nodal vectors, in DOF order.
-NODAL_VECTORS = ("r", "r_x1", "r_x2", "r_x3")
-#: Allowed deviation of |r_x1|, |r_x2|, |r_x3| from 1 at the nodes of e0.
-GRADIENT_TOLERANCE = 1e-6
-#: Rigid-body motions of one element: its tangent at e0 has exactly this many zero modes.
-RIGID_MODES = 6
 
 
-class Beam(ANCFBody):
-    """A beam of :class:`~ancf_fem.elements.ElementBeamANCF3243` elements.
+class Beam(ContinuumBeam):
+    """A beam of fully parameterized 3D elements: the 3243 (default) or the 3333.
 
     Parameters
     ----------
@@ -37,10 +24,12 @@ class Beam(ANCFBody):
         ``skfem.MeshLine1`` in parameter space: node coordinates are the
         reference arc length x1 (elements must not overlap).
     e0
-        Reference nodal coordinates (12 per node, see :mod:`ancf_fem.model.geometry`):
-        unit gradients r_x1, r_x2, r_x3 at the nodes, and a centreline whose
-        arc length in each element matches the mesh (``geometry_tolerance``).
-        The beam keeps a read-only copy.
+        Reference nodal coordinates (see :mod:`ancf_fem.model.geometry`, whose
+        builders take the ``element``): unit gradients at the element's points
+        (r_x1, r_x2, r_x3 at the nodes of the 3243; r_x2, r_x3 at the nodes and
+        middle nodes of the 3333), and a centreline whose arc length in each
+        element matches the mesh (``geometry_tolerance``). The beam keeps a
+        read-only copy.
     section
         Cross-section, e.g. :class:`~ancf_fem.model.section.RectangularSection`.
     material
@@ -72,7 +61,7 @@ class Beam(ANCFBody):
         Gauss points along the axis and per section direction of the elastic
         forms (default 5 x 3 x 3, exact on straight references). A rule that
         leaves zero-energy modes in an element besides its six rigid-body
-        motions is refused (the 3243 needs at least 3 x 2 x 2).
+        motions is refused (the 3243 needs at least 3 x 2 x 2, the 3333 2 x 2 x 2).
     geometry_tolerance
         Allowed relative mismatch between the arc length of the reference
         centreline in an element and the element's length in the mesh
@@ -88,6 +77,14 @@ class Beam(ANCFBody):
         two more terms), so that a twist rate costs G J; bending and
         transverse shear do not change. Only with ``elasticity="ecm"``. Off by
         default: the textbook element (the Chrono reference) has no correction.
+    element
+        The scalar element: :class:`~ancf_fem.elements.ElementBeamANCF3243`
+        (default; cubic Hermite centreline, C1 slopes, 2 nodes) or
+        :class:`~ancf_fem.elements.ElementBeamANCF3333` (quadratic, 3 nodes,
+        slopes C0 between elements). With ``transverse="nodal"`` the
+        transverse strains are integrated at the element's nodes
+        (``element.nodal_rule``: two-point Lobatto for the 3243, the
+        three-point rule at the 3333's three nodes).
 
     Coordinates ``e`` are absolute nodal positions and gradients (``e0`` in
     the reference state). The fast path (:meth:`internal_force_and_tangent`)
@@ -98,24 +95,17 @@ class Beam(ANCFBody):
 
     def __init__(self, mesh, e0, section, material, elasticity="ecm",
                  shear_factors=None, transverse="nodal", n_axial=ELASTIC_POINTS[0],
-                 n_section=ELASTIC_POINTS[1], geometry_tolerance=1e-2, torsion=None):
+                 n_section=ELASTIC_POINTS[1], geometry_tolerance=1e-2, torsion=None,
+                 element=None):
         instance("mesh", mesh, MeshLine1, "a skfem.MeshLine1")
+        scalar = ElementBeamANCF3243() if element is None else instance(
+            "element", element, ElementBeamANCF,
+            "a fully parameterized 3D beam element such as ElementBeamANCF3243()")
         if not all(hasattr(section, name) for name in ("area", "quadrature", "section_point")):
             raise TypeError("section: expected a cross-section such as RectangularSection, "
                             f"got {type(section).__name__}")
         instance("material", material, Material, "an ancf_fem.Material")
-        if elasticity not in ELASTICITY:
-            raise ValueError(f"elasticity: expected one of {ELASTICITY}, got {elasticity!r}")
-        if transverse not in TRANSVERSE:
-            raise ValueError(f"transverse: expected one of {TRANSVERSE}, got {transverse!r}")
-        if transverse == "nodal" and elasticity == "svk" and material.nu != 0:
-            raise ValueError("transverse: 'nodal' needs strains E22, E33 decoupled from E11, "
-                             "i.e. elasticity='ecm' or nu = 0, got elasticity='svk' with "
-                             f"nu = {material.nu}; pass transverse='gauss' for the textbook "
-                             "element")
-        if shear_factors is not None and elasticity != "ecm":
-            raise ValueError("shear_factors: only used with elasticity='ecm', "
-                             f"got {shear_factors!r} with elasticity={elasticity!r}")
+        check_options(elasticity, transverse, material, "shear_factors", shear_factors)
         if not any(torsion is option or torsion == option for option in TORSION):
             raise ValueError(f"torsion: expected one of {TORSION}, got {torsion!r}")
         if torsion is not None and elasticity != "ecm":
@@ -126,87 +116,24 @@ class Beam(ANCFBody):
             raise TypeError("section: expected a cross-section with torsion_constant, "
                             "second_moments and slope_rule (such as RectangularSection) for "
                             f"torsion={torsion!r}, got {type(section).__name__}")
-        geometry_tolerance = positive("geometry_tolerance", geometry_tolerance)
         self.section = section
-        scalar = ElementBeamANCF3243()
+        self.nodal_vectors = scalar.nodal_vectors
         self._setup(mesh, e0, ElementVector(scalar, dim=3), scalar, material)
-        self.mapping = MappingANCF(mesh, scalar, self._e0, self.dofs)
-        self._check_reference_geometry(geometry_tolerance)
-        self.basis = self._basis(beam_quadrature(section, n_axial, n_section))
-        E, nu = material.E, material.nu
-        if elasticity == "svk":
-            laws = [(forms.st_venant_kirchhoff(E, nu, local=transverse == "nodal"), self.basis)]
-        else:
+        self._reference(geometry_tolerance)
+        ecm, extra = None, []
+        if elasticity == "ecm":
+            E, nu = material.E, material.nu
             k2, k3 = (positive(f"shear_factors[{k}]", f) for k, f in enumerate(
                 _pair("shear_factors",
                       section.shear_factors(nu) if shear_factors is None else shear_factors)))
-            full, centre = forms.enhanced_continuum(E, nu, k2, k3)
-            laws = [(full, self.basis),
-                    (centre, self._basis(centreline_quadrature(section, n_axial)))]
+            ecm = forms.enhanced_continuum(E, nu, k2, k3)
             if torsion is not None:
                 corrections = forms.materials.torsion_correction(
                     E, nu, section.torsion_constant, section.second_moments, k2, k3)
-                laws += [(law, self._basis(tensor_rule(axial_gauss(n_axial), section.slope_rule(axis))))
+                extra = [(law, self._basis(tensor_rule(axial_gauss(n_axial),
+                                                       section.slope_rule(axis))))
                          for law, axis in zip(corrections, (2, 3))]
-        if transverse == "nodal":
-            rest, block = laws[0][0].split(forms.materials.TRANSVERSE)
-            laws[0] = (rest, self.basis)
-            laws.append((block, self._basis(nodal_quadrature(section, n_section))))
-        #: (law, basis, local frame at the basis points) of each elastic term
-        self.terms = [(law, basis, self.mapping.frame(basis.X)) for law, basis in laws]
-        limit = E / (3 * np.sqrt(3))  # min of the uniaxial SVK stress E l (l^2 - 1) / 2
-        self.assembler = StructuredAssembler(self.terms, inadmissible_note=(
-            "; a St. Venant-Kirchhoff type material carries at most E / (3 sqrt 3) = "
-            f"{limit:.3g} Pa of uniaxial compression ({limit * section.area:.3g} N on this "
-            "section): beyond it no admissible equilibrium exists"))
-        self._check_rule(n_axial, n_section)
-
-    def _check_reference_geometry(self, tolerance):
-        """e0 against the mesh: unit nodal gradients, centreline arc length = element length."""
-        lengths = np.linalg.norm(self._e0.reshape(self.n_nodes, 4, 3)[:, 1:], axis=-1)
-        bad = np.abs(lengths - 1) > GRADIENT_TOLERANCE
-        if np.any(bad):
-            node, k = np.argwhere(bad)[0]
-            raise ValueError(
-                f"e0: expected unit gradients r_x1, r_x2, r_x3 at every node (the mesh "
-                f"coordinate is the arc length, x2 and x3 the section coordinates), got "
-                f"|{NODAL_VECTORS[k + 1]}| = {lengths[node, k]:.6g} at node {node}")
-        arc = self.mapping.centreline_lengths()
-        mismatch = np.abs(arc - self.mapping.lengths) / self.mapping.lengths
-        if np.any(mismatch > tolerance):
-            t = int(np.argmax(mismatch))
-            raise ValueError(
-                f"e0: the reference centreline of element {t} is {arc[t]:.6g} long but the "
-                f"mesh gives the element length {self.mapping.lengths[t]:.6g} (relative "
-                f"mismatch {mismatch[t]:.3g} > geometry_tolerance {tolerance:g}): the mesh "
-                "coordinate must be the arc length between the points")
-        # The reference Jacobian at the nodes, where the 3243 interpolation is exact.
-        self.mapping.DF(nodal_quadrature(self.section)[0])
-
-    def _check_rule(self, n_axial, n_section):
-        """Refuse a quadrature rule that leaves zero-energy modes (checked on element 0)."""
-        K = self.assembler.element_tangents(self._e0, elements=[0])[1][0]
-        extra = inertia(K).zero - RIGID_MODES
-        if extra > 0:
-            raise ValueError(
-                f"n_axial, n_section: expected a rule that integrates the element stiffness "
-                f"to full rank, got n_axial={n_axial}, n_section={n_section}, which leaves "
-                f"{extra} zero-energy mode(s) per element besides the {RIGID_MODES} rigid-body "
-                "motions; the 3243 needs n_axial >= 3 and n_section >= 2")
-
-    nodal_vectors = NODAL_VECTORS
-
-    @property
-    def mass_density(self):
-        """rho: the section quadrature integrates over the section."""
-        return self.material.rho
-
-    def _mass_quadrature(self):
-        return mass_quadrature(self.section)
-
-    def _line_quadrature(self):
-        """Axial Gauss points at the section centre with unit section weight (exact for S)."""
-        return tensor_rule(axial_gauss(4), (np.zeros((2, 1)), np.ones(1)))
+        self._elasticity(elasticity, transverse, n_axial, n_section, ecm, extra)
 
     def force_couple(self, s, force, section_point):
         """Generalized force of the couple F at ``section_point`` and -F at its mirror (seed eq. 15).
@@ -218,36 +145,6 @@ class Beam(ANCFBody):
         offset = np.asarray(self.section.section_point(section_point))
         return self.point_force(s, force, offset) - self.point_force(s, force, -offset)
 
-    def _local_point(self, xi, section_point=(0.0, 0.0)):
-        x2, x3 = self.section.section_point(section_point)
-        return np.array([[xi], [x2], [x3]])
-
-    def assemble_forms(self, e, previous=None):
-        """Internal force and tangent by scikit-fem's stock form assembly (reference path).
-
-        With ``previous`` (e_n): the discrete gradient f(e_n, e) and its
-        tangent, as :meth:`discrete_gradient_force_and_tangent`.
-        """
-        e = self._coordinates(e)
-        force, tangent = forms.internal_force, forms.tangent
-        if previous is not None:
-            previous = self._coordinates(previous, "previous")
-            force, tangent = forms.discrete_gradient_force, forms.discrete_gradient_tangent
-        f, K = 0.0, 0.0
-        for law, basis, frame in self.terms:
-            keywords = {"position": basis.interpolate(e), "frame": frame}
-            if previous is not None:
-                keywords["previous"] = basis.interpolate(previous)
-            f = f + asm(force(law), basis, **keywords)
-            K = K + asm(tangent(law), basis, **keywords)
-        return f, K
-
-    def positions(self, e, X):
-        """Positions at local points ``X`` (3, n_points) in every element: (3, n_elements, n_points)."""
-        nodal = nodal_vectors(self._coordinates(e), self.dofs.element_dofs,
-                              self.scalar_element.n_shape_functions)
-        return self.mapping.evaluate(nodal, np.asarray(X, dtype=float))[0]
-
     def rigid_body_modes(self, e=None):
         """The six infinitesimal rigid motions at the state ``e`` (default e0): (N, 6).
 
@@ -255,20 +152,8 @@ class Beam(ANCFBody):
         rotate about the x, y, z axes through the origin: every nodal vector
         v, position or gradient, changes by omega x v.
         """
-        return rigid_motion_modes(self._e0 if e is None else self._coordinates(e), 4)
-
-    def direction_rows(self, node, direction):
-        """Rows (3, N) giving J J0^-1 d at ``node``: the image of the reference direction d.
-
-        J = [r_x1, r_x2, r_x3] at the node, J0 its reference value: the rows
-        hold the constant weights w = J0^-1 d of the gradients (eq. 1, 9).
-        """
-        k = node_index(self, node, None)
-        J0 = self._e0[12 * k + 3:12 * k + 12].reshape(3, 3).T
-        w = np.linalg.solve(J0, vector3("direction", direction))
-        columns = 12 * k + 3 + 3 * np.arange(3)[:, None] + np.arange(3)  # [gradient, component]
-        return sp.csr_matrix((np.repeat(w, 3), (np.tile(np.arange(3), 3), columns.ravel())),
-                             shape=(3, self.n_dofs))
+        return rigid_motion_modes(self._e0 if e is None else self._coordinates(e),
+                                  len(self.nodal_vectors))
 
     def describe_modes(self, modes):
         """Words for a set of zero-stiffness modes (N, k), orthonormal, e.g. from the solver.

@@ -29,13 +29,15 @@ def node_index(beam, node, at=None):
 
 
 def clamp(beam, node=None, *, at=None):
-    """DOFs of a fully clamped node: position and all three gradients fixed.
+    """DOFs of a fully clamped node: position and all its gradients fixed.
 
     The node is given by its index ``node`` or by its mesh coordinate ``at``
-    (the reference arc length x1). Fixing r, r_x1, r_x2, r_x3 at their
-    current values keeps the nodal position-gradient matrix J, hence zero
-    strain at the node relative to the fixed state (seed sec. 5.10).
-    Returns sorted global DOF indices.
+    (the reference arc length x1). On the 3243, fixing r, r_x1, r_x2, r_x3 at
+    their current values keeps the nodal position-gradient matrix J, hence
+    zero strain at the node relative to the fixed state (seed sec. 5.10). The
+    3333 carries r, r_x2, r_x3: its clamp holds the position and the section,
+    and the slope of the centreline follows from the transverse shear (the
+    clamp of a Timoshenko beam). Returns sorted global DOF indices.
     """
     k = node_index(beam, node, at)
     return np.sort(beam.basis.get_dofs(nodes=np.array([k])).all())

@@ -14,9 +14,13 @@ generalized moment Q = G^T M (eq. 19): on r_xl it is (1/2) M x a_l.
 
 Q depends on the state through J^-1, so it enters the static solver as a
 ``state_load`` with its Jacobian, and it is not the gradient of a potential
-in general (its Jacobian is not symmetric). The moment vector here is dead
-(fixed in space); for bending in a plane with M normal to it, a moment that
-follows the section is the same vector.
+in general (its Jacobian is not symmetric). The moment vector is either dead
+(``kind="dead"``: fixed in space) or a follower (``kind="follower"``: fixed
+in the section, M = Q(J) Q(J0)^T M_ref with the orthonormal section frame Q
+of :func:`section_frame`, Gram-Schmidt of r_x1, r_x2, so that a rigid rotation
+R turns it into R M_ref, again without a polar decomposition). They differ
+once the section turns about an axis other than M: for bending in a plane
+with M normal to it the two are the same vector.
 
 A cable has only the tangent r' = r_x at a point: its rotation is
 delta theta = r' x delta r' / |r'|^2 (the part normal to r'; a twist about
@@ -29,8 +33,11 @@ import numpy as np
 import scipy.sparse as sp
 
 from ..validation import vector3
-from .constraints import clamp as clamp_dofs
+from .constraints import node_index
 from .rigid_modes import skew
+
+#: Moment vectors: fixed in space, or carried by the section.
+MOMENT_KINDS = ("dead", "follower")
 
 
 def spin_matrix(J):
@@ -42,36 +49,93 @@ def spin_matrix(J):
     return 0.5 * np.hstack([skew(a) for a in A])
 
 
-def moment_force(J, M):
+def moment_force(J, M, dM=None):
     """Q = G^T M (eq. 19) on (r_x1, r_x2, r_x3) (9,) and its Jacobian dQ / d(r_x1, r_x2, r_x3) (9, 9).
 
     Q_l = (1/2) M x a_l; with dA = -A dJ A (A = J^-1, column n of J is r_xn),
-    dQ_l,i / d(r_xn)_m = -(1/2) A[l, m] (M x a_n)_i.
+    dQ_l,i / d(r_xn)_m = -(1/2) A[l, m] (M x a_n)_i. A moment vector that
+    depends on J (a follower) passes its derivative ``dM`` (3, 3, 3),
+    dM[k, m, n] = dM_k / dJ[m, n], which adds dQ_l / dM = -(1/2) skew(a_l).
     """
     A = np.linalg.inv(J)
     moments = 0.5 * np.cross(M, A)  # row l: (1/2) M x a_l
-    jacobian = -np.einsum("lm,ni->linm", A, moments).reshape(9, 9)
-    return moments.ravel(), jacobian
+    jacobian = -np.einsum("lm,ni->linm", A, moments)
+    if dM is not None:
+        jacobian -= 0.5 * np.einsum("lik,kmn->linm", np.array([skew(a) for a in A]), dM)
+    return moments.ravel(), jacobian.reshape(9, 9)
 
 
-def nodal_moment(beam, node, moment):
-    """A dead moment vector at a node of a fully parameterized beam, as a ``state_load``.
+def section_frame(J):
+    """Orthonormal frame Q = [t, n, t x n] of J by Gram-Schmidt of r_x1, r_x2, and dQ/dJ.
 
-    Returns ``load(e) -> (Q, dQ/de)`` with Q (n_dofs,) nonzero on the node's
-    gradient coordinates and dQ/de a sparse (n_dofs, n_dofs) matrix, for
-    :func:`~ancf_fem.solvers.static.solve_static` (``state_load=``). At a
-    node the gradient matrix is the nodal one, J = [r_x1 r_x2 r_x3].
+    t = r_x1 / |r_x1|, n the unit part of r_x2 normal to t. Returns Q (3, 3)
+    and dQ (3, 3, 3, 3) with dQ[i, j, m, c] = dQ_ij / dJ_mc (r_x3 does not enter).
+    For J = R J0 with a rotation R, Q(J) = R Q(J0).
+    """
+    a, b = J[:, 0], J[:, 1]
+    t = a / np.linalg.norm(a)
+    dt_da = (np.eye(3) - np.outer(t, t)) / np.linalg.norm(a)
+    u = b - (b @ t) * t
+    n = u / np.linalg.norm(u)
+    dn_du = (np.eye(3) - np.outer(n, n)) / np.linalg.norm(u)
+    dn_da = dn_du @ -(np.outer(t, b) + (b @ t) * np.eye(3)) @ dt_da
+    dn_db = dn_du @ (np.eye(3) - np.outer(t, t))
+    dQ = np.zeros((3, 3, 3, 3))
+    dQ[:, 0, :, 0] = dt_da
+    dQ[:, 1, :, 0], dQ[:, 1, :, 1] = dn_da, dn_db
+    # d(t x n) = t x dn - n x dt
+    dQ[:, 2, :, 0] = skew(t) @ dn_da - skew(n) @ dt_da
+    dQ[:, 2, :, 1] = skew(t) @ dn_db
+    return np.column_stack([t, n, np.cross(t, n)]), dQ
+
+
+def nodal_moment(beam, node, moment, kind="dead"):
+    """A moment vector at a node of a fully parameterized beam, as a ``state_load``.
+
+    Returns ``load(e) -> (Q, dQ/de)`` with Q (n_dofs,) and dQ/de a sparse
+    (n_dofs, n_dofs) matrix, for :func:`~ancf_fem.solvers.static.solve_static`
+    (``state_load=``). J = [r_x1 r_x2 r_x3] at the node is linear in the
+    coordinates of an element that holds it, J[:, c] = sum_i x_i ds_i/dx_c
+    (x_i the nodal vectors, x_c the physical coordinates), so
+    Q_i = sum_c (ds_i/dx_c) Q_c with Q_c the share of eq. (19) on column c.
+    For the 3243 J is the nodal [r_x1 r_x2 r_x3]; for the 3333, whose r_x1
+    comes from the element's three positions (C0 between elements), it is
+    taken in the element to the left of the node (the right one at node 0).
+    ``kind``: ``"dead"`` (the vector ``moment`` fixed in space) or
+    ``"follower"`` (``moment`` given in the reference state and carried by
+    the section frame, M = Q(J) Q(J0)^T moment, module docstring).
     """
     M = vector3("moment", moment)
-    gradients = clamp_dofs(beam, node)[3:]  # r_x1, r_x2, r_x3 of the node (xyz inside each)
-    rows, cols = np.repeat(gradients, 9), np.tile(gradients, 9)
+    if kind not in MOMENT_KINDS:
+        raise ValueError(f"kind: expected one of {MOMENT_KINDS}, got {kind!r}")
+    k = node_index(beam, node, None)
+    t, xi = beam.locate(beam.mesh.p[0, k])
+    length = beam.mapping.lengths[t]
+    element = beam.scalar_element
+    X = np.array([[xi], [0.0], [0.0]])
+    D = np.array([element.shape_function(i, X, np.array([length]))[1][:, 0, 0]
+                  for i in range(element.n_shape_functions)]) / [length, 1.0, 1.0]
+    dofs = beam.dofs.element_dofs[:, t]  # ordered (shape function i, component a)
+    rows, cols = np.repeat(dofs, dofs.size), np.tile(dofs, dofs.size)
     n = beam.n_dofs
 
+    def gradient_matrix(e):
+        return np.asarray(e)[dofs].reshape(-1, 3).T @ D
+
+    section = section_frame(gradient_matrix(beam.e0))[0].T @ M  # follower: M in the frame
+
     def load(e):
-        Q_local, jacobian = moment_force(np.asarray(e)[gradients].reshape(3, 3).T, M)
+        J = gradient_matrix(e)
+        if kind == "dead":
+            Q_columns, jacobian = moment_force(J, M)
+        else:
+            frame, dframe = section_frame(J)
+            Q_columns, jacobian = moment_force(J, frame @ section,
+                                               np.einsum("ijmn,j->imn", dframe, section))
         Q = np.zeros(n)
-        Q[gradients] = Q_local
-        return Q, sp.csr_matrix((jacobian.ravel(), (rows, cols)), shape=(n, n))
+        np.add.at(Q, dofs, (D @ Q_columns.reshape(3, 3)).ravel())
+        local = np.einsum("ic,cadb,jd->iajb", D, jacobian.reshape(3, 3, 3, 3), D)
+        return Q, sp.csr_matrix((local.ravel(), (rows, cols)), shape=(n, n))
     return load
 
 

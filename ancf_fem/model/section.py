@@ -1,11 +1,11 @@
-"""Beam cross-sections: geometry and their 2D quadrature rules."""
+"""Beam cross-sections: geometry and their quadrature rules; planar views for planar beams."""
 
 from dataclasses import dataclass
 
 import numpy as np
 from scipy.special import zeta
 
-from ..validation import positive, positive_int, vector
+from ..validation import positive, positive_int, real, vector
 
 #: Odd n of the Saint-Venant series kept by :attr:`RectangularSection.torsion_constant`:
 #: the first omitted term, 2 exp(-13 pi) / 13^5 ~ 1e-23, is below round-off for every a >= b.
@@ -124,3 +124,55 @@ class RectangularSection:
 def timoshenko_shear_factor(nu):
     """Shear correction factor 10 (1 + nu) / (12 + 11 nu) of a rectangle (Cowper 1966)."""
     return 10 * (1 + nu) / (12 + 11 * nu)
+
+
+@dataclass(frozen=True)
+class PlanarSection:
+    """A :class:`RectangularSection` seen from the plane of a planar beam (plane stress).
+
+    The section's ``height`` h lies in the plane along x2 in [-h/2, h/2], its
+    ``width`` b is the thickness out of the plane. The rules have one row
+    (x2) and weights that sum to the area b h, so that with the planar
+    mapping's detDF = l det(J0) the weights integrate over the volume, as the
+    (x2, x3) rules of the 3D beams do; the rule functions of
+    :mod:`ancf_fem.quadrature` take this section unchanged.
+    """
+
+    section: RectangularSection
+
+    def __post_init__(self):
+        if not isinstance(self.section, RectangularSection):
+            raise TypeError("section: expected a RectangularSection (height in the plane, width "
+                            f"the thickness), got {type(self.section).__name__}")
+
+    @property
+    def area(self):
+        return self.section.area
+
+    @property
+    def second_moment(self):
+        """I = b h^3 / 12: bending in the plane (I3 of the section)."""
+        return self.section.second_moments[1]
+
+    def shear_factor(self, nu):
+        """Timoshenko factor of the in-plane shear strain 2 E12 (k3 of the section)."""
+        return self.section.shear_factors(nu)[1]
+
+    def section_point(self, x2):
+        """Return ``x2`` as a float if it lies in the height, else raise ValueError."""
+        x2 = real("section_point", x2)
+        half = self.section.height / 2
+        if abs(x2) > half * (1 + 1e-12):
+            raise ValueError(f"section_point: expected x2 with |x2| <= {half:g}, got {x2:g}")
+        return x2
+
+    def quadrature(self, n):
+        """Gauss rule with ``n`` points across the height: (points (1, n), weights b h w / 2)."""
+        n = positive_int("n_section", n)
+        x, w = np.polynomial.legendre.leggauss(n)
+        h, b = self.section.height, self.section.width
+        return 0.5 * h * x[None], 0.5 * h * w * b
+
+    def centre(self):
+        """One point at the section centre carrying the area: (points (1, 1), weights)."""
+        return np.zeros((1, 1)), np.array([self.area])

@@ -1,0 +1,212 @@
+"""What the fully parameterized beams share (3243, 3333, planar 2232): Green-Lagrange section terms.
+
+A fully parameterized beam carries the position and the gradients of the
+section field at its nodes, so its strain is the continuum Green-Lagrange
+strain of F = J J0^-1 (seed sec. 6.4), d x d with d = 3 (:class:`~ancf_fem.model.beam.Beam`)
+or d = 2 in plane stress (:class:`~ancf_fem.model.planar_beam.PlanarBeam`).
+This base builds the elastic terms, each a (law, basis, local frame) on
+its own rule, from the options every such beam offers: plain St.
+Venant-Kirchhoff on the full rule (``"svk"``) or the locking-relieved split
+(``"ecm"``, the element's law given by the subclass), the transverse strains
+on the full rule or at the element's nodes (``"nodal"``); then their fast
+assembler, the checks of the reference geometry and of the rule, the stock
+form assembly and the positions at local points.
+"""
+
+import numpy as np
+import scipy.sparse as sp
+from skfem import asm
+
+from .. import forms
+from ..forms.materials import TRANSVERSE, TRANSVERSE_PLANAR
+from ..mapping import MappingANCF, nodal_vectors
+from ..quadrature import (axial_gauss, beam_quadrature, centreline_quadrature, mass_quadrature,
+                          nodal_quadrature, tensor_rule)
+from ..stability import inertia
+from ..validation import positive
+from .ancf_body import ANCFBody
+from .assembly import StructuredAssembler
+from .constraints import node_index
+
+ELASTICITY = ("svk", "ecm")
+TRANSVERSE_RULES = ("gauss", "nodal")
+#: Allowed deviation of the nodal gradients' lengths from 1 in e0.
+GRADIENT_TOLERANCE = 1e-6
+
+
+def check_options(elasticity, transverse, material, shear_name, shear_value):
+    """Validate the options shared by the fully parameterized beams (ValueError naming each)."""
+    if elasticity not in ELASTICITY:
+        raise ValueError(f"elasticity: expected one of {ELASTICITY}, got {elasticity!r}")
+    if transverse not in TRANSVERSE_RULES:
+        raise ValueError(f"transverse: expected one of {TRANSVERSE_RULES}, got {transverse!r}")
+    if transverse == "nodal" and elasticity == "svk" and material.nu != 0:
+        raise ValueError("transverse: 'nodal' needs the transverse strains decoupled from E11, "
+                         "i.e. elasticity='ecm' or nu = 0, got elasticity='svk' with "
+                         f"nu = {material.nu}; pass transverse='gauss' for the textbook "
+                         "element")
+    if shear_value is not None and elasticity != "ecm":
+        raise ValueError(f"{shear_name}: only used with elasticity='ecm', "
+                         f"got {shear_value!r} with elasticity={elasticity!r}")
+
+
+class ContinuumBeam(ANCFBody):
+    """Base of the fully parameterized beams (module docstring); not used on its own.
+
+    A subclass validates its options (:func:`check_options`), sets
+    ``section``, ``nodal_vectors`` and calls :meth:`_setup`, then
+    :meth:`_reference` and :meth:`_elasticity`.
+    """
+
+    def _reference(self, geometry_tolerance):
+        """The mapping X = S e0 and the checks of e0 against the mesh."""
+        self.mapping = MappingANCF(self.mesh, self.scalar_element, self._e0, self.dofs)
+        self._check_reference_geometry(positive("geometry_tolerance", geometry_tolerance))
+
+    def _elasticity(self, elasticity, transverse, n_axial, n_section, ecm, extra=()):
+        """Build ``basis``, ``terms`` [(law, basis, local frame)] and the fast ``assembler``.
+
+        ``ecm`` is the (full, centre) pair of the element's locking-relieved
+        law, used with ``elasticity="ecm"``, and ``extra`` more (law, basis)
+        terms of it (the torsion correction). With ``transverse="nodal"`` the
+        transverse rows of the full-section law (E22, E33, 2 E23 in 3D; E22 in
+        the plane) move to the element's nodal rule. A rule that leaves
+        zero-energy modes is refused.
+        """
+        self.basis = self._basis(beam_quadrature(self.section, n_axial, n_section))
+        E, nu = self.material.E, self.material.nu
+        if elasticity == "svk":
+            laws = [(forms.st_venant_kirchhoff(E, nu, local=transverse == "nodal",
+                                               plane_stress=self.dim == 2), self.basis)]
+        else:
+            full, centre = ecm
+            laws = [(full, self.basis),
+                    (centre, self._basis(centreline_quadrature(self.section, n_axial))),
+                    *extra]
+        if transverse == "nodal":
+            rest, block = laws[0][0].split(TRANSVERSE if self.dim == 3 else TRANSVERSE_PLANAR)
+            laws[0] = (rest, self.basis)
+            laws.append((block, self._basis(nodal_quadrature(
+                self.section, self.scalar_element.nodal_rule, n_section))))
+        #: (law, basis, local frame at the basis points) of each elastic term
+        self.terms = [(law, basis, self.mapping.frame(basis.X)) for law, basis in laws]
+        limit = E / (3 * np.sqrt(3))  # min of the uniaxial SVK stress E l (l^2 - 1) / 2
+        self.assembler = StructuredAssembler(self.terms, inadmissible_note=(
+            "; a St. Venant-Kirchhoff type material carries at most E / (3 sqrt 3) = "
+            f"{limit:.3g} Pa of uniaxial compression ({limit * self.section.area:.3g} N on this "
+            "section): beyond it no admissible equilibrium exists"))
+        self._check_rule(n_axial, n_section)
+
+    def _check_reference_geometry(self, tolerance):
+        """e0 against the mesh: unit nodal gradients, centreline arc length = element length.
+
+        Also evaluates the reference Jacobian at the element's nodes
+        (``scalar_element.nodal_rule``), where the interpolation is exact:
+        :class:`~ancf_fem.mapping.MappingANCF` refuses a singular or inverted one.
+        """
+        lengths = np.linalg.norm(
+            self._e0.reshape(-1, len(self.nodal_vectors), self.dim)[:, 1:], axis=-1)
+        bad = np.abs(lengths - 1) > GRADIENT_TOLERANCE
+        if np.any(bad):
+            point, j = np.argwhere(bad)[0]
+            raise ValueError(
+                f"e0: expected unit gradients {', '.join(self.nodal_vectors[1:])} at every "
+                f"node (the mesh coordinate is the arc length, the others the physical section "
+                f"coordinates), got |{self.nodal_vectors[j + 1]}| = {lengths[point, j]:.6g} "
+                f"at {self.point_name(point)}")
+        arc = self.mapping.centreline_lengths()
+        mismatch = np.abs(arc - self.mapping.lengths) / self.mapping.lengths
+        if np.any(mismatch > tolerance):
+            t = int(np.argmax(mismatch))
+            raise ValueError(
+                f"e0: the reference centreline of element {t} is {arc[t]:.6g} long but the "
+                f"mesh gives the element length {self.mapping.lengths[t]:.6g} (relative "
+                f"mismatch {mismatch[t]:.3g} > geometry_tolerance {tolerance:g}): the mesh "
+                "coordinate must be the arc length between the points")
+        self.mapping.DF(nodal_quadrature(self.section, self.scalar_element.nodal_rule)[0])
+
+    def _check_rule(self, n_axial, n_section):
+        """Refuse a quadrature rule that leaves zero-energy modes (checked on element 0).
+
+        An element at e0 has exactly d (d + 1) / 2 zero modes, its rigid-body
+        motions (6 in 3D, 3 in the plane).
+        """
+        rigid = self.dim * (self.dim + 1) // 2
+        K = self.assembler.element_tangents(self._e0, elements=[0])[1][0]
+        extra = inertia(K).zero - rigid
+        if extra > 0:
+            minimum = self.scalar_element.minimum_rule
+            raise ValueError(
+                f"n_axial, n_section: expected a rule that integrates the element stiffness "
+                f"to full rank, got n_axial={n_axial}, n_section={n_section}, which leaves "
+                f"{extra} zero-energy mode(s) per element besides the {rigid} rigid-body "
+                f"motions; the {type(self.scalar_element).__name__} needs n_axial >= "
+                f"{minimum[0]} and n_section >= {minimum[1]}")
+
+    @property
+    def mass_density(self):
+        """rho: the section rule integrates over the section."""
+        return self.material.rho
+
+    def _mass_quadrature(self):
+        return mass_quadrature(self.section)
+
+    def _line_quadrature(self):
+        """Axial Gauss points at the section centre with unit section weight (exact for S)."""
+        return tensor_rule(axial_gauss(4), (np.zeros((self.dim - 1, 1)), np.ones(1)))
+
+    def _local_point(self, xi, section_point=None):
+        """(xi, section coordinates): the centre, or ``section_point`` checked by the section."""
+        if section_point is None:
+            return np.vstack([[xi], np.zeros((self.dim - 1, 1))])
+        return np.vstack([[xi], np.reshape(self.section.section_point(section_point), (-1, 1))])
+
+    def assemble_forms(self, e, previous=None):
+        """Internal force and tangent of ``terms`` by scikit-fem's stock assembly (reference path).
+
+        With ``previous`` (e_n): the discrete gradient f(e_n, e) and its
+        tangent, as :meth:`discrete_gradient_force_and_tangent`.
+        """
+        e = self._coordinates(e)
+        force, tangent = forms.internal_force, forms.tangent
+        if previous is not None:
+            previous = self._coordinates(previous, "previous")
+            force, tangent = forms.discrete_gradient_force, forms.discrete_gradient_tangent
+        f, K = 0.0, 0.0
+        for law, basis, frame in self.terms:
+            keywords = {"position": basis.interpolate(e), "frame": frame}
+            if previous is not None:
+                keywords["previous"] = basis.interpolate(previous)
+            f = f + asm(force(law), basis, **keywords)
+            K = K + asm(tangent(law), basis, **keywords)
+        return f, K
+
+    def positions(self, e, X):
+        """Positions at local points ``X`` (rows as the element's) in every element: (d, n_elements, n_points)."""
+        nodal = nodal_vectors(self._coordinates(e), self.dofs.element_dofs,
+                              self.scalar_element.n_shape_functions)
+        return self.mapping.evaluate(nodal, np.asarray(X, dtype=float))[0]
+
+    def direction_rows(self, node, direction):
+        """Rows (d, N) giving J J0^-1 d at ``node``: the image of the reference direction d.
+
+        J = [r_x1, r_x2, r_x3] at the node (planar: [r_x1, r_x2]), J0 its
+        reference value: the rows hold the constant weights w = J0^-1 d of the
+        gradients (eq. 1, 9). The 3333 carries only r_x2, r_x3 at its nodes
+        (its r_x1 is C0 between elements): there d must lie in the plane of
+        the reference section vectors.
+        """
+        k = node_index(self, node, None)
+        dim = self.dim
+        start, m = self.node_size * k + dim, len(self.nodal_vectors) - 1
+        J0 = self._e0[start:start + dim * m].reshape(m, dim).T
+        d = self._vector("direction", direction)
+        w = np.linalg.lstsq(J0, d, rcond=None)[0]
+        if np.linalg.norm(J0 @ w - d) > 1e-12 * np.linalg.norm(d):
+            raise ValueError(
+                f"direction: the {type(self.scalar_element).__name__} has no r_x1 at its nodes, "
+                "expected a direction in the plane of the section vectors "
+                f"{', '.join(self.nodal_vectors[1:])} of node {k}, got {tuple(d)}")
+        columns = start + dim * np.arange(m)[:, None] + np.arange(dim)  # [gradient, component]
+        return sp.csr_matrix((np.repeat(w, dim), (np.tile(np.arange(dim), m), columns.ravel())),
+                             shape=(dim, self.n_dofs))
