@@ -365,14 +365,9 @@ def time_to_error(rows, targets=TARGETS, ours="ElementCableANCF2222", peer=PEER_
             "goal_met": all(goal) if goal else None}
 
 
-def _bucket(stats, file_end, name, caller=None):
-    """Cumulative seconds of ``name`` in a file ending ``file_end`` (called from ``caller``)."""
-    seconds = 0.0
-    for (f, _, n), v in stats.items():
-        if f.endswith(file_end) and n == name:
-            seconds += v[3] if caller is None else sum(
-                c[3] for (cf, _, _), c in v[4].items() if cf.endswith(caller))
-    return seconds
+def _bucket(stats, file_end, name):
+    """Cumulative seconds of ``name`` in a file ending ``file_end``."""
+    return sum(v[3] for (f, _, n), v in stats.items() if f.endswith(file_end) and n == name)
 
 
 def profile_solve(element="ElementCableANCF2222", n_elements=16, solves=20):
@@ -393,8 +388,8 @@ def profile_solve(element="ElementCableANCF2222", n_elements=16, solves=20):
                                                                  "inertia"),
         "K_ff = K[free][:, free] (Newton equations)": _bucket(stats, "solvers/static.py",
                                                               "equations"),
-        "sparse LU (splu in the Newton loop)": _bucket(stats, "_dsolve/linsolve.py", "splu",
-                                                       caller="solvers/static.py"),
+        "LU of K_ff (dense or sparse, Newton loop)": _bucket(stats, "solvers/static.py",
+                                                             "solve_linear"),
         "round-off floor |K_ff| |e|": _bucket(stats, "solvers/static.py", "_round_off_floor"),
     }
     shares = {name: seconds / total for name, seconds in buckets.items()}

@@ -58,3 +58,19 @@ def test_zero_modes_span_the_null_space():
 def test_unknown_method_is_named():
     with pytest.raises(ValueError, match=r"^method: expected one of"):
         inertia(sp.identity(3), method="lapack")
+
+
+@pytest.mark.parametrize("smallest, zero", [(1e-15, 1), (1e-11, 0), (-1e-15, 1), (1e-3, 0)])
+def test_dense_cholesky_certificate_keeps_the_zero_threshold(smallest, zero):
+    """Cholesky of S - t I decides only eigenvalues above t: near-zero ones still count as zero.
+
+    Eigenvalues 1 .. 2 and one ``smallest``, rotated so the scaling does not separate them;
+    t = 1e-13 ||S||_inf. The counts are those of the eigenvalues (the sparse Sturm counts).
+    """
+    rng = np.random.default_rng(7)
+    Q = np.linalg.qr(rng.normal(size=(20, 20)))[0]
+    K = (Q * np.r_[smallest, rng.uniform(1.0, 2.0, 19)]) @ Q.T
+    dense, sparse = inertia(K, method="dense"), inertia(sp.csr_matrix(K), method="sparse")
+    assert (dense.negative, dense.zero, dense.positive) == (0, zero, 20 - zero)
+    assert (sparse.negative, sparse.zero) == (dense.negative, dense.zero)
+    assert dense.method == "dense"

@@ -49,9 +49,12 @@ def _outer(a, b):
     return a[:, None] * b[None]
 
 
+_EYE = {dim: np.eye(dim)[:, :, None, None] for dim in (2, 3)}
+
+
 def _eye(dim):
     """I_dim, broadcast over (n_elements, n_points)."""
-    return np.eye(dim)[:, :, None, None]
+    return _EYE[dim]
 
 
 def levi_civita(dim):
@@ -92,45 +95,50 @@ class Curvature:
 
     p = 2 is the "elastica", p = 3 the "geometric" curvature
     (:data:`ancf_fem.forms.cable.CURVATURES`). With c = a x b, dc/da = eps b,
-    dc/db = eps a and dg/da = -p g a / |a|^2, the Jacobian is
+    dc/db = eps a, dg/da = -p g a~ and a~ = a / |a|^2, the Jacobian is
 
-        d kappa/da = g dc/da + c (x) dg/da,      d kappa/db = g dc/db,
+        J_a = d kappa/da = g dc/da - p kappa (x) a~,      J_b = d kappa/db = g dc/db,
 
     and the Hessian of s . kappa for a fixed s (what the tangent needs),
-    with u = dc/da^T s, w = dc/db^T s and E(s) the matrix s_k eps_kcd
-    (s . (u x v) = u^T E v):
+    with v = J^T s, k = s . kappa and E(s) the matrix s_k eps_kcd
+    (s . (u x w) = u^T E w), follows by differentiating J_a and J_b once
+    more and putting g dc/da back in terms of J_a:
 
-        d2/da2 = dg/da (x) u + u (x) dg/da + (s . c) d2g/da2,
-        d2/da db = g E(s) + dg/da (x) w,      d2/db2 = 0,
+        d2/da2 = -p (a~ (x) v_a + v_a (x) a~) + p (2 - p) k a~ (x) a~ - p k / |a|^2 I,
+        d2/da db = g E(s) - p a~ (x) v_b,      d2/db2 = 0.
 
-    d2g/da2 = p g / |a|^2 ((p + 2) a a^T / |a|^2 - I). ``a``, ``b`` have
-    shape (dim, ...); the attributes ``value`` (m, ...) and ``jacobian``
-    (m, 2 dim, ...) have m = 1 in 2D and 3 in 3D.
+    ``a``, ``b`` have shape (dim, ...); the attributes ``value`` (m, ...)
+    and ``jacobian`` (m, 2 dim, ...) have m = 1 in 2D and 3 in 3D.
     """
 
     def __init__(self, a, b, power):
-        self.a, self.p, self.eps = a, power, levi_civita(a.shape[0])
-        self.dc_da = np.einsum('kcd,d...->kc...', self.eps, b)
-        self.dc_db = np.einsum('kcd,c...->kd...', self.eps, a)
-        self.c = np.einsum('kd...,d...->k...', self.dc_db, b)
+        dim = a.shape[0]
+        self.p, self.eps = power, levi_civita(dim)
+        shape = (-1, dim) + a.shape[1:]
+        # dc/da = eps b and dc/db = -eps a (eps_kcd = -eps_kdc) as matrix products
+        dc_da = (self.eps.reshape(-1, dim) @ b.reshape(dim, -1)).reshape(shape)
+        dc_db = (-self.eps.reshape(-1, dim) @ a.reshape(dim, -1)).reshape(shape)
+        c = (dc_db * b).sum(axis=1)
         self.aa = _dot(a, a)
         self.g = self.aa ** (-power / 2)
-        self.dg = (-power * self.g / self.aa) * a
-        self.value = self.c * self.g
-        self.jacobian = np.concatenate([self.g * self.dc_da + _outer(self.c, self.dg),
-                                        self.g * self.dc_db], axis=1)
+        self.a_aa = a / self.aa
+        self.value = c * self.g
+        self.jacobian = np.concatenate([self.g * dc_da - power * _outer(self.value, self.a_aa),
+                                        self.g * dc_db], axis=1)
 
-    def hessian(self, s):
-        """d2 (s . kappa)/dz2 (2 dim, 2 dim, ...) for the fixed s (m, ...)."""
-        dim = self.a.shape[0]
-        u = np.einsum('k...,kc...->c...', s, self.dc_da)
-        w = np.einsum('k...,kd...->d...', s, self.dc_db)
-        d2g = (self.p * self.g / self.aa) * ((self.p + 2) * _outer(self.a, self.a) / self.aa
-                                             - _eye(dim))
+    def hessian(self, s, v):
+        """d2 (s . kappa)/dz2 (2 dim, 2 dim, ...) for the fixed s (m, ...) and v = J^T s."""
+        dim, p, a_aa = self.a_aa.shape[0], self.p, self.a_aa
+        k = _dot(s, self.value)
+        v_a, v_b = v[:dim], v[dim:]
         hessian = np.zeros((2 * dim, 2 * dim) + self.aa.shape)
-        hessian[:dim, :dim] = _outer(self.dg, u) + _outer(u, self.dg) + _dot(s, self.c) * d2g
+        product = _outer(a_aa, v_a)
+        hessian[:dim, :dim] = (-p * (product + product.swapaxes(0, 1))
+                               - (p * k / self.aa) * _eye(dim))
+        if p != 2:  # the a~ (x) a~ term vanishes for the elastica
+            hessian[:dim, :dim] += p * (2 - p) * k * _outer(a_aa, a_aa)
         hessian[:dim, dim:] = (self.g * np.einsum('k...,kcd->cd...', s, self.eps)
-                               + _outer(self.dg, w))
+                               - p * _outer(a_aa, v_b))
         hessian[dim:, :dim] = np.swapaxes(hessian[:dim, dim:], 0, 1)
         return hessian
 
@@ -246,11 +254,15 @@ class _BendingTerm(_Term):
         kappa = self._curvature(z)
         s, C = bending_moment(kappa.value, self.size_0)
         J = kappa.jacobian
-        W, gradient = 0.5 * self.EI * _dot(s, s), self.EI * np.einsum('kz...,k...->z...', J, s)
+        v = (J * s[:, None]).sum(axis=0)
+        W, gradient = 0.5 * self.EI * _dot(s, s), self.EI * v
         if not tangent:
             return W, gradient, None
-        CJ = np.einsum('kl...,lz...->kz...', C, J)
-        return W, gradient, self.EI * (np.einsum('ky...,kz...->yz...', J, CJ) + kappa.hessian(s))
+        if self.dim == 2:  # C = 1
+            JCJ = _outer(J[0], J[0])
+        else:
+            JCJ = np.einsum('ky...,kz...->yz...', J, np.einsum('kl...,lz...->kz...', C, J))
+        return W, gradient, self.EI * (JCJ + kappa.hessian(s, v))
 
 
 class CableAssembler:

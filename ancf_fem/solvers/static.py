@@ -32,6 +32,10 @@ Assemble = Callable[[np.ndarray], tuple[np.ndarray, sp.spmatrix]]
 
 #: Halvings of a Newton increment that lands in an inadmissible state before the attempt fails.
 MAX_BACKTRACKS = 10
+#: Free coordinates up to which the Newton equations are dense (LAPACK LU) instead of sparse
+#: (SuperLU). Measured on the planar cable cantilever (k = 3, 8 iterations): dense 2.0 against
+#: 3.2 ms at 32 free coordinates, 4.4 against 5.7 ms at 128, 8.2 against 7.5 ms at 192.
+DENSE_LIMIT = 128
 
 
 @dataclass
@@ -101,6 +105,58 @@ def _assemble_checked(assemble: Assemble, e: np.ndarray,
     return f_int, K.tocsr()
 
 
+class _FreeBlock:
+    """The free block K[free][:, free] of sparse matrices through an index map.
+
+    The map from the stored entries of K to the block is computed once per
+    sparsity pattern (the fast paths keep theirs fixed), so a call costs one
+    gather and one ``bincount`` (which sums duplicate entries) instead of two
+    sparse slicings. The block is a dense array when ``dense``, otherwise CSC
+    (what SuperLU factorizes).
+    """
+
+    def __init__(self, free: np.ndarray, n: int, dense: bool):
+        self.dense, self.n_free = dense, free.size
+        self._where = np.full(n, -1, dtype=np.intp)
+        self._where[free] = np.arange(free.size)
+        self._pattern = None  # copies of (indptr, indices) of the mapped K
+
+    def _map(self, K: sp.csr_matrix) -> None:
+        """Index map of K's pattern: stored entries ``_take`` to block positions ``_position``."""
+        self._pattern = (K.indptr.copy(), K.indices.copy())
+        rows = self._where[np.repeat(np.arange(K.shape[0]), np.diff(K.indptr))]
+        cols = self._where[K.indices]
+        self._take = np.flatnonzero((rows >= 0) & (cols >= 0))
+        rows, cols, m = rows[self._take], cols[self._take], self.n_free
+        if self.dense:
+            self._position, self._size = rows * m + cols, m * m
+            return
+        keys, self._position = np.unique(cols * m + rows, return_inverse=True)  # column-major
+        self._size = keys.size
+        self._indices = keys % m
+        self._indptr = np.searchsorted(keys // m, np.arange(m + 1))
+
+    def __call__(self, K: sp.csr_matrix):
+        """K[free][:, free] of the CSR matrix K: an (n_free, n_free) array, or CSC."""
+        if (self._pattern is None or not np.array_equal(K.indptr, self._pattern[0])
+                or not np.array_equal(K.indices, self._pattern[1])):
+            self._map(K)
+        values = np.bincount(self._position, weights=K.data[self._take], minlength=self._size)
+        if self.dense:
+            return values.reshape(self.n_free, self.n_free)
+        return sp.csc_matrix((values, self._indices, self._indptr),
+                             shape=(self.n_free, self.n_free))
+
+    def solve_linear(self, K_ff, b: np.ndarray) -> np.ndarray | None:
+        """K_ff^-1 b by LU with partial pivoting; None if a pivot is exactly zero."""
+        try:
+            if self.dense:
+                return np.linalg.solve(K_ff, b)
+            return splu(K_ff).solve(b)
+        except (np.linalg.LinAlgError, RuntimeError):  # "Singular matrix", "exactly singular"
+            return None
+
+
 @dataclass(frozen=True)
 class _Newton:
     """Newton-Raphson iteration on the free DOFs for a fixed load factor."""
@@ -115,6 +171,8 @@ class _Newton:
     divergence_factor: float
     max_iterations: int
     verbose: bool
+    block: _FreeBlock
+    load_block: _FreeBlock
 
     def solve(self, e: np.ndarray, f_int: np.ndarray, K: sp.csr_matrix,
               lam: float, step: float) -> _Attempt:
@@ -128,9 +186,8 @@ class _Newton:
         r_limit = self.divergence_factor * max(r_norm, self.force_scale)
         detail = ""  # message of the last inadmissible trial in this attempt
         for it in range(1, self.max_iterations + 1):
-            try:
-                de = -splu(K_ff.tocsc()).solve(residual)
-            except RuntimeError:  # splu: "Factor is exactly singular"
+            de = self.block.solve_linear(K_ff, -residual)
+            if de is None:
                 return _Attempt(e, f_int, K, it - 1, r_norm, "singular stiffness matrix")
             if not np.all(np.isfinite(de)):
                 return _Attempt(e, f_int, K, it - 1, r_norm, "non-finite increment")
@@ -159,10 +216,10 @@ class _Newton:
     def equations(self, e, f_int, K, lam):
         """Free residual R = f_int - lam (f_ext + Q(e)) and its Jacobian K - lam dQ/de."""
         if self.state_load is None:
-            return f_int[self.free] - lam * self.f_ext_free, K[self.free][:, self.free]
+            return f_int[self.free] - lam * self.f_ext_free, self.block(K)
         Q, K_Q = _assemble_checked(self.state_load, e, "state_load")
         residual = f_int[self.free] - lam * (self.f_ext_free + Q[self.free])
-        return residual, (K - lam * K_Q)[self.free][:, self.free]
+        return residual, self.block(K) - lam * self.load_block(K_Q)
 
     def _admissible_iterate(self, e, de):
         """Newton iterate e + t de, halving t from 1 while ``assemble`` finds it inadmissible.
@@ -184,7 +241,7 @@ class _Newton:
         return None, length, message
 
 
-def _round_off_floor(K_ff: sp.csr_matrix, e_free: np.ndarray) -> float:
+def _round_off_floor(K_ff, e_free: np.ndarray) -> float:
     """eps || |K_ff| |e_free| ||_2: the residual change from rounding e to floating point."""
     return float(np.finfo(float).eps * np.linalg.norm(abs(K_ff) @ np.abs(e_free)))
 
@@ -337,13 +394,22 @@ def solve_static(assemble: Assemble, e_start, free, f_ext, *,
     even for a linear problem. ``increment_tol`` must stay above the
     round-off floor of the linear solve, roughly ``cond(K_ff) * eps``.
 
-    A Newton attempt fails on: singular ``K_ff`` (exact singularity reported
-    by ``splu``), non-finite increment or residual, an inadmissible iterate
+    A Newton attempt fails on: singular ``K_ff`` (an exactly zero pivot of its LU
+    factorization), non-finite increment or residual, an inadmissible iterate
     (det F <= 0 somewhere, reported by ``assemble``), diverging residual (see
     ``divergence_factor``), or ``max_iterations`` reached. The last converged
     state is then restored and the step halved. Each step starts from the
     last converged state (whose first Newton correction is the tangent
     predictor).
+
+    Linear algebra: the free block ``K_ff`` is gathered from ``K`` through an
+    index map computed once per sparsity pattern (:class:`_FreeBlock`); with at
+    most :data:`DENSE_LIMIT` free coordinates it is a dense array factorized by
+    LAPACK (``numpy.linalg.solve``), otherwise a sparse matrix factorized by
+    SuperLU (``splu``). Both give the same iterates to round-off, and the
+    support and stability checks the same counts
+    (:func:`ancf_fem.stability.inertia`, whose dense method first tries a
+    Cholesky certificate of positive definiteness).
 
     Step control: a step ``d`` accepted after ``I`` Newton iterations sets
     the next step to
@@ -400,7 +466,9 @@ def solve_static(assemble: Assemble, e_start, free, f_ext, *,
                          f"a state that assemble refuses: {error}") from None
     if not np.all(np.isfinite(f_int)):
         raise ValueError("assemble: expected a finite f_int at e_start, got non-finite entries")
-    _check_supports(K[free_idx][:, free_idx], free_idx, n, describe_modes)
+    dense = free_idx.size <= DENSE_LIMIT
+    block = _FreeBlock(free_idx, n, dense)
+    _check_supports(block(K), free_idx, n, describe_modes)
     if state_load is not None and not callable(state_load):
         raise TypeError(f"state_load: expected a callable or None, got {type(state_load).__name__}")
     force_scale = max(_norm(f_ext_free), _norm(f_int[free_idx]),
@@ -408,7 +476,7 @@ def solve_static(assemble: Assemble, e_start, free, f_ext, *,
                       if state_load is not None else 0.0) or 1.0
     newton = _Newton(assemble, free_idx, f_ext_free, state_load, residual_tol * force_scale,
                      increment_tol, force_scale, divergence_factor, max_iterations,
-                     bool(verbose))
+                     bool(verbose), block, _FreeBlock(free_idx, n, dense))
 
     result = StaticResult(e, [], [], 0, 0, [] if keep_history else None)
     lam, step = 0.0, initial_step  # step <= max_step
