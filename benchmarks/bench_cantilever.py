@@ -8,8 +8,11 @@ mesh series. Every element that can model it:
 * ``ElementCableANCF2222`` and ``ElementCableANCF3223``: the planar and 3D
   :class:`~ancf_fem.model.cable.Cable` bodies with their default measures
   (axial strain |r'| - 1, curvature r' x r'' / |r'|^2);
-* ``ElementBeamANCF3243``: the :class:`~ancf_fem.Beam` of the default model
-  (ECM, nodal transverse strains, Timoshenko shear factors);
+* ``ElementBeamANCF3243`` and ``ElementBeamANCF3333``: the :class:`~ancf_fem.Beam`
+  of the default model (ECM, nodal transverse strains, Timoshenko shear
+  factors) with either element, and ``ElementBeamANCF2232``: the
+  :class:`~ancf_fem.PlanarBeam` of the same model in plane stress (at nu = 0
+  the same answers as the 3243);
 * with the optional extra ``peers`` (``pip install -e .[peers]``), Exudyn's
   planar ANCF cable ``ObjectANCFCable2D`` on the same beam, in the same process:
   its default integration (``variant`` "default": 5 Gauss points for the
@@ -82,9 +85,10 @@ from pathlib import Path  # noqa: E402
 import numpy as np  # noqa: E402
 from skfem import MeshLine1  # noqa: E402
 
-from ancf_fem import Beam, Material, RectangularSection, straight_beam  # noqa: E402
+from ancf_fem import (Beam, Material, PlanarBeam, RectangularSection, straight_beam,  # noqa: E402
+                      straight_planar_beam)
 from ancf_fem.elastica import elastica_tip_load  # noqa: E402
-from ancf_fem.elements import cable_coordinates  # noqa: E402
+from ancf_fem.elements import ElementBeamANCF3333, cable_coordinates  # noqa: E402
 from ancf_fem.model.cable import Cable  # noqa: E402
 from ancf_fem.model.constraints import free_coordinates  # noqa: E402
 from ancf_fem.solvers.static import ConvergenceError, solve_static  # noqa: E402
@@ -97,7 +101,8 @@ K = 3.0
 EA = MATERIAL.E * SECTION.area
 EI = MATERIAL.E * SECTION.second_moments[1]
 TIP_FORCE = K * EI / LENGTH**2
-ELEMENTS = ("ElementCableANCF2222", "ElementCableANCF3223", "ElementBeamANCF3243")
+ELEMENTS = ("ElementCableANCF2222", "ElementCableANCF3223", "ElementBeamANCF2232",
+            "ElementBeamANCF3243", "ElementBeamANCF3333")
 PEER_ELEMENT = "ObjectANCFCable2D"
 #: Exudyn variants: name -> useReducedOrderIntegration
 PEER_VARIANTS = {"default": 0, "useReducedOrderIntegration=2": 2}
@@ -106,7 +111,9 @@ QUICK_MESHES = (2, 4, 8, 16, 32)
 TARGETS = (1e-3, 1e-6)
 CONVERGES_TO = {"ElementCableANCF2222": "extensible elastica",
                 "ElementCableANCF3223": "extensible elastica",
+                "ElementBeamANCF2232": "shear-deformable rod (2232 default model, plane stress)",
                 "ElementBeamANCF3243": "shear-deformable rod (3243 default model)",
+                "ElementBeamANCF3333": "shear-deformable rod (3333, the 3243's default model)",
                 PEER_ELEMENT: "extensible elastica"}
 OUR_SETTINGS = "solve_static defaults (initial_step=1, residual_tol=1e-8, increment_tol=1e-10)"
 PEER_SETTINGS = ("SolveStatic defaults (numberOfLoadSteps=1, adaptiveStep, full Newton, "
@@ -136,8 +143,11 @@ def build(element, n_elements):
     if element not in ELEMENTS:
         raise ValueError(f"element: expected one of {ELEMENTS}, got {element!r}")
     mesh = MeshLine1.init_tensor(np.linspace(0.0, LENGTH, n_elements + 1))
-    if element == "ElementBeamANCF3243":
-        body = Beam(mesh, straight_beam(mesh), SECTION, MATERIAL)
+    if element == "ElementBeamANCF2232":
+        body = PlanarBeam(mesh, straight_planar_beam(mesh), SECTION, MATERIAL)
+    elif element in ("ElementBeamANCF3243", "ElementBeamANCF3333"):
+        scalar = ElementBeamANCF3333() if element == "ElementBeamANCF3333" else None
+        body = Beam(mesh, straight_beam(mesh, element=scalar), SECTION, MATERIAL, element=scalar)
     else:
         d = np.eye(2 if element == "ElementCableANCF2222" else 3)[0]
         e0 = cable_coordinates(mesh, lambda x: (np.outer(d, x), np.outer(d, np.ones_like(x))))
