@@ -63,3 +63,7 @@ class UnstableEquilibriumError(RuntimeError):
     def __init__(self, message, result):
         super().__init__(message)
         self.result = result
+
+
+class PoissonLockingWarning(UserWarning):
+    """A beam model that is known to lock in bending for nu > 0 (a law without a locking remedy)."""

@@ -7,7 +7,8 @@ grad(position) = F), and the optional keyword ``frame`` (d, d, n_elements,
 n_points) holds the local orthonormal frame that local material laws use
 (d = 3, or 2 for a planar body with plane-stress laws).
 The two-state forms of the energy-conserving integrator also take the field
-of the previous state as ``previous``.
+of the previous state as ``previous``, the Kelvin-Voigt damping forms
+(:mod:`.damping`) the velocity field as ``velocity``.
 The same forms assemble on an ANCF beam basis and on a scikit-fem Lagrange
 solid basis such as ``ElementVector(ElementHex2())``. The cable forms
 (:mod:`.cable`) take r' and r'' of the centreline instead of F.
@@ -15,19 +16,21 @@ solid basis such as ``ElementVector(ElementHex2())``. The cable forms
 
 from .cable import (axial_internal_force, axial_strain_energy, axial_tangent,
                     bending_internal_force, bending_strain_energy, bending_tangent)
+from .damping import damping_force, damping_matrix, damping_tangent, dissipation
 from .elasticity import (discrete_gradient_force, discrete_gradient_tangent, internal_force,
-                         strain_energy, tangent)
+                         mechanical_strain, strain_energy, tangent)
 from .inertia import mass
 from .loads import distributed_force, gravity, point_force
-from .materials import (LinearElasticLaw, enhanced_continuum, planar_enhanced_continuum,
-                        st_venant_kirchhoff)
+from .materials import (LinearElasticLaw, NeoHookean, enhanced_continuum,
+                        planar_enhanced_continuum, st_venant_kirchhoff)
 from .strain import green_lagrange
 
 __all__ = [
-    "LinearElasticLaw", "axial_internal_force", "axial_strain_energy", "axial_tangent",
+    "LinearElasticLaw", "NeoHookean", "axial_internal_force", "axial_strain_energy", "axial_tangent",
     "bending_internal_force", "bending_strain_energy", "bending_tangent",
+    "damping_force", "damping_matrix", "damping_tangent", "dissipation",
     "discrete_gradient_force", "discrete_gradient_tangent", "distributed_force",
     "enhanced_continuum", "gravity", "green_lagrange",
-    "internal_force", "mass", "planar_enhanced_continuum", "point_force", "st_venant_kirchhoff",
+    "internal_force", "mass", "mechanical_strain", "planar_enhanced_continuum", "point_force", "st_venant_kirchhoff",
     "strain_energy", "tangent",
 ]

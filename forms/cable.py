@@ -17,6 +17,10 @@ curved e0, whose interpolated |r0'| differs from 1 inside the elements, is stres
 - ``"engineering"``: eps = |r'| - |r0'| (|r'| - 1 for an exact reference);
 - ``"green"``: eps = (|r'|^2 - |r0'|^2) / 2.
 
+A temperature change dT enters as the optional keyword ``thermal_strain`` theta = alpha_T dT,
+eps_m = eps - theta: a free cable stretches by 1 + alpha_T dT with the engineering strain and
+by sqrt(1 + 2 alpha_T dT) with the Green strain.
+
 Curvature (``measure`` of the bending forms), with kappa_0 the same measure of the reference:
 
 - ``"elastica"``: kappa = r' x r'' / |r'|^2, the rotation of the tangent per unit reference length;
@@ -185,9 +189,11 @@ def _field(w, name):
 
 
 def _axial_state(w, measure):
-    """(eps(r') of the state, eps = eps(r') - eps(r0'))."""
+    """(eps(r') of the state, eps = eps(r') - eps(r0') - theta), theta the keyword ``thermal_strain``."""
     strain = _AxialStrain(_field(w, 'position')[0], measure)
-    return strain, strain.value - _AxialStrain(_field(w, 'reference')[0], measure).value
+    eps = strain.value - _AxialStrain(_field(w, 'reference')[0], measure).value
+    theta = w.get('thermal_strain')
+    return strain, eps if theta is None else eps - theta
 
 
 def _bending_state(w, measure):

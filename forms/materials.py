@@ -1,4 +1,4 @@
-"""Linear stress-strain laws S = D : E (St. Venant-Kirchhoff type), in 3D and in the plane.
+"""Stress-strain laws: linear S = D : E (St. Venant-Kirchhoff type, 3D and planar) and Neo-Hookean.
 
 A law holds a Voigt matrix D with engineering shear strains: 6 x 6 in 3D,
 order (11, 22, 33, 23, 13, 12), or 3 x 3 in the plane, order (11, 22, 12)
@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .strain import from_voigt, to_voigt
+from .strain import from_voigt, to_voigt, voigt_pairs
 
 #: Voigt rows of the transverse strains E22, E33, 2 E23 of a beam (local frame).
 TRANSVERSE = (1, 2, 3)
@@ -110,6 +110,17 @@ class LinearElasticLaw:
     def energy_density(self, E, frame=None):
         """Strain energy density E : D : E / 2."""
         return 0.5 * np.einsum('ij...,ij...->...', self.stress(E, frame), E)
+
+    #: S is linear in E: the energy is quadratic and has an exact discrete gradient.
+    linear = True
+
+    def linearized_stress(self, E, dE, frame=None):
+        """dS = D dE, the derivative of :meth:`stress` at E in the direction dE."""
+        return self.stress(dE, frame)
+
+    def voigt_stress_and_moduli(self, strain):
+        """S and dS/dE in Voigt form for strains ``strain`` (..., n_voigt): (S (..., n), D (n, n))."""
+        return strain @ self.voigt.T, self.voigt
 
 
 def st_venant_kirchhoff(E, nu, local=False, plane_stress=False):
@@ -265,3 +276,124 @@ def torsion_correction(E, nu, J, second_moments, k2=1.0, k3=1.0):
     along_x2[4, 4] = (c - 1) * k2 * G
     along_x3[5, 5] = (c - 1) * k3 * G
     return LinearElasticLaw(along_x2, local=True), LinearElasticLaw(along_x3, local=True)
+
+
+def lame_parameters(E, nu):
+    """(lambda, mu) of Young's modulus and Poisson's ratio."""
+    return E * nu / ((1 + nu) * (1 - 2 * nu)), E / (2 * (1 + nu))
+
+
+@dataclass(frozen=True)
+class NeoHookean:
+    """Compressible Neo-Hookean law, 3D or in plane stress, in the material frame.
+
+    With C = I + 2 E, J = sqrt(det C) and the Lame parameters (lambda, mu) of
+    (E, nu) (:func:`lame_parameters`),
+
+        W = mu / 2 (tr C - 3) - mu ln J + lambda / 2 (ln J)^2,
+        S = dW/dE = mu (I - C^-1) + lambda ln J C^-1,
+        dS = 2 (mu - lambda ln J) C^-1 dE C^-1 + lambda (C^-1 : dE) C^-1
+
+    (the compressible extension of Bonet and Wood, Nonlinear Continuum
+    Mechanics for Finite Element Analysis, 2nd ed., sec. 6.4.3). For small
+    strain it is the St. Venant-Kirchhoff law with the same (E, nu); for large
+    strain it differs: it resists compression to zero volume (W -> inf as
+    J -> 0), where St. Venant-Kirchhoff softens and carries at most
+    E / (3 sqrt 3) in uniaxial compression.
+
+    ``plane_stress``: 2 x 2 strains of a thin body in the x-y plane with
+    S33 = 0. The out-of-plane C33 = c solves mu (c - 1) + lambda ln J = 0
+    (ln J = (ln det C_2 + ln c) / 2, monotone in c: Newton per point to
+    round-off); S and W are those of the 3D law at C = diag(C_2, c), and the
+    moduli add dS/dc dc/dE, which turns lambda C^-1 (x) C^-1 into
+    (lambda - lambda^2 / (2 c mu + lambda)) C^-1 (x) C^-1 (at c = 1 the
+    plane-stress lambda* = 2 mu lambda / (2 mu + lambda)).
+
+    Isotropic, so it needs no local frame; its energy is not quadratic in E,
+    so it has no exact discrete gradient (:attr:`linear` is False).
+    """
+
+    E: float
+    nu: float
+    plane_stress: bool = False
+    local = False
+    linear = False
+
+    def __post_init__(self):
+        for name, value, low, high in (("E", self.E, 0.0, np.inf), ("nu", self.nu, -1.0, 0.5)):
+            if not (isinstance(value, numbers.Real) and low < value < high):
+                raise ValueError(f"{name}: expected a number in ({low:g}, {high:g}), got {value!r}")
+
+    @property
+    def dim(self):
+        """Dimension d of the strain and stress tensors: 2 in plane stress, else 3."""
+        return 2 if self.plane_stress else 3
+
+    def _state(self, E):
+        """(C^-1 (..., d, d), ln J (...), tr C (...) of the 3D C, c = C33 or None) of E (..., d, d)."""
+        d = self.dim
+        C = 2 * E + np.eye(d)
+        det = np.linalg.det(C)
+        if not np.all(det > 0):
+            raise ValueError(f"E: expected a strain with det(I + 2 E) > 0, got "
+                             f"{np.min(det):.3g} (an inverted or collapsed material)")
+        trace = np.trace(C, axis1=-2, axis2=-1)
+        if not self.plane_stress:
+            return np.linalg.inv(C), 0.5 * np.log(det), trace, None
+        lam, mu = lame_parameters(self.E, self.nu)
+        c = np.ones_like(det)
+        for _ in range(50):  # g(c) = mu (c - 1) + lambda (ln det + ln c) / 2, g' >= mu
+            step = (mu * (c - 1) + 0.5 * lam * (np.log(det) + np.log(c))) / (mu + 0.5 * lam / c)
+            c = np.maximum(c - step, 0.5 * c)
+            if np.all(np.abs(step) <= 4 * np.finfo(float).eps * c):
+                break
+        return np.linalg.inv(C), 0.5 * (np.log(det) + np.log(c)), trace + c, c
+
+    def _stress_tensor(self, C_inv, ln_J):
+        lam, mu = lame_parameters(self.E, self.nu)
+        return mu * (np.eye(self.dim) - C_inv) + (lam * ln_J)[..., None, None] * C_inv
+
+    def _check(self, E):
+        if np.shape(E)[:2] != (self.dim, self.dim):
+            raise ValueError(f"E: expected a strain of shape ({self.dim}, {self.dim}, ...), got "
+                             f"shape {np.shape(E)}")
+        return np.moveaxis(E, (0, 1), (-2, -1))
+
+    def stress(self, E, frame=None):
+        """Second Piola-Kirchhoff stress S = mu (I - C^-1) + lambda ln J C^-1 of E (d, d, ...)."""
+        C_inv, ln_J, _, _ = self._state(self._check(E))
+        return np.moveaxis(self._stress_tensor(C_inv, ln_J), (-2, -1), (0, 1))
+
+    def energy_density(self, E, frame=None):
+        """W = mu / 2 (tr C - 3) - mu ln J + lambda / 2 (ln J)^2 of E (d, d, ...)."""
+        lam, mu = lame_parameters(self.E, self.nu)
+        _, ln_J, trace, _ = self._state(self._check(E))
+        return 0.5 * mu * (trace - 3) - mu * ln_J + 0.5 * lam * ln_J**2
+
+    def linearized_stress(self, E, dE, frame=None):
+        """dS = D(E) dE with the moduli of :meth:`voigt_stress_and_moduli`."""
+        pairs = voigt_pairs(self.dim)
+        _, D = self.voigt_stress_and_moduli(np.moveaxis(to_voigt(E), 0, -1))
+        dS = np.einsum('...vw,w...->v...', D, to_voigt(dE))
+        return from_voigt(dS.reshape((len(pairs),) + np.shape(E)[2:]))
+
+    def voigt_stress_and_moduli(self, strain):
+        """S (..., n) and the moduli D (..., n, n) of the Voigt strains (..., n) (engineering shear).
+
+        D_vw = a C^-1_pq C^-1_rs + (mu - lambda ln J) (C^-1_pr C^-1_qs + C^-1_ps C^-1_qr)
+        for v = (p, q), w = (r, s); a = lambda in 3D, lambda - lambda^2 / (2 c mu + lambda)
+        in plane stress.
+        """
+        lam, mu = lame_parameters(self.E, self.nu)
+        p, q = np.array(voigt_pairs(self.dim)).T
+        half = np.where(p == q, 1.0, 0.5)
+        E = np.moveaxis(from_voigt(np.moveaxis(strain * half, -1, 0)), (0, 1), (-2, -1))
+        C_inv, ln_J, _, c = self._state(E)
+        S = self._stress_tensor(C_inv, ln_J)
+        a = lam if c is None else lam - lam**2 / (2 * c * mu + lam)
+        rows_p, rows_q = C_inv[..., p, :], C_inv[..., q, :]
+        product = rows_p[..., :, p] * rows_q[..., :, q] + rows_p[..., :, q] * rows_q[..., :, p]
+        diagonal = C_inv[..., p, q]
+        D = (np.asarray(a)[..., None, None] * diagonal[..., :, None] * diagonal[..., None, :]
+             + (mu - lam * ln_J)[..., None, None] * product)
+        return S[..., p, q], D

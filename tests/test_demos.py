@@ -9,7 +9,7 @@ import pytest
 DEMOS = Path(__file__).parents[1] / "demos"
 sys.path.insert(0, str(DEMOS))
 TESTED = {"cantilever", "chain", "inverse_dynamics", "pendulum", "roll_up", "slider_crank",
-          "spin_up"}
+          "spin_up", "thermal_expansion"}
 
 
 def test_every_demo_has_a_test():

@@ -45,9 +45,13 @@ class _Term:
             G = np.einsum('ai...,na...->ni...', frame, G)
         self.G = np.ascontiguousarray(np.transpose(G, (2, 3, 1, 0)))  # (t, q, b, i)
         self.dx = basis.dx[..., None, None]
-        self.D = law.voigt
+        self.law = law
+        #: the Voigt matrix of a linear law (None for a nonlinear one)
+        self.D = law.voigt if law.linear else None
         self.P, self.Q = np.array(voigt_pairs(dim)).T
         self.symmetric = _symmetric_index(dim)
+        #: theta = alpha_T dT at the points (t, q, 1, 1), or None: E_m = E - theta I
+        self.thermal = None
 
 
 def _flat(A):
@@ -119,27 +123,36 @@ class StructuredAssembler:
         return 0.5 * (np.swapaxes(F, 2, 3) @ F - np.eye(F.shape[-1]))
 
     @staticmethod
+    def _mechanical(term, E):
+        """E_m = E - theta I (the thermal eigenstrain of the term, if any): (t, q, d, d)."""
+        return E if term.thermal is None else E - term.thermal * np.eye(E.shape[-1])
+
+    @staticmethod
     def _stress(term, E):
-        """S = D E: (t, q, d, d)."""
+        """(S (t, q, d, d), D) of the mechanical strain E: D = dS/dE in Voigt form, (n, n) or per point."""
         P, Q = term.P, term.Q
-        return ((E[..., P, Q] * (2 - (P == Q))) @ term.D.T)[..., term.symmetric]
+        S, D = term.law.voigt_stress_and_moduli(E[..., P, Q] * (2 - (P == Q)))
+        return S[..., term.symmetric], D
 
     def _state(self, term, x, x_previous, elements):
-        """(F_left, F, S, factor) of the force int (F_left S) : grad v and its tangent.
+        """(F_left, F, S, D, factor) of the force int (F_left S) : grad v and its tangent.
 
-        One state: F_left = F, S = D E(F), factor 1. Two states (the
+        One state: F_left = F, S = S(E_m(F)), D = dS/dE, factor 1. Two states (the
         discrete gradient of Simo and Tarnow 1992): F_left = (F_n + F)/2 and
         S = D (E_n + E)/2, whose derivative with respect to the new state
         carries the factor 1/2 (DESIGN.md, Dynamics).
         """
         F = self._gradient(term, x, elements)
         self._check_admissible(F)
-        E = self._strain(F)
+        E = self._mechanical(term, self._strain(F))
         if x_previous is None:
-            return F, F, self._stress(term, E), 1.0
+            return (F, F, *self._stress(term, E), 1.0)
+        if not term.law.linear:
+            raise ValueError(f"previous: the discrete gradient S_a = D (E_n + E)/2 is exact only "
+                             f"for laws linear in E, got {type(term.law).__name__}")
         F_previous = self._gradient(term, x_previous, elements)
-        E_average = 0.5 * (E + self._strain(F_previous))
-        return 0.5 * (F + F_previous), F, self._stress(term, E_average), 0.5
+        E_average = 0.5 * (E + self._mechanical(term, self._strain(F_previous)))
+        return (0.5 * (F + F_previous), F, *self._stress(term, E_average), 0.5)
 
     def _check_admissible(self, F):
         """Raise InadmissibleStateError unless det F > 0 at every point.
@@ -171,18 +184,21 @@ class StructuredAssembler:
         x = self._nodal(e)
         f = 0.0
         for term in self.terms:
-            F, _, S, _ = self._state(term, x, None, slice(None))
+            F, _, S, _, _ = self._state(term, x, None, slice(None))
             f = f + self._force(term, F, S)
         return self.scatter.vector(f)
 
     def strain_energy(self, e):
-        """Strain energy sum int E : D : E / 2 dV of the terms."""
+        """Strain energy sum int W(E_m) dV of the terms (E_m : D : E_m / 2 for linear laws)."""
         x = self._nodal(e)
         energy = 0.0
         for term in self.terms:
-            E = self._strain(self._gradient(term, x))
-            energy += 0.5 * np.sum(np.einsum('...ij,...ij->...', self._stress(term, E), E)
-                                   * term.dx[..., 0, 0])
+            E = self._mechanical(term, self._strain(self._gradient(term, x)))
+            if term.law.linear:
+                density = 0.5 * np.einsum('...ij,...ij->...', self._stress(term, E)[0], E)
+            else:
+                density = term.law.energy_density(np.moveaxis(E, (2, 3), (0, 1)))
+            energy += np.sum(density * term.dx[..., 0, 0])
         return energy
 
     def _strain_matrix(self, G, F):
@@ -209,12 +225,12 @@ class StructuredAssembler:
         K = np.zeros((n_elements, n, n))
         blocks = K.reshape(n_elements, self.n_scalar, self.dim, self.n_scalar, self.dim)
         for term in self.terms:
-            F_left, F, S, factor = self._state(term, x, x_previous, elements)
+            F_left, F, S, D, factor = self._state(term, x, x_previous, elements)
             f += self._force(term, F_left, S, elements)
             G, dx = term.G[elements], term.dx[elements]
             B = self._strain_matrix(G, F)
             B_left = B if F_left is F else self._strain_matrix(G, F_left)
-            K += np.swapaxes(_flat(B_left), 1, 2) @ _flat((term.D @ B) * (factor * dx))
+            K += np.swapaxes(_flat(B_left), 1, 2) @ _flat((D @ B) * (factor * dx))
             geometric = np.swapaxes(_flat((S @ G) * (factor * dx)), 1, 2) @ _flat(G)
             for a in range(self.dim):
                 blocks[:, :, a, :, a] += geometric

@@ -10,6 +10,7 @@ from .ancf_body import ANCFBody
 from .assembly import FormAssembler
 from .cable_assembly import CableAssembler
 from .material import Material
+from .thermal import temperature_at
 
 #: Allowed deviation of |r_x| from 1 at the nodes of e0 (x is the arc length).
 TANGENT_TOLERANCE = 1e-6
@@ -83,6 +84,7 @@ class Cable(ANCFBody):
         self._check_tangents()
         E = material.E
         EA, EI = E * section.area, E * I3
+        self.axial, self.curvature = axial, curvature
         terms = []
         for rule, measure, factories in (
                 ("axial", axial, (forms.axial_internal_force, forms.axial_tangent,
@@ -95,10 +97,26 @@ class Cable(ANCFBody):
                                   "tangent": tangent(stiffness, measure),
                                   "energy": energy(stiffness, measure)},
                           {"reference": basis.interpolate(self._e0)}))
+        self.temperature_change = 0.0
         #: The stock assembly of the forms: the reference path (:meth:`assemble_forms`).
         self.form_assembler = FormAssembler(terms, NO_DISCRETE_GRADIENT)
         self.assembler = CableAssembler(self._e0, terms[0][0], terms[1][0], EA, EI, axial,
                                         curvature, NO_DISCRETE_GRADIENT)
+
+    def set_temperature_change(self, change):
+        """Heat the cable by dT: the axial strain becomes eps - alpha_T dT (see :mod:`ancf_fem.forms.cable`).
+
+        ``change`` as in :func:`~ancf_fem.model.thermal.temperature_at`;
+        alpha_T is ``material.thermal_expansion``. A free cable stretches by
+        1 + alpha_T dT with the engineering strain (the default), by
+        sqrt(1 + 2 alpha_T dT) with the Green strain; bending is unchanged (a
+        uniform temperature across the section).
+        """
+        self.temperature_change = change
+        basis, _, keywords = self.form_assembler.terms[0]
+        theta = self.material.thermal_expansion * temperature_at(change, basis)
+        keywords["thermal_strain"] = theta
+        self.assembler.terms[0].thermal = theta
 
     def assemble_forms(self, e):
         """Internal force and tangent by scikit-fem's stock form assembly (reference path)."""

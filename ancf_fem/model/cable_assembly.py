@@ -217,17 +217,19 @@ class _Term:
 
 
 class _AxialTerm(_Term):
-    """W = EA eps^2 / 2 with eps = eps(r') - eps(r0') measured from the reference state."""
+    """W = EA eps^2 / 2 with eps = eps(r') - eps(r0') - theta from the reference state (theta thermal)."""
 
     def __init__(self, basis, x0, EA, measure):
         super().__init__(basis, orders=1)
         self.EA, self.strain = EA, AXIAL_STRAIN[measure]
         self.eps_0 = self.strain(self.rates(x0), second=False)[0]
+        #: theta = alpha_T dT at the points (t, q): eps_m = eps - eps_0 - theta
+        self.thermal = 0.0
 
     def density(self, z, tangent):
         """W, dW/dz = EA eps d eps, d2W/dz2 = EA (d eps (x) d eps + eps d2 eps)."""
         eps, d, dd = self.strain(z, second=tangent)
-        eps = eps - self.eps_0
+        eps = eps - self.eps_0 - self.thermal
         W, gradient = 0.5 * self.EA * eps**2, self.EA * eps * d
         return W, gradient, self.EA * (_outer(d, d) + eps * dd) if tangent else None
 

@@ -6,18 +6,22 @@ strain of F = J J0^-1 (seed sec. 6.4), d x d with d = 3 (:class:`~ancf_fem.model
 or d = 2 in plane stress (:class:`~ancf_fem.model.planar_beam.PlanarBeam`).
 This base builds the elastic terms, each a (law, basis, local frame) on
 its own rule, from the options every such beam offers: plain St.
-Venant-Kirchhoff on the full rule (``"svk"``) or the locking-relieved split
-(``"ecm"``, the element's law given by the subclass), the transverse strains
+Venant-Kirchhoff on the full rule (``"svk"``), the locking-relieved split
+(``"ecm"``, the element's law given by the subclass) or the Neo-Hookean law
+on the full rule (``"neo-hookean"``: no locking remedy, a warning for nu > 0), the transverse strains
 on the full rule or at the element's nodes (``"nodal"``); then their fast
 assembler, the checks of the reference geometry and of the rule, the stock
 form assembly and the positions at local points.
 """
+
+import warnings
 
 import numpy as np
 import scipy.sparse as sp
 from skfem import asm
 
 from .. import forms
+from ..errors import PoissonLockingWarning
 from ..forms.materials import TRANSVERSE, TRANSVERSE_PLANAR
 from ..mapping import MappingANCF, nodal_vectors
 from ..quadrature import (axial_gauss, beam_quadrature, centreline_quadrature, mass_quadrature,
@@ -27,8 +31,9 @@ from ..validation import positive
 from .ancf_body import ANCFBody
 from .assembly import StructuredAssembler
 from .constraints import node_index
+from .thermal import temperature_at
 
-ELASTICITY = ("svk", "ecm")
+ELASTICITY = ("svk", "ecm", "neo-hookean")
 TRANSVERSE_RULES = ("gauss", "nodal")
 #: Allowed deviation of the nodal gradients' lengths from 1 in e0.
 GRADIENT_TOLERANCE = 1e-6
@@ -40,6 +45,10 @@ def check_options(elasticity, transverse, material, shear_name, shear_value):
         raise ValueError(f"elasticity: expected one of {ELASTICITY}, got {elasticity!r}")
     if transverse not in TRANSVERSE_RULES:
         raise ValueError(f"transverse: expected one of {TRANSVERSE_RULES}, got {transverse!r}")
+    if transverse == "nodal" and elasticity == "neo-hookean":
+        raise ValueError("transverse: 'nodal' integrates the transverse strains of a linear law "
+                         "with their own rule, which a Neo-Hookean law cannot be split into; "
+                         "pass transverse='gauss' with elasticity='neo-hookean'")
     if transverse == "nodal" and elasticity == "svk" and material.nu != 0:
         raise ValueError("transverse: 'nodal' needs the transverse strains decoupled from E11, "
                          "i.e. elasticity='ecm' or nu = 0, got elasticity='svk' with "
@@ -78,6 +87,16 @@ class ContinuumBeam(ANCFBody):
         if elasticity == "svk":
             laws = [(forms.st_venant_kirchhoff(E, nu, local=transverse == "nodal",
                                                plane_stress=self.dim == 2), self.basis)]
+        elif elasticity == "neo-hookean":
+            laws = [(forms.NeoHookean(E, nu, plane_stress=self.dim == 2), self.basis)]
+            if nu > 0:
+                warnings.warn(
+                    f"elasticity='neo-hookean' with nu = {nu:g}: the law has no locking remedy "
+                    "(the ECM split is defined for linear laws), so the section, whose "
+                    "gradients cannot contract across it, locks in bending as plain St. "
+                    "Venant-Kirchhoff does (small strain: tip deflection x "
+                    f"{_locking_factor(nu, self.dim):.3g}); use nu = 0 or elasticity='ecm'",
+                    PoissonLockingWarning, stacklevel=3)
         else:
             full, centre = ecm
             laws = [(full, self.basis),
@@ -90,12 +109,33 @@ class ContinuumBeam(ANCFBody):
                 self.section, self.scalar_element.nodal_rule, n_section))))
         #: (law, basis, local frame at the basis points) of each elastic term
         self.terms = [(law, basis, self.mapping.frame(basis.X)) for law, basis in laws]
+        #: terms that act with the strain of the section centre (the ECM centre term)
+        self.centre_terms = (1,) if elasticity == "ecm" else ()
+        self._thermal_strains = [None] * len(self.terms)
+        self.temperature_change = 0.0
         limit = E / (3 * np.sqrt(3))  # min of the uniaxial SVK stress E l (l^2 - 1) / 2
         self.assembler = StructuredAssembler(self.terms, inadmissible_note=(
             "; a St. Venant-Kirchhoff type material carries at most E / (3 sqrt 3) = "
             f"{limit:.3g} Pa of uniaxial compression ({limit * self.section.area:.3g} N on this "
             "section): beyond it no admissible equilibrium exists"))
         self._check_rule(n_axial, n_section)
+
+    def set_temperature_change(self, change):
+        """Heat the body by dT from the reference state: the thermal strain alpha_T dT of every term.
+
+        ``change``: a number, one value per element, or a function dT(X) of the
+        reference position (:func:`~ancf_fem.model.thermal.temperature_at`);
+        alpha_T is ``material.thermal_expansion``. The laws then take the
+        mechanical strain E - alpha_T dT I (a Green-Lagrange eigenstrain: a free
+        body stretches by sqrt(1 + 2 alpha_T dT)). The change holds until set
+        again (0 returns to the reference state).
+        """
+        alpha = self.material.thermal_expansion
+        self.temperature_change = change
+        for k, ((_, basis, _), term) in enumerate(zip(self.terms, self.assembler.terms)):
+            theta = alpha * temperature_at(change, basis)
+            self._thermal_strains[k] = theta
+            term.thermal = theta[..., None, None]
 
     def _check_reference_geometry(self, tolerance):
         """e0 against the mesh: unit nodal gradients, centreline arc length = element length.
@@ -173,8 +213,10 @@ class ContinuumBeam(ANCFBody):
             previous = self._coordinates(previous, "previous")
             force, tangent = forms.discrete_gradient_force, forms.discrete_gradient_tangent
         f, K = 0.0, 0.0
-        for law, basis, frame in self.terms:
+        for (law, basis, frame), theta in zip(self.terms, self._thermal_strains):
             keywords = {"position": basis.interpolate(e), "frame": frame}
+            if theta is not None:
+                keywords["thermal_strain"] = theta
             if previous is not None:
                 keywords["previous"] = basis.interpolate(previous)
             f = f + asm(force(law), basis, **keywords)
@@ -210,3 +252,11 @@ class ContinuumBeam(ANCFBody):
         columns = start + dim * np.arange(m)[:, None] + np.arange(dim)  # [gradient, component]
         return sp.csr_matrix((np.repeat(w, dim), (np.tile(np.arange(dim), m), columns.ravel())),
                              shape=(dim, self.n_dofs))
+
+
+def _locking_factor(nu, dim):
+    """Small-strain tip deflection of the plain law over that of the beam theory.
+
+    3D: (1 + nu)(1 - 2 nu) / (1 - nu) (BENCHMARKS.md sec. 4); plane stress: 1 - nu^2.
+    """
+    return (1 + nu) * (1 - 2 * nu) / (1 - nu) if dim == 3 else 1 - nu**2

@@ -1,12 +1,16 @@
 """The equations of a System in its independent coordinates: e = T q + g(t).
 
-    T^T M T q'' + T^T (f_int(e) - f_ext(e, t) + M g'') + C_q^T lambda = 0,   C(e(q, t), t) = 0
+    T^T M T q'' + T^T (f_int(e) + f_d(e, e') - f_ext(e, t) + M g'') + C_q^T lambda = 0,
+    C(e(q, t), t) = 0
 
-with C_q = C_e T. This is the :class:`~ancf_fem.solvers.problem.DynamicProblem`
-that the integrators see, and it gives the static solver its callbacks.
-Constraint rows that the elimination makes trivial (0 = 0: orthonormality of a
-column fixed by a joint, the constraints of a fully prescribed body) or
-duplicated are dropped at t0 and reported; contradictory ones raise.
+with C_q = C_e T, e' = T q' + g'(t) and the damping force f_d of the
+system's damping components (:meth:`~ancf_fem.model.system.System.add_damping`),
+whose velocity Jacobian gives D = T^T (d f_d / d e') T. This is the
+:class:`~ancf_fem.solvers.problem.DynamicProblem` that the integrators see,
+and it gives the static solver its callbacks. Constraint rows that the
+elimination makes trivial (0 = 0: orthonormality of a column fixed by a
+joint, the constraints of a fully prescribed body) or duplicated are dropped
+at t0 and reported; contradictory ones raise.
 """
 
 import numpy as np
@@ -109,32 +113,64 @@ class ReducedSystem:
         return self._mass
 
     def forces(self, q, v, t):
+        """(R, K, D) at (q, v, t): R = T^T (f_int + f_d - f_ext + M g''), K = dR/dq, D = dR/dv.
+
+        D is None without damping components; with them f_d(e, e') enters R,
+        its position Jacobian K and D = T^T (d f_d / d e') T.
+        """
         e = self.coordinates(q, t)
         f_int, K = self.system.internal_force_and_tangent(e)
         residual = f_int - self.system.external_force(t) + self._M @ self.elimination.particular(t)[2]
-        return self._Tt @ residual, (self._Tt @ K @ self.T).tocsr(), None
+        D = None
+        damping = self.system.damping_forces(e, self.velocities(v, t))
+        if damping is not None:
+            f_d, K_d, C_d = damping
+            residual, K = residual + f_d, K + K_d
+            D = (self._Tt @ C_d @ self.T).tocsr()
+        return self._Tt @ residual, (self._Tt @ K @ self.T).tocsr(), D
 
     def residual(self, q, v, t):
         """R of :meth:`forces` without the tangents (for the explicit integrators)."""
-        residual = (self.system.internal_force(self.coordinates(q, t)) - self.system.external_force(t)
+        e = self.coordinates(q, t)
+        residual = (self.system.internal_force(e) - self.system.external_force(t)
                     + self._M @ self.elimination.particular(t)[2])
+        if self.system.damping:
+            residual = residual + self.system.damping_force(e, self.velocities(v, t))
         return self._Tt @ residual
+
+    def dissipation(self, q, v, t):
+        """Power e' . f_d(e, e') >= 0 that the damping takes out of the motion (0 without damping).
+
+        The energies of :meth:`energies` decrease at this rate (with constant
+        loads and no prescribed motion): integrate it over time for the
+        dissipated energy.
+        """
+        return self.system.dissipation(self.coordinates(q, t), self.velocities(v, t))
 
     def discrete_gradient_forces(self, q_previous, q, t_previous, t):
         """(R, K) of a step of the energy-conserving integrator from (q_n, t_n) to (q, t).
 
-        R = T^T (f(e_n, e) - (f_ext(t_n) + f_ext(t))/2 + M (g'(t) - g'(t_n))/(t - t_n))
-        with the discrete gradient f of the internal forces, the trapezoidal
-        average of the loads and the mean acceleration of the prescribed
-        motions over the step; K = T^T (d f / d e) T, not symmetric. With
-        constant loads and no prescribed motion, R . (q - q_n) is exactly the
-        change of strain plus potential energy (gravity).
+        R = T^T (f(e_n, e) + f_d(e_m, e'_m) - (f_ext(t_n) + f_ext(t))/2
+        + M (g'(t) - g'(t_n))/h) with h = t - t_n, the discrete gradient f of
+        the internal forces, the damping force at the midpoint e_m = (e_n + e)/2
+        with the mean velocity e'_m = (e - e_n)/h (the scheme's (v_n + v)/2),
+        the trapezoidal average of the loads and the mean acceleration of the
+        prescribed motions over the step; K = T^T (d f / d e + K_d/2 + C/h) T,
+        not symmetric. With constant loads and no prescribed motion,
+        R . (q - q_n) is exactly the change of strain plus potential energy
+        (gravity) plus the energy h e'_m . f_d(e_m, e'_m) >= 0 dissipated in
+        the step.
         """
-        f, K = self.system.discrete_gradient_force_and_tangent(
-            self.coordinates(q_previous, t_previous), self.coordinates(q, t))
+        h = t - t_previous
+        e_previous, e = self.coordinates(q_previous, t_previous), self.coordinates(q, t)
+        f, K = self.system.discrete_gradient_force_and_tangent(e_previous, e)
+        damping = self.system.damping_forces(0.5 * (e_previous + e), (e - e_previous) / h)
+        if damping is not None:
+            f_d, K_d, C_d = damping
+            f, K = f + f_d, K + 0.5 * K_d + C_d / h
         loads = 0.5 * (self.system.external_force(t_previous) + self.system.external_force(t))
         prescribed = (self.elimination.particular(t)[1]
-                      - self.elimination.particular(t_previous)[1]) / (t - t_previous)
+                      - self.elimination.particular(t_previous)[1]) / h
         return self._Tt @ (f - loads + self._M @ prescribed), (self._Tt @ K @ self.T).tocsr()
 
     def _jacobian_rows(self, constraint, mask, x, t):
@@ -242,18 +278,24 @@ class ReducedSystem:
         raise ValueError(f"name: expected a constraint kept with multipliers, one of {kept}, "
                          f"got {name!r}")
 
-    def reactions(self, q, a, multipliers, t):
+    def reactions(self, q, a, multipliers, t, v=None):
         """Multipliers of every constraint at a state: {name: lambda}.
 
         Kept constraints report their multipliers; eliminated ones are
         computed from the equations of the eliminated coordinates,
-        A^T lambda = -(M e'' + f_int - f_ext + C_e^T lambda_kept). With the
+        A^T lambda = -(M e'' + f_int + f_d - f_ext + C_e^T lambda_kept). With the
         sign of M e'' + ... + C_e^T lambda = 0, the generalized reaction of a
-        constraint is -C_e^T lambda (seed eq. 11).
+        constraint is -C_e^T lambda (seed eq. 11). The damping force f_d needs
+        the velocities ``v`` (required when the system has damping components).
         """
         e = self.coordinates(q, t)
         eddot = self.T @ a + self.elimination.particular(t)[2]
         f_int, _ = self.system.internal_force_and_tangent(e)
+        if self.system.damping:
+            if v is None:
+                raise ValueError("v: expected the velocities of the state, whose damping force "
+                                 "enters the reactions of a system with damping, got None")
+            f_int = f_int + self.system.damping_force(e, self.velocities(v, t))
         _, C_e = self._evaluate(e, t)
         residual = -(self._M @ eddot + f_int - self.system.external_force(t) + C_e.T @ multipliers)
         out = self.elimination.reactions(residual)

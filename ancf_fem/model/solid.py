@@ -14,27 +14,50 @@ from .. import forms
 from ..validation import instance, positive_int, vector3
 from .assembly import StructuredAssembler
 from .material import Material
+from .thermal import temperature_at
+
+
+#: The laws of a solid by name.
+LAWS = ("svk", "neo-hookean")
 
 
 class SolidBody:
-    """A St. Venant-Kirchhoff solid on a scikit-fem mesh (default ``ElementVector(ElementHex2())``).
+    """A hyperelastic solid on a scikit-fem mesh (default ``ElementVector(ElementHex2())``).
 
-    ``intorder`` is the quadrature order of scikit-fem's default rule (4 is
-    exact for the Hex2 mass matrix on parallelepipeds). The reference
-    coordinates are the nodal positions of the mesh.
+    ``law``: ``"svk"`` (St. Venant-Kirchhoff, default) or ``"neo-hookean"``
+    (:class:`~ancf_fem.forms.materials.NeoHookean`). ``intorder`` is the
+    quadrature order of scikit-fem's default rule (4 is exact for the Hex2
+    mass matrix on parallelepipeds). The reference coordinates are the nodal
+    positions of the mesh.
     """
 
-    def __init__(self, mesh, material, element=None, intorder=4):
+    def __init__(self, mesh, material, element=None, intorder=4, law="svk"):
         instance("mesh", mesh, MeshHex, "a skfem.MeshHex")
         self.material = instance("material", material, Material, "an ancf_fem.Material")
+        if law not in LAWS:
+            raise ValueError(f"law: expected one of {LAWS}, got {law!r}")
         self.mesh = mesh
         self.basis = Basis(mesh, element or ElementVector(ElementHex2()),
                            intorder=positive_int("intorder", intorder))
         self._e0 = self.basis.project(lambda x: x)  # exact: X is in the Lagrange space
         self._e0.flags.writeable = False
-        self.law = forms.st_venant_kirchhoff(material.E, material.nu)
+        self.law = (forms.st_venant_kirchhoff(material.E, material.nu) if law == "svk"
+                    else forms.NeoHookean(material.E, material.nu))
         self.assembler = StructuredAssembler([(self.law, self.basis, None)])
+        self.thermal_strain = None
+        self.temperature_change = 0.0
         self._mass = None
+
+    def set_temperature_change(self, change):
+        """Heat the solid by dT: the law takes E - alpha_T dT I (:func:`ancf_fem.forms.mechanical_strain`).
+
+        ``change`` as in :func:`~ancf_fem.model.thermal.temperature_at`; the
+        field theta = alpha_T dT at the quadrature points is ``thermal_strain``
+        (the keyword of the forms).
+        """
+        self.temperature_change = change
+        self.thermal_strain = self.material.thermal_expansion * temperature_at(change, self.basis)
+        self.assembler.terms[0].thermal = self.thermal_strain[..., None, None]
 
     @property
     def n_dofs(self):

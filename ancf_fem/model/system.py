@@ -12,7 +12,8 @@ A body provides ``n_dofs``, ``e0``, ``mass_matrix()``, ``internal_force(e)``,
 (for the energy-conserving integrator), ``gravity(g)``, ``strain_energy(e)``, and
 for joints ``point_rows(point)`` (and ``direction_rows(point, direction)`` if
 it has gradients); a body with constraints of its own (a rigid body) has
-``orthonormality(offset)``.
+``orthonormality(offset)``. Damping components (:meth:`System.add_damping`,
+e.g. :class:`~ancf_fem.model.damping.KelvinVoigt`) act on one body each.
 """
 
 import numpy as np
@@ -48,6 +49,7 @@ class System:
         self.gravity = vector3("gravity", gravity)
         self.bodies, self._offsets = [], [0]
         self.linear, self.nonlinear, self.loads = [], [], []
+        self.damping = []
         self._gravity_force = None
 
     # Bodies and coordinates -------------------------------------------------------------
@@ -107,6 +109,58 @@ class System:
     def discrete_gradient_force_and_tangent(self, previous, e):
         """Energy-conserving force f(e_n, e) of all bodies and its tangent d f / d e."""
         return self._per_body("discrete_gradient_force_and_tangent", previous, e)
+
+    def add_damping(self, damping):
+        """Add a damping component of a body of the system, e.g. a ``KelvinVoigt``; returns it.
+
+        A component (:class:`~ancf_fem.model.damping.KelvinVoigt`) has ``body``,
+        ``force(e, e')`` and ``forces(e, e') -> (f_d, K_d, C)`` in the body's
+        coordinates (f_d the residual term, K_d = d f_d / d e, C = d f_d / d e').
+        The reduced system adds f_d to the forces, K_d to their position
+        Jacobian and T^T C T as their velocity Jacobian D.
+        """
+        for name in ("body", "force", "forces"):
+            if not hasattr(damping, name):
+                raise TypeError(f"damping: expected a damping component with {name} (such as "
+                                f"KelvinVoigt), got {type(damping).__name__}")
+        self.block(damping.body)
+        if any(damping is d for d in self.damping):
+            raise ValueError("damping: expected a component not yet in this system, got one "
+                             "added before")
+        self.damping.append(damping)
+        return damping
+
+    def _embedded(self, body, K):
+        """A body's matrix K (n_body, n_body) as a matrix of the system (N, N)."""
+        start, K = self.block(body).start, sp.coo_matrix(K)
+        return sp.csr_matrix((K.data, (K.row + start, K.col + start)),
+                             shape=(self.n_coordinates,) * 2)
+
+    def damping_force(self, e, edot):
+        """Damping force f_d(e, e') of all components (zero without damping)."""
+        f = np.zeros(self.n_coordinates)
+        for damping in self.damping:
+            block = self.block(damping.body)
+            f[block] += damping.force(e[block], edot[block])
+        return f
+
+    def damping_forces(self, e, edot):
+        """(f_d, K_d, C): the damping force and its Jacobians in e and e'; None without damping."""
+        if not self.damping:
+            return None
+        f = np.zeros(self.n_coordinates)
+        K = C = sp.csr_matrix((self.n_coordinates,) * 2)
+        for damping in self.damping:
+            block = self.block(damping.body)
+            f_d, K_d, C_d = damping.forces(e[block], edot[block])
+            f[block] += f_d
+            K = K + self._embedded(damping.body, K_d)
+            C = C + self._embedded(damping.body, C_d)
+        return f, K, C
+
+    def dissipation(self, e, edot):
+        """Power e' . f_d(e, e') dissipated by the damping (zero without damping)."""
+        return float(edot @ self.damping_force(e, edot))
 
     def gravity_force(self):
         """Generalized gravity force of all bodies (constant: computed once)."""

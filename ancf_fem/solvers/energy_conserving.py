@@ -20,7 +20,15 @@ Newton tolerance, whatever h. The constraints hold at every step and their
 forces do no work. The free rigid body also keeps its angular momentum,
 because its constraints are invariant under rotations.
 
-The scheme is second order and does not damp: high frequencies that the step
+Physical damping (a problem whose ``discrete_gradient_forces`` include a
+damping force, such as the Kelvin-Voigt components of a
+:class:`~ancf_fem.model.system.System`) enters at the midpoint, f_d(q_m, v_m)
+with the mean velocity v_m = (v_n + v)/2 = (q - q_n)/h: the energy then
+decreases in each step by exactly the damping work h v_m . f_d(q_m, v_m)
+(>= 0 for Kelvin-Voigt damping), again up to the Newton tolerance, and by
+nothing else.
+
+The scheme is second order and does not damp numerically: high frequencies that the step
 does not resolve keep their energy (and alias), unlike generalized-alpha with
 rho_inf < 1. Multipliers and the accelerations (v - v_n)/h belong to the
 middle of the step, t_n + h/2 (they are stored with t_{n+1}).

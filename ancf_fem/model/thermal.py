@@ -1,0 +1,40 @@
+"""Temperature changes of a body: the thermal strain theta = alpha_T dT at a basis' points.
+
+The continuum laws take the mechanical strain E_m = E - theta I
+(:func:`ancf_fem.forms.mechanical_strain`: a Green-Lagrange eigenstrain, so
+a free body heated by dT stretches by sqrt(1 + 2 alpha_T dT)); the cables
+take eps_m = eps - theta of their axial measure (a free cable stretches by
+1 + alpha_T dT with the engineering strain, sqrt(1 + 2 alpha_T dT) with the
+Green strain). dT is given per body as a number, one number per element, or
+a function of the reference position.
+"""
+
+import numpy as np
+
+
+def temperature_at(change, basis, name="change"):
+    """dT at the points of ``basis`` (n_elements, n_points).
+
+    ``change``: a number (uniform), an array (n_elements,) (one value per
+    element), or a callable dT(X) of the reference positions X (dim,
+    n_elements, n_points) returning values of shape (n_elements, n_points).
+    """
+    shape = basis.dx.shape
+    if callable(change):
+        X = np.asarray(basis.mapping.F(basis.X))
+        values = np.asarray(change(X), dtype=float)
+        if values.shape != shape:
+            raise ValueError(f"{name}: expected dT(X) of shape {shape} for X of shape {X.shape}, "
+                             f"got shape {values.shape}")
+    else:
+        values = np.asarray(change, dtype=float)
+        if values.shape == (shape[0],):
+            values = values[:, None]
+        elif values.shape != ():
+            raise ValueError(f"{name}: expected a number, one value per element (shape "
+                             f"({shape[0]},)) or a function of the reference position, got an "
+                             f"array of shape {values.shape}")
+        values = np.broadcast_to(values, shape)
+    if not np.all(np.isfinite(values)):
+        raise ValueError(f"{name}: expected finite temperature changes, got non-finite values")
+    return np.array(values)
