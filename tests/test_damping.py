@@ -384,12 +384,6 @@ def test_bad_input():
         forms.damping_matrix("svk", ALPHA)
     with pytest.raises(TypeError, match="^body: "):
         KelvinVoigt(RigidBody(1.0, np.eye(3)), ALPHA)
-    mesh = MeshLine1.init_tensor(np.linspace(0.0, 1.0, 3))
-    cable = Cable(mesh, cable_coordinates(mesh, lambda x: (np.vstack([x, 0 * x]),
-                                                          np.vstack([1 + 0 * x, 0 * x]))),
-                  SECTION, STEEL)
-    with pytest.raises(TypeError, match="^body: "):
-        KelvinVoigt(cable, ALPHA)
     damper = KelvinVoigt(beam, ALPHA)
     with pytest.raises(ValueError, match="^edot: "):
         damper.force(beam.e0, np.zeros(3))
@@ -404,3 +398,78 @@ def test_bad_input():
         system.add_damping(damper)
     with pytest.raises(TypeError, match="^damping: "):
         system.add_damping(beam)
+
+
+def test_a_neo_hookean_body_is_refused():
+    """Kelvin-Voigt here is alpha D dE/dt with the constant D of a linear law."""
+    import warnings
+    from ancf_fem.errors import PoissonLockingWarning
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", PoissonLockingWarning)
+        body = straight(elasticity="neo-hookean", transverse="gauss")
+    with pytest.raises(ValueError, match="body: Kelvin-Voigt damping alpha D dE/dt needs the constant"):
+        KelvinVoigt(body, 0.01)
+
+
+def planar_cable(n_elements=4):
+    mesh = MeshLine1.init_tensor(np.linspace(0.0, 1.0, n_elements + 1))
+    d = np.array([0.6, 0.8])
+    e0 = cable_coordinates(mesh, lambda x: (np.outer(d, x), np.outer(d, np.ones_like(x))))
+    return Cable(mesh, e0, RectangularSection(0.02, 0.02), Material(E=1e7, nu=0.3, rho=1e3))
+
+
+def test_planar_cable_damping_jacobians_and_rigid_motion():
+    """f_d = alpha B^T (EA eps' d eps + EI kappa' d kappa): linear in the velocities, smooth in
+    the positions; a planar rigid velocity field leaves eps and kappa unchanged."""
+    cable = planar_cable()
+    damping = KelvinVoigt(cable, 0.02)
+    rng = np.random.default_rng(3)
+    e = cable.e0 + 0.05 * rng.standard_normal(cable.n_dofs)
+    edot = rng.standard_normal(cable.n_dofs)
+    f, K, C = (np.asarray(m.toarray() if hasattr(m, "toarray") else m)
+               for m in damping.forces(e, edot))
+    np.testing.assert_allclose(central_differences(lambda v: damping.force(e, v), edot), C,
+                               atol=1e-9 * np.abs(C).max())
+    # f is rational in e: truncation h^2 f''' ~ 1e-12 |K|, round-off eps |f| / h ~ 1e-10 |K|.
+    np.testing.assert_allclose(central_differences(lambda x: damping.force(x, edot), e), K,
+                               atol=1e-7 * np.abs(K).max())
+    np.testing.assert_allclose(C, C.T, atol=1e-14 * np.abs(C).max())
+    nodal = e.reshape(-1, 2)
+    omega, velocity = 1.7, np.array([0.3, -2.0])
+    rigid = np.column_stack([-nodal[:, 1], nodal[:, 0]]) * omega  # omega e3 x v of every vector
+    rigid[0::2] += velocity  # translation of the positions only
+    assert np.abs(damping.force(e, rigid.ravel())).max() < 1e-12 * np.abs(f).max()
+
+
+def test_a_3d_cable_is_refused():
+    mesh = MeshLine1.init_tensor(np.linspace(0.0, 1.0, 3))
+    d = np.eye(3)[0]
+    cable = Cable(mesh, cable_coordinates(mesh, lambda x: (np.outer(d, x),
+                                                            np.outer(d, np.ones_like(x)))),
+                  RectangularSection(0.02, 0.02), Material(E=1e7, nu=0.3, rho=1e3))
+    with pytest.raises(ValueError, match="body: Kelvin-Voigt damping of a 3D cable"):
+        KelvinVoigt(cable, 0.01)
+
+
+def test_damped_planar_cable_pendulum_dissipates():
+    """A soft planar cable released horizontally on a pin: with rho_inf = 1 (no numerical
+    dissipation beyond O(h^2)) the damped run ends with less energy than the undamped one."""
+    from ancf_fem.model.system import System
+    energies = {}
+    for alpha in (0.0, 0.05):
+        cable = planar_cable(4)
+        system = System(gravity=(0.0, -9.81, 0.0))
+        system.add(cable)
+        system.spherical((cable, 0), (0.0, 0.0), name="pin")
+        if alpha:
+            system.add_damping(KelvinVoigt(cable, alpha))
+        reduced = system.reduce()
+        q0, v0 = reduced.initial_state()
+        result = integrate(reduced, q0, v0, 0.2, 2e-3, scheme=Scheme.generalized_alpha(1.0),
+                           progress=False)
+        assert result.success
+        energy = sum(result.energies.values())
+        energies[alpha] = energy[-1] - energy[0]
+    # Measured: undamped -1.5e-5 J (the trapezoidal rule's O(h^2) energy error), damped -1.2e-2 J
+    # of a kinetic energy up to 0.29 J.
+    assert energies[0.05] < 0 and abs(energies[0.0]) < 0.01 * abs(energies[0.05])

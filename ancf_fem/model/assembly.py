@@ -201,7 +201,7 @@ class StructuredAssembler:
             energy += np.sum(density * term.dx[..., 0, 0])
         return energy
 
-    def _strain_matrix(self, G, F):
+    def strain_matrix(self, G, F):
         """B[v, (i, a)] = dE_v / dx_ia with dE = sym(F^T (e_a (x) grad s_i)): (t, q, 6 or 3, n)."""
         pairs = voigt_pairs(self.dim)
         B = np.empty(G.shape[:2] + (len(pairs), self.n_scalar, self.dim))
@@ -228,8 +228,8 @@ class StructuredAssembler:
             F_left, F, S, D, factor = self._state(term, x, x_previous, elements)
             f += self._force(term, F_left, S, elements)
             G, dx = term.G[elements], term.dx[elements]
-            B = self._strain_matrix(G, F)
-            B_left = B if F_left is F else self._strain_matrix(G, F_left)
+            B = self.strain_matrix(G, F)
+            B_left = B if F_left is F else self.strain_matrix(G, F_left)
             K += np.swapaxes(_flat(B_left), 1, 2) @ _flat((D @ B) * (factor * dx))
             geometric = np.swapaxes(_flat((S @ G) * (factor * dx)), 1, 2) @ _flat(G)
             for a in range(self.dim):

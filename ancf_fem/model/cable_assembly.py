@@ -200,20 +200,48 @@ class _Term:
                 f"e: not an admissible state: |r'|^2 = {aa[t, q]:.3g} in element {t} at "
                 f"quadrature point {q} (the cable is collapsed to a point there)")
 
+    def _element_force(self, gradient):
+        """f_ic = sum_qk dx N_ki g_kc of a z-space vector g (orders dim, t, q): (t, 4, dim)."""
+        (t, q), k, c = self.dx.shape, self.orders, self.dim
+        return self._force @ gradient.reshape(k, c, t, q).transpose(2, 0, 3, 1).reshape(t, k * q, c)
+
+    def _element_matrix(self, hessian):
+        """K_icjd = sum_qkl dx N_ki N_lj H_kc,ld of a z-space matrix H (n_z, n_z, t, q): (t, 4, 4, dim, dim)."""
+        (t, q), k, c = self.dx.shape, self.orders, self.dim
+        # H as (t, q, k, l, c, d): K_(ij)(cd) = sum_(qkl) P_(ij)(qkl) H_(qkl)(cd)
+        hessian = hessian.reshape(k, c, k, c, t, q).transpose(4, 5, 0, 2, 1, 3)
+        return (self._tangent @ hessian.reshape(t, q * k * k, c * c)).reshape(t, 4, 4, c, c)
+
     def assemble(self, x, tangent):
         """(U, element forces (t, 4, dim), element tangents (t, 4, 4, dim, dim) or None)."""
         z = self.rates(x)
         self._check(_dot(z[:self.dim], z[:self.dim]))
         W, gradient, hessian = self.density(z, tangent)
-        (t, q), k, c = self.dx.shape, self.orders, self.dim
-        energy = np.sum(W * self.dx)
-        f = self._force @ gradient.reshape(k, c, t, q).transpose(2, 0, 3, 1).reshape(t, k * q, c)
+        energy, f = np.sum(W * self.dx), self._element_force(gradient)
+        return energy, f, self._element_matrix(hessian) if tangent else None
+
+    def assemble_damping(self, x, xdot, alpha, tangent):
+        """Kelvin-Voigt force of the rate of this term's measure m (eps or kappa) and its Jacobians.
+
+        With m' = J z' (J = dm/dz, z' = B x') the damping force is
+        f_d = sum_q dx B^T alpha k J^T m' (k = EA or EI), the velocity
+        Jacobian C = alpha k B^T J^T J B and the position Jacobian
+        K_d = alpha k B^T (d2 (m' . m)/dz2 + J^T (H z')) B with H the Hessian of
+        m (m' fixed in the first term). Returns (f (t, 4, dim), K_d, C (t, 4, 4,
+        dim, dim) or None).
+        """
+        z, zdot = self.rates(x), self.rates(xdot)
+        self._check(_dot(z[:self.dim], z[:self.dim]))
+        J, weighted_hessian = self.measure_derivatives(z)
+        rate = np.einsum('mz...,z...->m...', J, zdot)
+        stiffness = alpha * self.stiffness
+        f = self._element_force(stiffness * np.einsum('mz...,m...->z...', J, rate))
         if not tangent:
-            return energy, f, None
-        # d2W/dz_kc dz_ld as (t, q, k, l, c, d): K_(ij)(cd) = sum_(qkl) P_(ij)(qkl) H_(qkl)(cd)
-        hessian = hessian.reshape(k, c, k, c, t, q).transpose(4, 5, 0, 2, 1, 3)
-        K = self._tangent @ hessian.reshape(t, q * k * k, c * c)
-        return energy, f, K.reshape(t, 4, 4, c, c)
+            return f, None, None
+        C = stiffness * np.einsum('my...,mz...->yz...', J, J)
+        K = stiffness * (weighted_hessian(rate) + np.einsum(
+            'my...,mz...->yz...', J, np.einsum('mzw...,w...->mz...', weighted_hessian(None), zdot)))
+        return f, self._element_matrix(K), self._element_matrix(C)
 
 
 class _AxialTerm(_Term):
@@ -225,6 +253,15 @@ class _AxialTerm(_Term):
         self.eps_0 = self.strain(self.rates(x0), second=False)[0]
         #: theta = alpha_T dT at the points (t, q): eps_m = eps - eps_0 - theta
         self.thermal = 0.0
+
+    @property
+    def stiffness(self):
+        return self.EA
+
+    def measure_derivatives(self, z):
+        """(J = d eps/dz (1, n_z, ...), H(s): s d2 eps/dz2 (n_z, n_z, ...), or (1, n_z, n_z, ...) for s None)."""
+        _, d, dd = self.strain(z)
+        return d[None], lambda s: dd[None] if s is None else s[0] * dd
 
     def density(self, z, tangent):
         """W, dW/dz = EA eps d eps, d2W/dz2 = EA (d eps (x) d eps + eps d2 eps)."""
@@ -250,6 +287,24 @@ class _BendingTerm(_Term):
 
     def _curvature(self, z):
         return Curvature(z[:self.dim], z[self.dim:], self.power)
+
+    @property
+    def stiffness(self):
+        return self.EI
+
+    def measure_derivatives(self, z):
+        """(J = d kappa/dz (m, n_z, ...), H(s): d2 (s . kappa)/dz2, or d2 kappa/dz2 (m, n_z, n_z, ...)).
+
+        Planar cables only (m = 1): the rate of a 3D curvature vector is not
+        invariant under rigid rotations of a curved cable (:class:`~ancf_fem.model.damping.KelvinVoigt`).
+        """
+        kappa = self._curvature(z)
+        ones = np.ones_like(kappa.value)
+        unit = kappa.hessian(ones, kappa.jacobian[0])[None]
+
+        def hessian(s):
+            return unit if s is None else kappa.hessian(s, (kappa.jacobian * s[:, None]).sum(axis=0))
+        return kappa.jacobian, hessian
 
     def density(self, z, tangent):
         """W, dW/dz = EI J^T s, d2W/dz2 = EI (J^T C J + d2 (s . kappa)), J = d kappa/dz."""
@@ -317,6 +372,22 @@ class CableAssembler:
         if not tangent:
             return U_a + U_b, f, None
         return U_a + U_b, f, (K_a + K_b).transpose(0, 1, 3, 2, 4).reshape(t, n, n)  # (t, i c, j d)
+
+    def damping_element_arrays(self, e, edot, alpha, tangent=True):
+        """Kelvin-Voigt (f_d (t, n), K_d, C (t, n, n) or None) of the rates of eps and kappa.
+
+        See :meth:`_Term.assemble_damping`; a planar cable's eps and kappa do
+        not change under rigid motions, so neither do they damp them.
+        """
+        x, xdot = self._nodal(e), self._nodal(edot)
+        parts = [term.assemble_damping(x, xdot, alpha, tangent) for term in self.terms]
+        t, n = x.shape[0], self.element_dofs.shape[0]
+        f = sum(part[0] for part in parts).reshape(t, n)
+        if not tangent:
+            return f, None, None
+        K, C = (sum(part[k] for part in parts).transpose(0, 1, 3, 2, 4).reshape(t, n, n)
+                for k in (1, 2))
+        return f, K, C
 
     def internal_force(self, e):
         """Global internal force vector."""

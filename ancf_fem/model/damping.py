@@ -34,6 +34,7 @@ from ..forms.damping import damping_coefficient
 from ..forms.strain import voigt_pairs
 from ..mapping import nodal_vectors
 from ..validation import float_array
+from .cable import Cable
 
 
 def _selector(dim):
@@ -67,6 +68,18 @@ class KelvinVoigt:
 
     def __init__(self, body, alpha):
         self.alpha = damping_coefficient(alpha)
+        self.body = body
+        if isinstance(body, Cable):
+            if body.dim != 2:
+                raise ValueError(
+                    "body: Kelvin-Voigt damping of a 3D cable is not defined here: the rate of "
+                    "its curvature vector does not vanish when a curved cable rotates rigidly "
+                    "(and a cable has no section frame to measure it in), so it would damp "
+                    "rigid motion; planar cables, beams and solids are supported")
+            self._assembler = body.assembler
+            self._cable = True
+            return
+        self._cable = False
         assembler = getattr(body, "assembler", None)
         terms = getattr(assembler, "terms", None)
         if terms is None or not all(hasattr(term, name) for term in terms
@@ -82,11 +95,11 @@ class KelvinVoigt:
                 raise ValueError(f"body: Kelvin-Voigt damping alpha D dE/dt needs the constant "
                                  f"{n_voigt} x {n_voigt} Voigt matrix D of a linear law on every "
                                  f"elastic term, got {D!r} on term {k}")
-        self.body, self._assembler, self._terms = body, assembler, terms
+        self._assembler, self._terms = assembler, terms
         self._P = _selector(self.dim)
 
-    def _nodal(self, e, name):
-        """Nodal vectors (t, n_scalar, d) of the finite body coordinates ``e``."""
+    def _coordinates(self, e, name):
+        """The finite body coordinates ``e`` (n_dofs,) as floats."""
         e = float_array(name, e)
         n_dofs = self._assembler.n_dofs
         if e.shape != (n_dofs,) or not np.all(np.isfinite(e)):
@@ -94,17 +107,12 @@ class KelvinVoigt:
                              f"{e.shape}" + ("" if e.shape != (n_dofs,) else " with "
                                              f"{np.count_nonzero(~np.isfinite(e))} non-finite "
                                              "entries"))
-        return nodal_vectors(e, self._assembler.element_dofs, self._assembler.n_scalar)
+        return e
 
-    def _strain_matrix(self, G, F):
-        """B(F) (t, q, n_voigt, n_scalar d): the Voigt rate sym(F^T dF) per coordinate (i, a)."""
-        pairs = voigt_pairs(self.dim)
-        B = np.empty(G.shape[:2] + (len(pairs), G.shape[-1], self.dim))
-        for v, (p, r) in enumerate(pairs):
-            B[:, :, v] = G[:, :, r, :, None] * F[:, :, None, :, p]
-            if p != r:
-                B[:, :, v] += G[:, :, p, :, None] * F[:, :, None, :, r]
-        return B.reshape(G.shape[:2] + (len(pairs), -1))
+    def _nodal(self, e, name):
+        """Nodal vectors (t, n_scalar, d) of the finite body coordinates ``e``."""
+        return nodal_vectors(self._coordinates(e, name), self._assembler.element_dofs,
+                             self._assembler.n_scalar)
 
     def element_arrays(self, e, edot, tangents=True):
         """Element damping forces (t, n) and, if ``tangents``, K_d and C (t, n, n) (or None).
@@ -112,6 +120,9 @@ class KelvinVoigt:
         Sums over the points are batched matrix products over the elements
         (the arrays (t, q, v, n) flattened to (t, q v, n)).
         """
+        if self._cable:
+            return self._assembler.damping_element_arrays(
+                self._coordinates(e, "e"), self._coordinates(edot, "edot"), self.alpha, tangents)
         x, xdot = self._nodal(e, "e"), self._nodal(edot, "edot")
         n_elements, n_scalar = x.shape[:2]
         n = n_scalar * self.dim
@@ -123,7 +134,7 @@ class KelvinVoigt:
         for term in self._terms:
             G, dx = term.G, term.dx  # (t, q, d, n_scalar), (t, q, 1, 1)
             F = np.swapaxes(x, 1, 2)[:, None] @ np.swapaxes(G, 2, 3)  # (t, q, a, r)
-            B = self._strain_matrix(G, F)
+            B = self._assembler.strain_matrix(G, F)
             E_dot = (B @ xdot.reshape(n_elements, 1, n, 1))[..., 0]  # (t, q, v)
             S = (self.alpha * dx[..., 0]) * (E_dot @ term.D.T)  # alpha D dE/dt, times dx
             B_flat = B.reshape(n_elements, -1, n)
@@ -133,7 +144,8 @@ class KelvinVoigt:
             DB = ((self.alpha * dx) * (term.D @ B)).reshape(n_elements, -1, n)
             C += np.swapaxes(B_flat, 1, 2) @ DB
             F_dot = np.swapaxes(xdot, 1, 2)[:, None] @ np.swapaxes(G, 2, 3)
-            K += np.swapaxes(DB, 1, 2) @ self._strain_matrix(G, F_dot).reshape(n_elements, -1, n)
+            B_dot = self._assembler.strain_matrix(G, F_dot)
+            K += np.swapaxes(DB, 1, 2) @ B_dot.reshape(n_elements, -1, n)
             stress = S @ self._P.reshape(len(self._P), -1)  # (t, q, d d): sum_v S_v P[v]
             SG = stress.reshape(G.shape[:2] + (self.dim, self.dim)) @ G
             geometric = np.swapaxes(G.reshape(n_elements, -1, n_scalar), 1, 2) @ SG.reshape(
