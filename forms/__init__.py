@@ -14,8 +14,9 @@ solid basis such as ``ElementVector(ElementHex2())``. The cable forms
 (:mod:`.cable`) take r' and r'' of the centreline instead of F.
 """
 
-from .cable import (axial_internal_force, axial_strain_energy, axial_tangent,
-                    bending_internal_force, bending_strain_energy, bending_tangent)
+from .cable import (axial_damping_force, axial_internal_force, axial_strain_energy, axial_tangent,
+                    bending_damping_force, bending_internal_force, bending_strain_energy,
+                    bending_tangent)
 from .damping import damping_force, damping_matrix, damping_tangent, dissipation
 from .elasticity import (discrete_gradient_force, discrete_gradient_tangent, internal_force,
                          mechanical_strain, strain_energy, tangent)
@@ -26,8 +27,8 @@ from .materials import (LinearElasticLaw, NeoHookean, enhanced_continuum,
 from .strain import green_lagrange
 
 __all__ = [
-    "LinearElasticLaw", "NeoHookean", "axial_internal_force", "axial_strain_energy", "axial_tangent",
-    "bending_internal_force", "bending_strain_energy", "bending_tangent",
+    "LinearElasticLaw", "NeoHookean", "axial_damping_force", "axial_internal_force", "axial_strain_energy", "axial_tangent",
+    "bending_damping_force", "bending_internal_force", "bending_strain_energy", "bending_tangent",
     "damping_force", "damping_matrix", "damping_tangent", "dissipation",
     "discrete_gradient_force", "discrete_gradient_tangent", "distributed_force",
     "enhanced_continuum", "gravity", "green_lagrange",

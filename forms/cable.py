@@ -53,6 +53,8 @@ with 3 Gauss-Lobatto points (no membrane locking) and the bending forms with 3 G
 import numpy as np
 from skfem import BilinearForm, Functional, LinearForm
 
+from .damping import damping_coefficient
+
 #: Names of the axial strain measures.
 AXIAL_STRAINS = ("engineering", "green")
 #: Names of the curvature measures and the power p of |r'| in kappa = r' x r'' / |r'|^p.
@@ -289,3 +291,45 @@ def bending_tangent(EI, measure="elastica"):
         return EI * (bending.stiffness(kappa.first(*du), kappa.first(*dv))
                      + _dot(bending.moment, kappa.second(du, dv)))
     return bending_tangent
+
+
+
+def _velocity_rates(w):
+    """(u', u'') of the velocity field (keyword ``velocity``) of the Kelvin-Voigt forms."""
+    return _field(w, 'velocity')
+
+
+def axial_damping_force(EA, alpha, measure="engineering"):
+    """LinearForm  Q_a,d(v) = int alpha EA eps' d eps[v'] dx, eps' = d eps[u'] (Kelvin-Voigt).
+
+    u is the velocity field (keyword ``velocity``) at the state ``position``:
+    the viscous part of EA (eps_m + alpha eps_m'). The reference path of the
+    axial part of
+    :meth:`~ancf_fem.model.cable_assembly.CableAssembler.damping_element_arrays`.
+    """
+    EA, measure = _stiffness("EA", EA), _choice("measure", measure, AXIAL_STRAINS)
+    alpha = damping_coefficient(alpha)
+
+    @LinearForm
+    def axial_damping_force(v, w):
+        strain = _AxialStrain(_field(w, 'position')[0], measure)
+        return alpha * EA * strain.first(_velocity_rates(w)[0]) * strain.first(_rates(v)[0])
+    return axial_damping_force
+
+
+def bending_damping_force(EI, alpha, measure="elastica"):
+    """LinearForm  Q_b,d(v) = int alpha EI kappa' . d kappa[v', v''] dx, kappa' = d kappa[u', u''].
+
+    As :func:`axial_damping_force` for the curvature. A planar cable's kappa
+    does not change under rigid motions, so this does not damp them; a 3D
+    curved cable's curvature vector turns with them, which is why
+    :class:`~ancf_fem.model.damping.KelvinVoigt` takes planar cables only.
+    """
+    EI, measure = _stiffness("EI", EI), _choice("measure", measure, CURVATURES)
+    alpha = damping_coefficient(alpha)
+
+    @LinearForm
+    def bending_damping_force(v, w):
+        kappa = _Curvature(*_field(w, 'position'), measure)
+        return alpha * EI * _dot(kappa.first(*_velocity_rates(w)), kappa.first(*_rates(v)))
+    return bending_damping_force

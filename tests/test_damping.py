@@ -473,3 +473,18 @@ def test_damped_planar_cable_pendulum_dissipates():
     # Measured: undamped -1.5e-5 J (the trapezoidal rule's O(h^2) energy error), damped -1.2e-2 J
     # of a kinetic energy up to 0.29 J.
     assert energies[0.05] < 0 and abs(energies[0.0]) < 0.01 * abs(energies[0.05])
+
+
+def test_planar_cable_damping_force_reproduces_the_forms():
+    from ancf_fem.forms.cable import axial_damping_force, bending_damping_force
+    cable = planar_cable()
+    rng = np.random.default_rng(5)
+    e = cable.e0 + 0.05 * rng.standard_normal(cable.n_dofs)
+    edot = rng.standard_normal(cable.n_dofs)
+    EA, EI = cable.material.E * cable.section.area, cable.material.E * cable.section.second_moments[1]
+    (axial, _, _), (bending, _, _) = cable.form_assembler.terms
+    reference = sum(asm(form, basis, position=basis.interpolate(e), velocity=basis.interpolate(edot))
+                    for form, basis in ((axial_damping_force(EA, 0.02), axial),
+                                        (bending_damping_force(EI, 0.02), bending)))
+    np.testing.assert_allclose(KelvinVoigt(cable, 0.02).force(e, edot), reference,
+                               atol=1e-13 * np.abs(reference).max())

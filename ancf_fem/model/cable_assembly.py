@@ -377,7 +377,9 @@ class CableAssembler:
         """Kelvin-Voigt (f_d (t, n), K_d, C (t, n, n) or None) of the rates of eps and kappa.
 
         See :meth:`_Term.assemble_damping`; a planar cable's eps and kappa do
-        not change under rigid motions, so neither do they damp them.
+        not change under rigid motions, so neither do they damp them. The force
+        reproduces :func:`ancf_fem.forms.axial_damping_force` and
+        :func:`ancf_fem.forms.bending_damping_force` on the two rules.
         """
         x, xdot = self._nodal(e), self._nodal(edot)
         parts = [term.assemble_damping(x, xdot, alpha, tangent) for term in self.terms]
