@@ -27,11 +27,11 @@ from .materials import (LinearElasticLaw, NeoHookean, enhanced_continuum,
 from .strain import green_lagrange
 
 __all__ = [
-    "LinearElasticLaw", "NeoHookean", "axial_damping_force", "axial_internal_force", "axial_strain_energy", "axial_tangent",
-    "bending_damping_force", "bending_internal_force", "bending_strain_energy", "bending_tangent",
-    "damping_force", "damping_matrix", "damping_tangent", "dissipation",
-    "discrete_gradient_force", "discrete_gradient_tangent", "distributed_force",
-    "enhanced_continuum", "gravity", "green_lagrange",
-    "internal_force", "mass", "mechanical_strain", "planar_enhanced_continuum", "point_force", "st_venant_kirchhoff",
-    "strain_energy", "tangent",
+    "LinearElasticLaw", "NeoHookean", "axial_damping_force", "axial_internal_force",
+    "axial_strain_energy", "axial_tangent", "bending_damping_force", "bending_internal_force",
+    "bending_strain_energy", "bending_tangent", "damping_force", "damping_matrix",
+    "damping_tangent", "discrete_gradient_force", "discrete_gradient_tangent", "dissipation",
+    "distributed_force", "enhanced_continuum", "gravity", "green_lagrange", "internal_force",
+    "mass", "mechanical_strain", "planar_enhanced_continuum", "point_force", "st_venant_kirchhoff",
+    "strain_energy", "tangent"
 ]
