@@ -64,9 +64,46 @@ accuracy needs (stiffer materials: the stable step scales with 1/sqrt(E)),
 and where constraints stay as multipliers, which the explicit integrators
 cannot take.
 
-Run ``python demos/pendulum.py`` to print the table, save ``pendulum.png``
-(tip trajectories and energy histories) and write the energy-conserving run
-at the finest step as ``pendulum_vtu/pendulum.pvd`` (ParaView).
+The same pendulum with the planar cable (``element="2222"``): a
+:class:`~ancf_fem.model.cable.Cable` of ElementCableANCF2222 elements (the
+same length, section and material, EA and EI = E I3 as given; engineering
+axial strain, elastica curvature) in the x-y plane, pinned at node 0 by the
+same eliminated spherical joint (16 elements: 68 coordinates, 66 after the
+pin). It runs every integrator but the energy-conserving scheme: the
+cable's strain energy (|r'| and its curvature are not polynomials of e) has
+no exact discrete gradient, and the scheme refuses it with a ValueError
+(:func:`implicit_integrators`). Its full run uses the steps CABLE_STEPS
+(2e-3, 1e-3, 5e-4): at 4e-3 the trapezoidal rule's Newton iteration fails in
+the whip (t = 0.856 s). Measured over 1 s (the reference: 2786 steps, 7.2 s):
+
+* energy error: generalized-alpha rho_inf = 1: 1.9e-3, 8.0e-4, 1.7e-4;
+  rho_inf = 0.8: 3.4e-3, 1.6e-3, 3.2e-4; DOP853 3.1e-6 and 1.9e-8, Adams
+  5.9e-5 and 7.3e-7 at rtol 1e-6 and 1e-8.
+* tip error at t_end: 1.3e-2, 5.4e-3, 1.1e-3 L (rho_inf = 1), 1.4e-2,
+  3.4e-3, 2.4e-3 L (0.8); DOP853 5.8e-6 and 2.7e-8 L, Adams 8.8e-5 and
+  8.6e-7 L. The cable whips harder than the 3243 (its tip errors at the same
+  step are 2 to 5 times larger) and is again out of the asymptotic range at
+  t_end (orders 0.5 to 2.2); over the quick mode's 0.2 s both
+  generalized-alpha variants converge at order 1.92 (tests/test_demo_pendulum_cable.py).
+* cost per step: generalized-alpha 3.7 to 4.8 ms (2.5 to 3.6 Newton
+  iterations of about 1.4 ms: 68 coordinates against 204);
+  DOP853 0.19 ms per force evaluation and a mean step of 1.7e-3 s at rtol
+  1e-6, 2.3 times the 3243's (no section modes limit its stability), so
+  1.7 s for 5.8e-6 L against 7.4 s for 1.1e-3 L by generalized-alpha.
+
+The two models are different rods (the 3243 is extensible, shear
+deformable and has a deformable section; the cable is an Euler-Bernoulli
+rod), so their tips part: between their DOP853 references
+(:func:`tip_difference`) by 1.4e-3 L at 0.2 s, 2.2e-2 L at 0.5 s (entering
+the whip) and at most 0.19 L (t = 0.97 s; 0.17 L at t_end) once the whip's
+phase differs.
+
+Run ``python demos/pendulum.py`` to print both tables and the tip
+difference, save ``pendulum.png`` and ``pendulum_cable.png`` (tip
+trajectories and energy histories) and write the energy-conserving run of
+the 3243 and the trapezoidal run of the cable at the finest step as
+``pendulum_vtu/pendulum.pvd`` and ``pendulum_cable_vtu/pendulum.pvd``
+(ParaView; the cable swept with its section).
 """
 
 import time
@@ -77,6 +114,8 @@ from scipy.interpolate import CubicHermiteSpline
 from skfem import MeshLine1
 
 from ancf_fem import Beam, Material, RectangularSection, System, straight_beam
+from ancf_fem.elements import cable_coordinates
+from ancf_fem.model.cable import Cable
 from ancf_fem.model.output import SeriesWriter
 from ancf_fem.solvers import EnergyConserving, Scheme, integrate, integrate_explicit
 
@@ -89,6 +128,10 @@ MATERIAL = Material(E=0.7e6, nu=0.0, rho=5540.0)  # nu is not part of the benchm
 GRAVITY = 9.81
 N_ELEMENTS = 16
 T_END = 1.0
+#: The models of the rod (``element``): the 3243 beam and the planar 2222 cable.
+ELEMENTS = ("3243", "2222")
+#: The file names of each model's plot and VTU series.
+OUTPUT_STEMS = {"3243": "pendulum", "2222": "pendulum_cable"}
 #: The implicit integrators, run with the fixed steps STEPS (Newton tolerance 1e-10).
 IMPLICIT = {"generalized-alpha rho_inf=1": Scheme.generalized_alpha(1.0),
             "generalized-alpha rho_inf=0.8": Scheme.generalized_alpha(0.8),
@@ -101,6 +144,9 @@ RTOLS = (1e-6, 1e-8)
 REFERENCE_RTOL = 1e-12
 FULL = {"n_elements": N_ELEMENTS, "t_end": T_END, "steps": STEPS, "rtols": RTOLS,
         "reference_rtol": REFERENCE_RTOL}
+#: The cable's steps in the full run: at 4e-3 s the trapezoidal rule (rho_inf = 1, no
+#: numerical damping) does not resolve the whip and its Newton iteration fails at t = 0.856 s.
+CABLE_STEPS = (2e-3, 1e-3, 5e-4)
 #: Quick mode: 8 elements, 0.2 s, two steps, one tolerance and a looser reference.
 QUICK = {"n_elements": 8, "t_end": 0.2, "steps": (4e-3, 2e-3), "rtols": (1e-6,),
          "reference_rtol": 1e-10}
@@ -108,14 +154,35 @@ QUICK = {"n_elements": 8, "t_end": 0.2, "steps": (4e-3, 2e-3), "rtols": (1e-6,),
 ENERGY_SCALE = MATERIAL.rho * AREA * LENGTH * GRAVITY * LENGTH / 2
 
 
-def build(n_elements=N_ELEMENTS):
-    """(beam, reduced system) of the pendulum with ``n_elements`` elements."""
+def build(n_elements=N_ELEMENTS, element="3243"):
+    """(body, reduced system) of the pendulum with ``n_elements`` elements of ``element``.
+
+    ``"3243"``: a :class:`~ancf_fem.Beam` (default model) with its section axis
+    x2 along +y; ``"2222"``: a planar :class:`~ancf_fem.model.cable.Cable`
+    along +x in the x-y plane (default strains: engineering axial strain,
+    elastica curvature; EA and EI = E I3 of the same section). Both are
+    pinned at node 0 by an eliminated spherical joint.
+    """
+    if element not in ELEMENTS:
+        raise ValueError(f"element: expected one of {ELEMENTS}, got {element!r}")
     mesh = MeshLine1.init_tensor(np.linspace(0.0, LENGTH, n_elements + 1))
-    beam = Beam(mesh, straight_beam(mesh, section_axis=(0.0, 1.0, 0.0)), SECTION, MATERIAL)
+    if element == "3243":
+        body = Beam(mesh, straight_beam(mesh, section_axis=(0.0, 1.0, 0.0)), SECTION, MATERIAL)
+    else:
+        body = Cable(mesh, cable_coordinates(mesh, lambda x: (
+            np.vstack([x, np.zeros_like(x)]), np.vstack([np.ones_like(x), np.zeros_like(x)]))),
+            SECTION, MATERIAL)
     system = System(gravity=(0.0, -GRAVITY, 0.0))
-    system.add(beam)
-    system.spherical((beam, 0), (0.0, 0.0, 0.0), name="pin")
-    return beam, system.reduce()
+    system.add(body)
+    system.spherical((body, 0), np.zeros(body.dim), name="pin")
+    return body, system.reduce()
+
+
+def implicit_integrators(element):
+    """The integrators of IMPLICIT that apply to ``element``: all but the energy-conserving
+    scheme for the cable, whose strain energy has no exact discrete gradient."""
+    return {name: scheme for name, scheme in IMPLICIT.items()
+            if element == "3243" or name != "energy-conserving"}
 
 
 def tip_positions(beam, reduced, result):
@@ -174,10 +241,10 @@ def tip_errors(result, tips, reference_tip):
     return float(errors[-1]), float(errors.max())
 
 
-def observed_orders(rows, key="tip_error"):
+def observed_orders(rows, names, key="tip_error"):
     """{integrator: [log2(error(2 h) / error(h)), ...]} of the errors ``key`` (halved steps)."""
     orders = {}
-    for name in IMPLICIT:
+    for name in names:
         errors = [row[key] for row in rows if row["integrator"] == name]
         orders[name] = [float(np.log2(a / b)) for a, b in zip(errors, errors[1:])]
     return orders
@@ -192,56 +259,84 @@ def _row(name, result, tips, reference_tip, seconds, tolerance, dt):
             "force_evaluations": result.force_evaluations, "seconds": seconds}
 
 
-def main(quick=False, output_dir=None):
+def main(quick=False, output_dir=None, element="3243"):
     """Run every integrator of IMPLICIT over STEPS and of EXPLICIT over RTOLS; returns a dict.
 
-    Keys: ``rows`` (integrator, dt (the step; the mean step for the explicit ones),
-    tolerance (Newton's for the implicit ones, rtol for the explicit ones),
-    energy_error, tip_error at t_end, tip_error_max over the run,
-    newton_iterations, force_evaluations, seconds), ``orders``
-    ({error key: {implicit integrator: observed orders}}), ``coordinates``
-    and ``independent_coordinates`` (before and after the elimination of the
-    pin), ``reference`` (its rtol, steps and seconds), ``t_end``,
-    ``n_elements``. ``quick`` runs 8 elements over 0.2 s with the steps 4e-3,
-    2e-3 and rtol 1e-6 against a reference at rtol 1e-10. With ``output_dir``
-    the plot and the VTU series (energy-conserving, finest step) are written
-    there.
+    ``element`` is the model of the rod (ELEMENTS: ``"3243"``, ``"2222"``);
+    the cable runs every integrator but the energy-conserving scheme
+    (:func:`implicit_integrators`). Keys: ``rows`` (integrator, dt (the step;
+    the mean step for the explicit ones), tolerance (Newton's for the
+    implicit ones, rtol for the explicit ones), energy_error, tip_error at
+    t_end, tip_error_max over the run, newton_iterations, force_evaluations,
+    seconds), ``orders`` ({error key: {implicit integrator: observed
+    orders}}), ``coordinates`` and ``independent_coordinates`` (before and
+    after the elimination of the pin), ``reference`` (its rtol, steps and
+    seconds), ``reference_tip`` (the reference tip r(t), a callable:
+    :func:`reference_tip`), ``element``, ``t_end``, ``n_elements``.
+    ``quick`` runs 8 elements over 0.2 s with the steps 4e-3, 2e-3 and rtol
+    1e-6 against a reference at rtol 1e-10. With ``output_dir`` the plot and
+    the VTU series (:func:`series_integrator`, finest step) are written
+    there, named by OUTPUT_STEMS.
     """
-    settings = QUICK if quick else FULL
+    settings = QUICK if quick else FULL if element == "3243" else {**FULL, "steps": CABLE_STEPS}
     t_end = settings["t_end"]
-    beam, reduced = build(settings["n_elements"])
+    body, reduced = build(settings["n_elements"], element)
+    implicit = implicit_integrators(element)
     start = time.perf_counter()
     reference = simulate_explicit(reduced, "DOP853", settings["reference_rtol"], t_end)
     reference_seconds = time.perf_counter() - start
-    tip = reference_tip(beam, reduced, reference)
+    tip = reference_tip(body, reduced, reference)
     rows, finest = [], {}
 
     def record(name, run, tolerance, dt=None):
         start = time.perf_counter()
         result = run()
         seconds = time.perf_counter() - start
-        tips = tip_positions(beam, reduced, result)
+        tips = tip_positions(body, reduced, result)
         dt = (result.t[-1] - result.t[0]) / result.n_steps if dt is None else dt
         rows.append(_row(name, result, tips, tip, seconds, tolerance, float(dt)))
         finest[name] = (result, tips)
-    for name, scheme in IMPLICIT.items():
+    for name, scheme in implicit.items():
         for h in settings["steps"]:
-            record(name, lambda: simulate(beam, reduced, scheme, h, t_end), 1e-10, h)
+            record(name, lambda: simulate(body, reduced, scheme, h, t_end), 1e-10, h)
     for method in EXPLICIT:
         for rtol in settings["rtols"]:
             record(method, lambda: simulate_explicit(reduced, method, rtol, t_end), rtol)
     if output_dir is not None:
-        output_dir = Path(output_dir)
-        plot(finest, output_dir / "pendulum.png")
-        write_series(reduced, finest["energy-conserving"][0], output_dir / "pendulum_vtu")
+        output_dir, stem = Path(output_dir), OUTPUT_STEMS[element]
+        shown = series_integrator(element)
+        plot(finest, shown, output_dir / f"{stem}.png")
+        write_series(reduced, finest[shown][0], output_dir / f"{stem}_vtu")
     return {"rows": rows,
-            "orders": {key: observed_orders(rows, key)
+            "orders": {key: observed_orders(rows, implicit, key)
                        for key in ("tip_error", "tip_error_max", "energy_error")},
             "coordinates": reduced.report["coordinates"],
             "independent_coordinates": reduced.report["independent_coordinates"],
             "reference": {"rtol": settings["reference_rtol"], "steps": reference.n_steps,
                           "seconds": reference_seconds},
-            "t_end": t_end, "n_elements": settings["n_elements"]}
+            "reference_tip": tip, "element": element, "t_end": t_end,
+            "n_elements": settings["n_elements"]}
+
+
+def series_integrator(element):
+    """The run drawn in the energy panel and written as VTU: energy-conserving where it applies,
+    else the trapezoidal rule (generalized-alpha with rho_inf = 1)."""
+    return ("energy-conserving" if "energy-conserving" in implicit_integrators(element)
+            else "generalized-alpha rho_inf=1")
+
+
+def tip_difference(first, second, n_samples=1001):
+    """Distance / L of the reference tips of two runs of :func:`main` (the two models).
+
+    Both time-exact to their tolerance, on ``n_samples`` times in [0, t_end]:
+    ``{"t_end": at t_end, "max": largest, "t_max": where}``; a planar tip gets z = 0.
+    """
+    t = np.linspace(0.0, min(first["t_end"], second["t_end"]), n_samples)
+    tips = [out["reference_tip"](t) for out in (first, second)]
+    tips = [np.pad(tip, ((0, 0), (0, 3 - tip.shape[1]))) for tip in tips]
+    distance = np.linalg.norm(tips[0] - tips[1], axis=1) / LENGTH
+    return {"t_end": float(distance[-1]), "max": float(distance.max()),
+            "t_max": float(t[np.argmax(distance)])}
 
 
 def write_series(reduced, result, folder, interval=0.01):
@@ -252,8 +347,8 @@ def write_series(reduced, result, folder, interval=0.01):
         writer(t, q, v)
 
 
-def plot(finest, path):
-    """Tip trajectories, energy components (energy-conserving) and energy errors of the finest runs."""
+def plot(finest, shown, path):
+    """Tip trajectories, energy components (of the run ``shown``) and energy errors, finest runs."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -263,13 +358,13 @@ def plot(finest, path):
         trajectory.plot(tips[:, 0], tips[:, 1], label=label)
         error.plot(result.t, (total_energy(result) - total_energy(result)[0]) / ENERGY_SCALE,
                    label=label)
-    result = finest["energy-conserving"][0]
+    result = finest[shown][0]
     for name, values in result.energies.items():
         components.plot(result.t, values, label=name)
     components.plot(result.t, total_energy(result), "k--", label="total")
     trajectory.set(xlabel="x [m]", ylabel="y [m]", title="tip trajectory", aspect="equal",
                    adjustable="datalim")
-    components.set(xlabel="t [s]", ylabel="energy [J]", title="energies, energy-conserving")
+    components.set(xlabel="t [s]", ylabel="energy [J]", title=f"energies, {shown}")
     error.set(xlabel="t [s]", ylabel="(E(t) - E(0)) / (m g L / 2)", title="energy error")
     error.set_yscale("symlog", linthresh=1e-12)
     for axes in (trajectory, components, error):
@@ -281,7 +376,7 @@ def plot(finest, path):
 
 def print_table(out):
     reference = out["reference"]
-    print(f"{out['n_elements']} elements, {out['coordinates']} coordinates, "
+    print(f"{out['element']}: {out['n_elements']} elements, {out['coordinates']} coordinates, "
           f"{out['independent_coordinates']} after eliminating the pin; "
           f"t_end = {out['t_end']:g} s, reference: DOP853 at rtol {reference['rtol']:g} "
           f"({reference['steps']} steps, {reference['seconds']:.1f} s)")
@@ -297,5 +392,13 @@ def print_table(out):
 
 
 if __name__ == "__main__":
-    print_table(main(output_dir="."))
-    print("wrote pendulum.png and pendulum_vtu/pendulum.pvd")
+    runs = {}
+    for element in ELEMENTS:
+        runs[element] = main(output_dir=".", element=element)
+        print_table(runs[element])
+        stem = OUTPUT_STEMS[element]
+        print(f"wrote {stem}.png and {stem}_vtu/pendulum.pvd\n")
+    difference = tip_difference(*runs.values())
+    print(f"tip of the 2222 cable against the 3243 beam (their DOP853 references): "
+          f"{difference['t_end']:.3g} L at t_end, at most {difference['max']:.3g} L "
+          f"(t = {difference['t_max']:.3g} s)")

@@ -9,38 +9,26 @@ import os
 from pathlib import Path
 
 import meshio
-import numpy as np
-from skfem.io.meshio import to_meshio
 
-from .beam import Beam
-from .io import beam_volume_mesh
-from .solid import SolidBody
-
-
-def _body_mesh(body, e):
-    """(points, cells, displacement) of a body that can be drawn; None for other bodies."""
-    if isinstance(body, Beam):
-        points, cells = beam_volume_mesh(body, e)
-        return points, [("hexahedron", cells)], points - beam_volume_mesh(body, body.e0)[0]
-    if isinstance(body, SolidBody):
-        vertices = body.basis.nodal_dofs  # (3, n_vertices): the position DOFs of each vertex
-        points = np.asarray(e)[vertices].T
-        cells = [(block.type, block.data) for block in to_meshio(body.mesh).cells]  # VTK order
-        return points, cells, points - body.e0[vertices].T
-    return None
+from ..validation import positive_int
+from .io import DRAWABLE, deformed_mesh
 
 
 class SeriesWriter:
     """Callback ``writer(t, q, v)`` that writes the state of a reduced system into ``folder``.
 
     ``reduced`` is a :class:`~ancf_fem.model.reduced_system.ReducedSystem`;
-    beams are written as hexahedral volumes, solids as their meshes, with
-    the point data ``displacement``; bodies without a drawing (rigid bodies)
-    are skipped. ``name.pvd`` lists every file written so far.
+    every body of :data:`~ancf_fem.model.io.DRAWABLE` is written as
+    :func:`~ancf_fem.model.io.write_vtu` writes it (beams, planar beams and
+    cables as hexahedra swept over their sections with ``n_subdivisions``
+    slices per element, solids as their meshes), with the point data
+    ``displacement``; bodies without a drawing (rigid bodies) are skipped.
+    ``name.pvd`` lists every file written so far.
     """
 
-    def __init__(self, reduced, folder, name="state"):
+    def __init__(self, reduced, folder, name="state", n_subdivisions=4):
         self.reduced, self.name = reduced, str(name)
+        self.n_subdivisions = positive_int("n_subdivisions", n_subdivisions)
         self.folder = Path(folder)
         self.folder.mkdir(parents=True, exist_ok=True)
         self.entries, self.count = [], 0
@@ -49,13 +37,11 @@ class SeriesWriter:
         e = self.reduced.coordinates(q, t)
         system = self.reduced.system
         for k, body in enumerate(system.bodies):
-            drawing = _body_mesh(body, e[system.block(body)])
-            if drawing is None:
+            if not isinstance(body, DRAWABLE):
                 continue
-            points, cells, displacement = drawing
             filename = f"{self.name}_{self.count:06d}_body{k}.vtu"
             meshio.write(self.folder / filename,
-                         meshio.Mesh(points, cells, point_data={"displacement": displacement}))
+                         deformed_mesh(body, e[system.block(body)], self.n_subdivisions))
             self.entries.append((float(t), k, filename))
         self.count += 1
         self._write_index()
