@@ -3,7 +3,9 @@
 Prints one JSON object per mesh size: the median wall time of the stock
 assembly of the tangent form (``forms.tangent`` on the 5 x 3 x 3 basis) and
 of the fast path (internal force and tangent together), their ratio, and the
-relative difference of the two tangents; also the time of one ``splu`` of the
+relative difference of the two tangents, and the fast path's time per element
+(flat from 100 elements on: the tangent is assembled in chunks of
+:data:`~ancf_fem.model.assembly.CHUNK` elements); also the time of one ``splu`` of the
 clamped free tangent (the rest of a Newton iteration) and of its inertia
 (:func:`ancf_fem.stability.inertia`, what ``solve_static`` adds once before
 and once after the iterations), as a ratio to one Newton iteration. A deformed state
@@ -53,6 +55,7 @@ def run(n_elements, stock):
     t_inertia, counts = median_seconds(lambda: inertia(K_ff), 7)
     row = {"name": "assembly_3243_svk", "n_elements": n_elements, "n_dofs": int(beam.n_dofs),
            "quadrature_points": int(basis.X.shape[1]), "t_stock_s": None, "t_fast_s": t_fast,
+           "t_fast_per_element_us": 1e6 * t_fast / n_elements,
            "speedup": None, "relative_difference": None, "t_splu_s": t_splu,
            "t_inertia_s": t_inertia, "inertia_method": counts.method,
            "inertia_per_newton_iteration": t_inertia / (t_fast + t_splu)}

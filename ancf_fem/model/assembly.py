@@ -21,6 +21,13 @@ from ..forms.strain import voigt_pairs
 from ..mapping import nodal_vectors
 
 
+#: Elements per chunk of the tangent assembly: the temporaries (about 170 kB per 3243 element
+#: with the default rule) stay bounded, so the cost per element does not grow with the mesh
+#: (measured: 150 us per element from 100 to 4000 elements with 128, 37 MB of temporaries at
+#: 4000; with 4096, 260 us and 680 MB).
+CHUNK = 128
+
+
 def _symmetric_index(dim):
     """Index into a Voigt vector giving the dim x dim symmetric tensor."""
     index = np.empty((dim, dim), dtype=int)
@@ -85,8 +92,31 @@ class ElementScatter:
 
     def matrix(self, K):
         """Global CSR matrix of the element matrices K (n_elements, n_local, n_local)."""
-        data = np.bincount(self._position, weights=K.ravel(), minlength=len(self._indices))
+        return self.csr(np.bincount(self._position, weights=K.ravel(),
+                                    minlength=len(self._indices)))
+
+    def csr(self, data):
+        """The CSR matrix of the fixed pattern with the stored values ``data`` (nnz,)."""
         return csr_matrix((data, self._indices, self._indptr), shape=(self.n_dofs, self.n_dofs))
+
+    @property
+    def nnz(self):
+        return len(self._indices)
+
+    def add(self, start, f, K, vector, data):
+        """Add the arrays f (c, n_local) and K (c, n_local, n_local) of elements start .. start + c - 1.
+
+        Into the global ``vector`` (n_dofs,) and the stored values ``data``
+        (nnz,) of :meth:`csr`; the sums run over the range of positions the
+        chunk touches only, so a chunked assembly costs the same per element
+        whatever the number of elements.
+        """
+        for positions, values, out in ((self._force_position, f, vector),
+                                       (self._position, K, data)):
+            size = values.size
+            chunk = positions[start * (size // len(values)):][:size]
+            low, high = chunk.min(), chunk.max() + 1
+            out[low:high] += np.bincount(chunk - low, weights=values.ravel(), minlength=high - low)
 
 
 class StructuredAssembler:
@@ -218,8 +248,12 @@ class StructuredAssembler:
         the discrete gradient f(e_n, e) of :meth:`discrete_gradient_force_and_tangent`
         and the tangent its (unsymmetric) derivative with respect to e.
         """
-        x = self._nodal(e)[elements]
-        x_previous = None if previous is None else self._nodal(previous)[elements]
+        return self._element_tangents(self._nodal(e)[elements],
+                                      None if previous is None else self._nodal(previous)[elements],
+                                      elements)
+
+    def _element_tangents(self, x, x_previous, elements):
+        """:meth:`element_tangents` of the nodal vectors x (and x_previous) of ``elements``."""
         n_elements, n = x.shape[0], self.dim * self.n_scalar
         f = np.zeros((n_elements, self.n_scalar, self.dim))
         K = np.zeros((n_elements, n, n))
@@ -236,12 +270,20 @@ class StructuredAssembler:
                 blocks[:, :, a, :, a] += geometric
         return f, K
 
-    def _assemble(self, f, K):
-        return self.scatter.vector(f), self.scatter.matrix(K)
+    def _assemble(self, e, previous=None):
+        """Global force and tangent, element chunk by element chunk (:data:`CHUNK`)."""
+        x, x_previous = self._nodal(e), self._nodal(previous)
+        f, data = np.zeros(self.n_dofs), np.zeros(self.scatter.nnz)
+        for start in range(0, len(x), CHUNK):
+            elements = slice(start, start + CHUNK)
+            f_e, K_e = self._element_tangents(
+                x[elements], None if x_previous is None else x_previous[elements], elements)
+            self.scatter.add(start, f_e, K_e, f, data)
+        return f, self.scatter.csr(data)
 
     def internal_force_and_tangent(self, e):
         """Internal force and tangent K = d f / d e (CSR, fixed pattern)."""
-        return self._assemble(*self.element_tangents(e))
+        return self._assemble(e)
 
     def discrete_gradient_force_and_tangent(self, previous, e):
         """Discrete gradient f(e_n, e) = int (F_m S_a) : grad v dV and its tangent d f / d e.
@@ -250,7 +292,7 @@ class StructuredAssembler:
         strain energy of S = D E, U(e) - U(e_n) = f(e_n, e) . (e - e_n)
         exactly (Simo and Tarnow 1992). The tangent is not symmetric.
         """
-        return self._assemble(*self.element_tangents(e, previous=previous))
+        return self._assemble(e, previous)
 
 
 class FormAssembler:
