@@ -5,6 +5,8 @@ x_0 is fixed and a dead load P acts on x_m, so at load factor lam every spring
 carries the force lam * P and its elongation solves law(d) = lam * P.
 """
 
+import time
+
 import numpy as np
 import pytest
 import scipy.sparse as sp
@@ -423,3 +425,24 @@ def test_stability_of_the_converged_state():
     np.testing.assert_array_equal(info.value.result.e, result.e)
     stable = solve_static(*chain_problem(HARDENING, P), require_stable=True)
     assert stable.stability.stable and stable.stability.positive == 3
+
+
+def test_seconds_split_the_solve_into_assembly_and_linear_solves():
+    # A callback that sleeps 2 ms per call: the assembly seconds are at least the calls' sleep.
+    # Lower bounds only (sleep guarantees them); no wall-clock limit is asserted.
+    assemble, e_start, free, f_ext = chain_problem(HARDENING, P)
+    recorder = Recorder(lambda e: (time.sleep(2e-3), assemble(e))[1])
+    result = solve_static(recorder, e_start, free, f_ext)
+    seconds = result.seconds
+    assert seconds.keys() == {"assembly", "linear_solve", "total"}
+    assert seconds["assembly"] >= 2e-3 * len(recorder.states)
+    assert seconds["linear_solve"] > 0  # total_iterations >= 1 LU solves
+    assert seconds["assembly"] + seconds["linear_solve"] <= seconds["total"]
+    # state_load calls count as assembly too: one for the force scale, one per Newton iterate
+    # and attempt start, one for the final stability check.
+    def sleepy_load(e):
+        time.sleep(2e-3)
+        return np.zeros_like(e), sp.csr_matrix((e.size, e.size))
+
+    loaded = solve_static(assemble, e_start, free, f_ext, state_load=sleepy_load)
+    assert loaded.seconds["assembly"] >= 2e-3 * (loaded.total_iterations + 2)

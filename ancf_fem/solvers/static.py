@@ -24,6 +24,7 @@ from ..errors import (ConvergenceError, InadmissibleStateError, UnconstrainedMod
                      UnstableEquilibriumError)
 from ..stability import Inertia, inertia, zero_modes
 from ..validation import number_in, positive_int, vector
+from .timing import Stopwatch
 
 __all__ = ["ConvergenceError", "StaticResult", "UnconstrainedModesError",
            "UnstableEquilibriumError", "solve_static"]
@@ -62,6 +63,13 @@ class StaticResult:
         (:func:`ancf_fem.stability.inertia`): ``stability.negative > 0``
         means an unstable equilibrium (for example the straight branch above
         a buckling load), ``stability.zero > 0`` a critical one.
+    seconds : dict of str to float or None
+        Wall-clock seconds (``time.perf_counter``) of the solve: ``"assembly"``
+        (every call of ``assemble`` and ``state_load``), ``"linear_solve"``
+        (the LU factorizations and solves of the Newton equations) and
+        ``"total"`` (the whole call of :func:`solve_static`); the rest of
+        ``"total"`` is input checks, the free blocks ``K_ff``, the
+        convergence tests and the two stability checks.
     """
 
     e: np.ndarray
@@ -71,6 +79,7 @@ class StaticResult:
     rejected_steps: int
     history: list[np.ndarray] | None = None
     stability: Inertia | None = None
+    seconds: dict[str, float] | None = None
 
 
 @dataclass
@@ -173,6 +182,7 @@ class _Newton:
     verbose: bool
     block: _FreeBlock
     load_block: _FreeBlock
+    linear_solve: Callable  # block.solve_linear, timed
 
     def solve(self, e: np.ndarray, f_int: np.ndarray, K: sp.csr_matrix,
               lam: float, step: float) -> _Attempt:
@@ -186,7 +196,7 @@ class _Newton:
         r_limit = self.divergence_factor * max(r_norm, self.force_scale)
         detail = ""  # message of the last inadmissible trial in this attempt
         for it in range(1, self.max_iterations + 1):
-            de = self.block.solve_linear(K_ff, -residual)
+            de = self.linear_solve(K_ff, -residual)
             if de is None:
                 return _Attempt(e, f_int, K, it - 1, r_norm, "singular stiffness matrix")
             if not np.all(np.isfinite(de)):
@@ -438,6 +448,8 @@ def solve_static(assemble: Assemble, e_start, free, f_ext, *,
     noise before an attempt fails, and a failed attempt costs up to
     ``max_iterations`` iterations.
     """
+    stopwatch = Stopwatch()
+    assemble = stopwatch.wrap("assembly", assemble)
     e0 = vector("e_start", e_start)
     n = e0.size
     free_idx = _free_indices(free, n)
@@ -469,14 +481,18 @@ def solve_static(assemble: Assemble, e_start, free, f_ext, *,
     dense = free_idx.size <= DENSE_LIMIT
     block = _FreeBlock(free_idx, n, dense)
     _check_supports(block(K), free_idx, n, describe_modes)
-    if state_load is not None and not callable(state_load):
-        raise TypeError(f"state_load: expected a callable or None, got {type(state_load).__name__}")
+    if state_load is not None:
+        if not callable(state_load):
+            raise TypeError("state_load: expected a callable or None, got "
+                            f"{type(state_load).__name__}")
+        state_load = stopwatch.wrap("assembly", state_load)
     force_scale = max(_norm(f_ext_free), _norm(f_int[free_idx]),
                       _norm(_assemble_checked(state_load, e, "state_load")[0][free_idx])
                       if state_load is not None else 0.0) or 1.0
     newton = _Newton(assemble, free_idx, f_ext_free, state_load, residual_tol * force_scale,
                      increment_tol, force_scale, divergence_factor, max_iterations,
-                     bool(verbose), block, _FreeBlock(free_idx, n, dense))
+                     bool(verbose), block, _FreeBlock(free_idx, n, dense),
+                     stopwatch.wrap("linear_solve", block.solve_linear))
 
     result = StaticResult(e, [], [], 0, 0, [] if keep_history else None)
     lam, step = 0.0, initial_step  # step <= max_step
@@ -530,6 +546,7 @@ def solve_static(assemble: Assemble, e_start, free, f_ext, *,
         counts = result.stability
         print(f"stability: {counts.negative} negative and {counts.zero} zero eigenvalue(s) of the "
               f"free tangent ({counts.method}, {counts.seconds:.3g} s)")
+    result.seconds = stopwatch.seconds()
     if require_stable and not result.stability.stable:
         counts = result.stability
         raise UnstableEquilibriumError(
