@@ -21,7 +21,7 @@ from .damping import damping_force, damping_matrix, damping_tangent, dissipation
 from .elasticity import (discrete_gradient_force, discrete_gradient_tangent, internal_force,
                          mechanical_strain, strain_energy, tangent)
 from .inertia import mass
-from .loads import distributed_force, gravity, point_force
+from .loads import distributed_force, gravity, point_force, traction
 from .materials import (LinearElasticLaw, NeoHookean, enhanced_continuum,
                         planar_enhanced_continuum, st_venant_kirchhoff)
 from .strain import green_lagrange
@@ -33,5 +33,5 @@ __all__ = [
     "damping_tangent", "discrete_gradient_force", "discrete_gradient_tangent", "dissipation",
     "distributed_force", "enhanced_continuum", "gravity", "green_lagrange", "internal_force",
     "mass", "mechanical_strain", "planar_enhanced_continuum", "point_force", "st_venant_kirchhoff",
-    "strain_energy", "tangent"
+    "strain_energy", "tangent", "traction"
 ]

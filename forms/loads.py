@@ -18,6 +18,16 @@ def distributed_force(f):
     return distributed_force
 
 
+def traction(t):
+    """LinearForm  Q_t(v) = int_Gamma t . v dA for the constant traction ``t`` (force per unit area).
+
+    The integrand is that of :func:`distributed_force`; only the measure
+    differs: assemble it on a scikit-fem ``FacetBasis`` of the loaded
+    facets, whose dx is the area element dA of the surface Gamma.
+    """
+    return distributed_force(t)
+
+
 def gravity(rho, g):
     """LinearForm  Q_g(v) = int rho g . v dV for the acceleration vector g."""
     return distributed_force(rho * np.asarray(g, dtype=float))

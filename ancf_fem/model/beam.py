@@ -145,6 +145,21 @@ class Beam(ContinuumBeam):
         offset = np.asarray(self.section.section_point(section_point))
         return self.point_force(s, force, offset) - self.point_force(s, force, -offset)
 
+    def face_load(self, s, traction, n_section=2):
+        """Generalized force int_A S(s, x2, x3)^T t dA of a uniform traction t on the section at ``s``.
+
+        Integrated with the section's ``n_section`` x ``n_section`` Gauss rule
+        (sum_k w_k S(s, x_k)^T t), exact for section fields up to cubic in
+        each coordinate; the fully parameterized elements are linear in
+        (x2, x3): r = r(s) + x2 r_x2(s) + x3 r_x3(s). On a centred section
+        (int x2 dA = int x3 dA = 0) it therefore equals the point force
+        S(s, 0, 0)^T (t A) of the resultant at the centre: nothing acts on
+        the gradients. t is force per unit reference area.
+        """
+        t = self._vector("traction", traction)
+        points, weights = self.section.quadrature(n_section)
+        return sum(w * self.point_force(s, t, x) for x, w in zip(points.T, weights))
+
     def rigid_body_modes(self, e=None):
         """The six infinitesimal rigid motions at the state ``e`` (default e0): (N, 6).
 
