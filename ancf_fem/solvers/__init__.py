@@ -4,8 +4,9 @@ from .dynamics_result import Checkpoint, DynamicsResult
 from .energy_conserving import EnergyConserving
 from .explicit import integrate_explicit
 from .implicit import integrate
+from .modal import ModalResult, modal_analysis
 from .scheme import Scheme
 from .static import solve_static
 
-__all__ = ["Checkpoint", "DynamicsResult", "EnergyConserving", "Scheme", "integrate",
-           "integrate_explicit", "solve_static"]
+__all__ = ["Checkpoint", "DynamicsResult", "EnergyConserving", "ModalResult", "Scheme", "integrate",
+           "integrate_explicit", "modal_analysis", "solve_static"]
