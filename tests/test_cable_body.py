@@ -121,3 +121,18 @@ def test_bad_cables_are_refused():
         system.spherical((cable, -1), (beam, 0))
     with pytest.raises(ValueError, match=r"^b: expected shape \(2,\), got shape \(3,\)"):
         system.spherical((cable, 0), (0.0, 0.0, 0.0))
+
+
+def test_clamps_work_on_cables_and_planar_bodies():
+    """clamp and clamp_position read the body's Dofs, whatever the dimension."""
+    from ancf_fem.model.constraints import clamp, clamp_position
+    mesh = MeshLine1.init_tensor(np.linspace(0.0, 1.0, 3))
+    cable = Cable(mesh, cable_coordinates(mesh, lambda x: (np.vstack([x, 0 * x]),
+                                                            np.vstack([1 + 0 * x, 0 * x]))),
+                  RectangularSection(0.01, 0.01), Material(E=1.0, nu=0.0, rho=1.0))
+    np.testing.assert_array_equal(clamp(cable, 1), [4, 5, 6, 7])
+    np.testing.assert_array_equal(clamp_position(cable, at=1.0), [8, 9])
+    system = System()
+    system.add(cable)
+    system.clamp(cable, 0)
+    assert system.reduce().n_coordinates == cable.n_dofs - 4

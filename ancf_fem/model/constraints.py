@@ -37,10 +37,12 @@ def clamp(beam, node=None, *, at=None):
     zero strain at the node relative to the fixed state (seed sec. 5.10). The
     3333 carries r, r_x2, r_x3: its clamp holds the position and the section,
     and the slope of the centreline follows from the transverse shear (the
-    clamp of a Timoshenko beam). Returns sorted global DOF indices.
+    clamp of a Timoshenko beam). On a cable it fixes r and r_x (which also
+    fixes the axial stretch at the node, see :mod:`ancf_fem.forms.cable`).
+    Returns sorted global DOF indices.
     """
     k = node_index(beam, node, at)
-    return np.sort(beam.basis.get_dofs(nodes=np.array([k])).all())
+    return np.sort(beam.dofs.get_vertex_dofs(np.array([k])).all())
 
 
 def clamp_position(beam, node=None, *, at=None):
@@ -50,7 +52,7 @@ def clamp_position(beam, node=None, *, at=None):
     node may rotate and strain. Returns sorted global DOF indices.
     """
     k = node_index(beam, node, at)
-    return np.sort(beam.basis.get_dofs(nodes=np.array([k])).all(POSITION))
+    return np.sort(beam.dofs.get_vertex_dofs(np.array([k])).all(POSITION[:beam.dim]))
 
 
 def free_coordinates(beam, *supports):
