@@ -46,6 +46,8 @@ LENGTH, HEIGHT = 1.0, 0.05
 BETA_L = (4.730041, 7.853205)
 BEAM_MESHES, SOLID_MESHES = (8, 16, 32), ((20, 1), (40, 2))
 QUICK_BEAM_MESHES, QUICK_SOLID_MESHES = (8, 32), ((20, 1),)
+#: Coordinates up to which the dense eigensolver is used (Hex2 20 x 1 x 1: 1107, about 1 s).
+DENSE_COORDINATES = 2000
 
 
 def euler_bernoulli(material, mode):
@@ -72,14 +74,18 @@ def bending_frequencies(body):
     system.add(body)
     reduced = system.reduce()
     start = time.perf_counter()
-    result = modal_analysis(reduced, reduced.q0, 12)
+    # Dense LAPACK up to DENSE_COORDINATES (robust for the 6 rigid modes), Lanczos beyond.
+    method = "dense" if reduced.n_coordinates <= DENSE_COORDINATES else "sparse"
+    result = modal_analysis(reduced, reduced.q0, 12, method=method)
     seconds = time.perf_counter() - start
     if result.n_rigid != 6:
         raise RuntimeError(f"expected the 6 rigid modes of a free body, got {result.n_rigid}")
     elastic = result.frequencies[result.n_rigid:]
     # The square section makes each bending frequency a pair (about y and z), and at L/h = 20
-    # the first two pairs lie below the first torsion and axial modes.
-    if not np.allclose(elastic[0:4:2], elastic[1:4:2], rtol=1e-6):
+    # the first two pairs lie below the first torsion and axial modes. Shift-invert Lanczos
+    # resolves a pair to about 1e-7 (measured on Hex2 20 x 1 x 1); distinct modes differ by
+    # more than 1e-1.
+    if not np.allclose(elastic[0:4:2], elastic[1:4:2], rtol=1e-4):
         raise RuntimeError(f"expected two pairs of bending frequencies, got {elastic[:4]}")
     return (elastic[0], elastic[2]), reduced.n_coordinates, seconds
 
