@@ -91,7 +91,11 @@ def bending_frequencies(body):
 
 
 def compare(quick=False, nu=0.0):
-    """Rows (dicts): model, mesh, n_dofs, f1 and f2 [Hz], their ratios to Euler-Bernoulli, seconds."""
+    """Rows (dicts): model, mesh, n_dofs, f1 and f2 [Hz], their ratios to Euler-Bernoulli, seconds.
+
+    ``error`` is f1 / f1_ref - 1 against the finest Hex2 mesh of the run (named in
+    ``reference``), the continuum reference.
+    """
     material = Material(E=2.1e11, nu=nu, rho=7850.0)
     reference = [euler_bernoulli(material, mode) for mode in (1, 2)]
     meshes = ((QUICK_BEAM_MESHES, QUICK_SOLID_MESHES) if quick else (BEAM_MESHES, SOLID_MESHES))
@@ -105,6 +109,10 @@ def compare(quick=False, nu=0.0):
                          "f1_over_euler_bernoulli": float(f1 / reference[0]),
                          "f2_over_euler_bernoulli": float(f2 / reference[0]),
                          "seconds": seconds})
+    finest = rows[-1]
+    for row in rows:
+        row["error"] = row["f1_hz"] / finest["f1_hz"] - 1
+        row["reference"] = f"Hex2 {finest['mesh']}"
     return rows
 
 

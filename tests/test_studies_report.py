@@ -1,0 +1,157 @@
+"""The report (ancf_fem.studies.report): the quick mode end to end, the hooks, the command line."""
+
+import contextlib
+import csv
+import importlib.util
+import io
+import sys
+import time
+
+import pytest
+
+from ancf_fem.studies import report
+from ancf_fem.studies.harness import Row, Study
+
+IMPLEMENTED = ("Cantilever (elastica)", "Roll-up", "ANCF against solids")
+FILES = ("cantilever.csv", "cantilever_time_to_error.csv", "cantilever.png", "roll_up.csv",
+         "roll_up.png", "solids.csv", "solids.png")
+
+
+@pytest.fixture(scope="module")
+def quick(tmp_path_factory):
+    """``--quick --out DIR``: the folder, what it printed and its wall time."""
+    out = tmp_path_factory.mktemp("report") / "quick"
+    printed = io.StringIO()
+    start = time.perf_counter()
+    with contextlib.redirect_stdout(printed):
+        path = report.main(["--quick", "--out", str(out)])
+    return out, path, printed.getvalue(), time.perf_counter() - start
+
+
+def _available(hook):
+    spec = importlib.util.find_spec(hook.module)
+    return spec is not None and hasattr(importlib.import_module(hook.module), hook.function)
+
+
+def test_quick_report_writes_every_section_and_its_files(quick):
+    out, path, printed, seconds = quick
+    assert path == out / "report.md"
+    text = path.read_text()
+    assert text.startswith("# ancf_fem report\n\nMode `quick`")
+    for number, title in enumerate(IMPLEMENTED, 1):
+        assert f"\n## {number}. {title}\n" in text
+    for name in FILES:
+        assert (out / name).stat().st_size > 0, name
+        assert f"]({name})" in text  # linked (CSV) or shown (PNG) in report.md
+    print(f"quick report: {seconds:.1f} s")  # measured 28 s with the dynamics hook, 13 s without
+
+
+def test_hooks_are_used_or_reported_as_skipped(quick):
+    out, path, printed, _ = quick
+    text = path.read_text()
+    for number, hook in enumerate(report.HOOKS, len(IMPLEMENTED) + 1):
+        assert f"\n## {number}. {hook.title}\n" in text
+        if not _available(hook):
+            body = text.split(f"## {number}. {hook.title}\n", 1)[1]
+            assert body.lstrip().startswith(f"Skipped: `{hook.module}`")
+            assert f"| {hook.title} | - | skipped |" in printed
+
+
+def test_quick_numbers(quick):
+    out, _, printed, _ = quick
+    with (out / "cantilever.csv").open() as file:
+        rows = list(csv.DictReader(file))
+    cable = [r for r in rows if r["code"] == "ancf_fem" and r["element"] == "ElementCableANCF2222"]
+    assert [int(r["n_elements"]) for r in cable] == [2, 4, 8, 16, 32]
+    # Measured 2.44e-8 L at 32 elements, observed order 4.00 (the cable's O(h^4) tip).
+    assert float(cable[-1]["error"]) < 5e-8 and 3.8 < float(cable[-1]["order"]) < 4.2
+    assert {r["element"] for r in rows if r["code"] == "ancf_fem"} == {
+        "ElementCableANCF2222", "ElementCableANCF3223", "ElementBeamANCF2232",
+        "ElementBeamANCF3243", "ElementBeamANCF3333"}
+    with (out / "solids.csv").open() as file:
+        solids = list(csv.DictReader(file))
+    assert len(solids) == sum(len(runs) for _, runs in report.SOLIDS_QUICK)
+    stubby = [r for r in solids if r["nu"] == "0.3" and r["model"] == "3243 ecm-nodal"]
+    # The clamped-face boundary layer at nu = 0.3, L/h = 4: measured +2.19 % (32 elements
+    # against Hex2 8 x 2 x 2; +1.74 % against 16 x 4 x 4).
+    assert 0.01 < float(stubby[-1]["error_vs_reference"]) < 0.03
+    # The summary: one line per element of the cantilever, printed as a markdown table.
+    assert printed.count("| Cantilever (elastica) | ElementBeamANCF3243 |") == 1
+    assert "wrote" in printed.splitlines()[-1]
+
+
+def _hook_module(tmp_path, monkeypatch, name, source):
+    """A hook on the module ``name`` with ``source``, written to tmp_path and importable from it."""
+    (tmp_path / f"{name}.py").write_text(source)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    monkeypatch.delitem(sys.modules, name, raising=False)
+    return report.Hook("Probe", name, "comparison", "probe")
+
+
+def test_a_hook_with_rows_and_a_writer(tmp_path, monkeypatch):
+    hook = _hook_module(tmp_path, monkeypatch, "probe_rows", '''
+from pathlib import Path
+def comparison(quick):
+    return [{"model": "a", "error": 1e-2, "seconds": 0.5}, {"model": "a", "error": 1e-3,
+            "seconds": 1.0}, {"model": "b", "error": 2e-3, "seconds": 0.25, "note": quick}]
+def write_comparison(folder, rows, quick):
+    path = Path(folder) / "probe.png"
+    path.write_bytes(b"png")
+    return {"probe.png": path}
+''')
+    section = hook.section(report.MODES["default"], tmp_path)
+    assert section.title == "Probe" and section.files == (tmp_path / "probe" / "probe.png",)
+    assert "comparison(quick=True)" in section.text
+    assert "| b | 0.002 | 0.25 | True |" in section.text
+    assert section.summary == (report.SummaryRow("a", "error 0.001", "1 s"),
+                               report.SummaryRow("b", "error 0.002", "0.25 s"))
+
+
+def test_a_hook_with_studies_and_no_writer(tmp_path, monkeypatch):
+    hook = _hook_module(tmp_path, monkeypatch, "probe_studies",
+                        "def comparison(quick):\n    return STUDIES\n")
+    rows = tuple(Row(level, 10 * level, 1 / level, 10.0**-level, 1.0, 3, 0, 0.1, 0.2, 0.3, 0.6)
+                 for level in (1, 2))
+    importlib.import_module("probe_studies").STUDIES = [
+        Study("model x", "h", "exact", float("nan"), rows)]
+    section = hook.section(report.MODES["full"], tmp_path)
+    assert section.files == (tmp_path / "probe" / "probe.csv",)
+    assert "comparison(quick=False)" in section.text
+    assert section.summary == (report.SummaryRow("model x", "error 0.01", "0.6 s"),)
+
+
+def test_hooks_skip_a_missing_module_or_function_and_check_results(tmp_path, monkeypatch):
+    missing = report.Hook("Gone", "ancf_fem.studies.no_such_study", "study", "gone")
+    section = missing.section(report.MODES["quick"], tmp_path)
+    assert section.text.startswith("Skipped: `ancf_fem.studies.no_such_study` does not exist")
+    assert section.summary[0].headline == "skipped" and section.files == ()
+    hook = _hook_module(tmp_path, monkeypatch, "probe_other",
+                        "def other(quick):\n    return []\n")
+    assert "has no `comparison` yet" in hook.section(report.MODES["quick"], tmp_path).text
+    wrong = report.Hook("Probe", "probe_other", "other", "probe")
+    with pytest.raises(TypeError, match=r"probe_other.other: expected a non-empty list"):
+        wrong.section(report.MODES["quick"], tmp_path)
+
+
+def test_default_folder_and_modes():
+    args = report._parser().parse_args([])
+    assert str(args.out) == "report" and not args.quick and not args.full
+    assert report.MODES["quick"].repeats == 1 and report.MODES["quick"].quick
+    assert not report.MODES["default"].full and report.MODES["full"].full
+
+
+@pytest.mark.parametrize("argv, named", [
+    (["--bogus"], "--bogus"), (["--quick", "--full"], "--full"), (["--out"], "--out"),
+    (["--repeats", "2"], "--repeats")])
+def test_bad_arguments_exit_naming_them(argv, named, capsys):
+    with pytest.raises(SystemExit) as exit:
+        report.main(argv)
+    assert exit.value.code == 2 and named in capsys.readouterr().err
+
+
+def test_out_must_be_a_folder(tmp_path, capsys):
+    file = tmp_path / "taken"
+    file.write_text("")
+    with pytest.raises(SystemExit):
+        report.main(["--quick", "--out", str(file)])
+    assert "--out: expected a folder" in capsys.readouterr().err
