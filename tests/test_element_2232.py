@@ -5,7 +5,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from skfem import CellBasis, ElementVector, MeshLine1, asm
+from skfem import ElementVector, MeshLine1
 
 from ancf_fem import (Beam, ElementBeamANCF2232, Material, PlanarBeam, RectangularSection, System,
                       curved_planar_beam, forms, straight_beam, straight_planar_beam)
@@ -14,7 +14,6 @@ from ancf_fem.errors import InadmissibleStateError
 from ancf_fem.forms.materials import LinearElasticLaw, plane_stress_voigt
 from ancf_fem.forms.strain import from_voigt, to_voigt, voigt_pairs
 from ancf_fem.model.constraints import clamp, free_coordinates
-from ancf_fem.quadrature import mass_quadrature
 from ancf_fem.solvers.static import solve_static
 
 from conftest import central_differences
@@ -225,15 +224,6 @@ def test_mass_and_gravity_are_exact_on_a_straight_beam():
     expected[0, 1], expected[-1, 1] = rho_a * g * l**2 / 12, -rho_a * g * l**2 / 12
     expected[:, 2] = 0.0  # int x2 dA = 0
     np.testing.assert_allclose(q, expected, atol=1e-13 * rho_a)
-
-
-def test_scalar_mass_kron_equals_vector_mass_form():
-    """kron(M_scalar, I2) is the mass form assembled on the vector basis (curved reference)."""
-    beam = curved()
-    vector_basis = CellBasis(beam.mesh, beam.element, mapping=beam.mapping,
-                             quadrature=mass_quadrature(beam.section), dofs=beam.dofs)
-    M = asm(forms.mass(beam.material.rho), vector_basis)
-    assert abs(beam.mass_matrix() - M).max() < 1e-14 * abs(M).max()
 
 
 def test_curved_mass_converges_to_density_times_arc_volume():
@@ -535,16 +525,6 @@ def test_vector_element_is_the_planar_body_element():
     beam = straight(n_elements=1)
     assert isinstance(beam.element, ElementVector) and beam.element.dim == 2
     assert beam.n_dofs == 12 and beam.node_size == 6
-
-
-def test_sparsity_pattern_is_fixed():
-    """The CSR structure does not depend on the state (no eliminated zeros)."""
-    beam = straight()
-    K0 = beam.internal_force_and_tangent(beam.e0)[1]
-    K1 = beam.internal_force_and_tangent(deformed(beam))[1]
-    np.testing.assert_array_equal(K0.indptr, K1.indptr)
-    np.testing.assert_array_equal(K0.indices, K1.indices)
-    assert K0.nnz == beam.n_nodes * 36 + (beam.n_nodes - 1) * 72  # 6 x 6 blocks, neighbours
 
 
 def test_direction_rows_give_the_image_of_a_reference_direction():

@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from skfem import CellBasis, ElementVector, MeshLine1, asm, condense, solve
+from skfem import CellBasis, ElementVector, MeshLine1, condense, solve
 
 from ancf_fem import (Beam, ElementBeamANCF3243, Material, RectangularSection,
                       straight_beam, timoshenko_shear_factor)
@@ -133,15 +133,3 @@ def test_point_force_equals_shape_function_transpose():
         dofs = beam.dofs.element_dofs[3 * i:3 * i + 3, 1]
         expected[dofs] += s * force
     np.testing.assert_allclose(q, expected, atol=1e-15)
-
-
-def test_scalar_mass_kron_equals_vector_mass_form():
-    """kron(M_scalar, I3) is the mass form assembled on the vector basis (curved reference)."""
-    from ancf_fem import forms
-    from ancf_fem.quadrature import mass_quadrature
-    from conftest import curved
-    beam = curved()
-    vector_basis = CellBasis(beam.mesh, beam.element, mapping=beam.mapping,
-                             quadrature=mass_quadrature(beam.section), dofs=beam.dofs)
-    M = asm(forms.mass(beam.material.rho), vector_basis)
-    assert abs(beam.mass_matrix() - M).max() < 1e-14 * abs(M).max()

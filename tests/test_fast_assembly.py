@@ -3,7 +3,8 @@
 import numpy as np
 import pytest
 
-from conftest import MODELS, curved, deformed, straight
+from conftest import ELEMENTS, MODELS, curved, deformed, straight
+import test_element_2232 as planar
 
 
 @pytest.mark.parametrize("build", [straight, curved])
@@ -18,11 +19,19 @@ def test_fast_path_reproduces_form_assembly(build, model):
     np.testing.assert_array_equal(beam.internal_force(e), f_fast)
 
 
-def test_sparsity_pattern_is_fixed():
-    """The CSR structure does not depend on the state (no eliminated zeros)."""
-    beam = straight()
+SPARSITY_BODIES = {**{element: (lambda element=element: straight(element=ELEMENTS[element]), deformed)
+                      for element in ELEMENTS},
+                   "2232": (planar.straight, planar.deformed)}
+
+
+@pytest.mark.parametrize("name", sorted(SPARSITY_BODIES))
+def test_sparsity_pattern_is_fixed(name):
+    """The CSR structure does not depend on the state (no eliminated zeros): every (i, j) pair of
+    every element is stored (for the 2232, 6 x 6 blocks per node and 12 x 12 per element)."""
+    build, perturb = SPARSITY_BODIES[name]
+    beam = build()
     K0 = beam.internal_force_and_tangent(beam.e0)[1]
-    K1 = beam.internal_force_and_tangent(deformed(beam))[1]
+    K1 = beam.internal_force_and_tangent(perturb(beam))[1]
     np.testing.assert_array_equal(K0.indptr, K1.indptr)
     np.testing.assert_array_equal(K0.indices, K1.indices)
     assert K0.nnz == len(np.unique(beam.dofs.element_dofs.T[:, :, None] * beam.n_dofs

@@ -3,12 +3,14 @@
 import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
-from skfem import asm
+from skfem import CellBasis, asm
 
 from ancf_fem import forms
+from ancf_fem.quadrature import mass_quadrature
 
 from conftest import (ELEMENTS, MODELS, central_differences, curved, deformed, rigidly_moved,
                       rotation, straight)
+import test_element_2232 as planar
 
 BEAMS = {f"{element} {name} {model}": build(element=ELEMENTS[element], **kwargs)
          for element in ELEMENTS for name, build in (("straight", straight), ("curved", curved))
@@ -145,3 +147,18 @@ def test_uniform_stretch_patch(element, model):
     reference[0, 0, 0], reference[mesh.p.shape[1] - 1, 0, 0] = -force, force
     # Shear factors only scale shear terms, which vanish here.
     np.testing.assert_allclose(f, reference, atol=1e-12 * force)
+
+
+MASS_BODIES = {**{element: lambda element=element: curved(element=ELEMENTS[element])
+                  for element in ELEMENTS}, "2232": planar.curved}
+
+
+@pytest.mark.parametrize("name", sorted(MASS_BODIES))
+def test_scalar_mass_kron_equals_vector_mass_form(name):
+    """kron(M_scalar, I_d) is the mass form assembled on the vector basis (curved reference)."""
+    beam = MASS_BODIES[name]()
+    vector_basis = CellBasis(beam.mesh, beam.element, mapping=beam.mapping,
+                             quadrature=mass_quadrature(beam.section), dofs=beam.dofs)
+    M = asm(forms.mass(beam.material.rho), vector_basis)
+    # Same integrals, summed in another order: round-off.
+    assert abs(beam.mass_matrix() - M).max() < 1e-14 * abs(M).max()
