@@ -39,7 +39,11 @@ class Beam(ContinuumBeam):
         :func:`ancf_fem.forms.enhanced_continuum`, free of Poisson locking;
         ``"svk"``: plain St. Venant-Kirchhoff on the full section quadrature,
         the textbook element, which locks in bending for nu > 0 (tip
-        deflection x 0.743 at nu = 0.3).
+        deflection x 0.743 at nu = 0.3); ``"neo-hookean"``: the compressible
+        Neo-Hookean law (:class:`~ancf_fem.forms.NeoHookean`) on the full
+        rule, with ``transverse="gauss"``; no locking remedy exists for it,
+        so for nu > 0 it locks as plain SVK does and warns
+        (:class:`~ancf_fem.errors.PoissonLockingWarning`).
     shear_factors
         Timoshenko factors (k2, k3) of the ECM shear terms; default the
         section's (:meth:`~ancf_fem.model.section.RectangularSection.shear_factors`,

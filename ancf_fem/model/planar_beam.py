@@ -44,7 +44,9 @@ class PlanarBeam(ContinuumBeam):
         E11 and E22 at the centre, free of Poisson locking; ``"svk"``: the
         plane-stress St. Venant-Kirchhoff law on the full rule, which locks in
         bending for nu > 0 (its bending modulus is E / (1 - nu^2), tip
-        deflection x (1 - nu^2), 0.91 at nu = 0.3).
+        deflection x (1 - nu^2), 0.91 at nu = 0.3); ``"neo-hookean"``: the
+        plane-stress Neo-Hookean law on the full rule, with
+        ``transverse="gauss"`` (it locks like ``"svk"`` for nu > 0 and warns).
     shear_factor
         Timoshenko factor k of 2 E12 in the ECM law; default the section's
         (Cowper's 10 (1 + nu) / (12 + 11 nu)). Only with ``elasticity="ecm"``.
