@@ -18,12 +18,12 @@ from typing import Callable
 
 import numpy as np
 import scipy.sparse as sp
-from scipy.sparse.linalg import splu
 
 from ..errors import (ConvergenceError, InadmissibleStateError, UnconstrainedModesError,
                      UnstableEquilibriumError)
 from ..stability import Inertia, inertia, zero_modes
 from ..validation import number_in, positive_int, vector
+from .sparse_lu import OrderedLU
 from .timing import Stopwatch
 
 __all__ = ["ConvergenceError", "StaticResult", "UnconstrainedModesError",
@@ -126,6 +126,7 @@ class _FreeBlock:
 
     def __init__(self, free: np.ndarray, n: int, dense: bool):
         self.dense, self.n_free = dense, free.size
+        self._lu = OrderedLU()
         self._where = np.full(n, -1, dtype=np.intp)
         self._where[free] = np.arange(free.size)
         self._pattern = None  # copies of (indptr, indices) of the mapped K
@@ -157,11 +158,15 @@ class _FreeBlock:
                              shape=(self.n_free, self.n_free))
 
     def solve_linear(self, K_ff, b: np.ndarray) -> np.ndarray | None:
-        """K_ff^-1 b by LU with partial pivoting; None if a pivot is exactly zero."""
+        """K_ff^-1 b by LU with partial pivoting; None if a pivot is exactly zero.
+
+        The sparse path keeps SuperLU's column ordering while the block's
+        pattern is fixed (:class:`~ancf_fem.solvers.sparse_lu.OrderedLU`).
+        """
         try:
             if self.dense:
                 return np.linalg.solve(K_ff, b)
-            return splu(K_ff).solve(b)
+            return self._lu.factor(K_ff).solve(b)
         except (np.linalg.LinAlgError, RuntimeError):  # "Singular matrix", "exactly singular"
             return None
 
