@@ -87,7 +87,9 @@ def main():
     parser.add_argument("--quick", action="store_true", help="the smallest matrices only")
     args = parser.parse_args()
     beams = (64,) if args.quick else (64, 256, 1024, 4096)
-    solids = ((20, 1, 1),) if args.quick else ((20, 1, 1), (40, 2, 2), (60, 3, 3))
+    # The natural ordering of a Hex2 matrix as numbered fills 20-250 times more (40 x 2 x 2:
+    # 20 s per factorization); larger solids would take minutes.
+    solids = ((20, 1, 1),) if args.quick else ((20, 1, 1), (40, 2, 2))
     for name, K in [beam_tangent(n) for n in beams] + [solid_tangent(d) for d in solids]:
         print(json.dumps(run(name, K)), flush=True)
 
