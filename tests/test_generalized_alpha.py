@@ -152,13 +152,17 @@ def test_oscillator_positions_converge_at_second_order(rho):
     np.testing.assert_allclose(orders(errors), 2.0, atol=0.1)
 
 
-def test_oscillator_counts_are_honest():
-    result = integrate(Oscillator([2 * np.pi]), [1.0], [0.0], 1.0, 0.05, progress=False)
+# full: one LU per iteration; modified: the first step's, the last step's (its size is the
+# rest 1 - t, which differs from 0.05 by rounding) and the start matrix
+@pytest.mark.parametrize("newton, factorizations", [("full", 40 + 1), ("modified", 3)])
+def test_oscillator_counts_are_honest(newton, factorizations):
+    result = integrate(Oscillator([2 * np.pi]), [1.0], [0.0], 1.0, 0.05, newton=newton,
+                       progress=False)
     # linear: the first Newton solve is exact, the second one confirms it (increment test)
     assert result.success and result.n_steps == 20 and result.rejected_steps == 0
     assert result.newton_iterations == 40
     assert result.force_evaluations == result.tangent_evaluations == 3 * 20 + 1  # + the start
-    assert result.factorizations == 40 + 1  # + the start matrix
+    assert result.factorizations == factorizations
 
 
 def test_rho_one_conserves_the_energy_of_a_linear_system():

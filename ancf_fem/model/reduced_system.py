@@ -49,6 +49,51 @@ class _LinearRows(NonlinearConstraint):
         return self.rhs(t)[2]
 
 
+class Congruence:
+    """T^T A T for sparse matrices A (N, N) of a fixed pattern, as a linear map of A's values.
+
+    Every stored value A_ij contributes T_ia A_ij T_jb to the entry (a, b) of
+    the result, so the stored values of T^T A T are P @ A.data with a
+    constant sparse P (stored entries of the result x stored entries of A).
+    P and the result's pattern (every entry the pattern of A reaches, zeros
+    included, so the pattern stays fixed too) are built for the pattern
+    (indptr, indices) of A and built again whenever a matrix of another
+    pattern arrives: a stale map is never used.
+    """
+
+    def __init__(self, T):
+        self.T = sp.csr_matrix(T)
+        self._pattern = None  # (shape, indptr, indices) of A that P was built for
+
+    def __call__(self, A):
+        """T^T A T (CSR)."""
+        A = sp.csr_matrix(A)
+        if not (self._pattern is not None and A.shape == self._pattern[0]
+                and np.array_equal(A.indptr, self._pattern[1])
+                and np.array_equal(A.indices, self._pattern[2])):
+            self._build(A)
+        n = self.T.shape[1]
+        return sp.csr_matrix((self._map @ A.data, self._indices, self._indptr), shape=(n, n))
+
+    def _build(self, A):
+        T, n = self.T, self.T.shape[1]
+        i = np.repeat(np.arange(A.shape[0]), np.diff(A.indptr))  # row and column of each A_ij
+        j = A.indices
+        count_i, count_j = np.diff(T.indptr)[i], np.diff(T.indptr)[j]  # stored entries of T's rows
+        pairs = count_i * count_j  # the products T_ia T_jb of each A_ij
+        k = np.repeat(np.arange(A.nnz), pairs)
+        local = np.arange(k.size) - np.repeat(np.cumsum(pairs) - pairs, pairs)
+        ia = T.indptr[i[k]] + local // count_j[k]  # positions of T_ia and T_jb in T.data
+        jb = T.indptr[j[k]] + local % count_j[k]
+        keys = T.indices[ia].astype(np.int64) * n + T.indices[jb]
+        keys, position = np.unique(keys, return_inverse=True)
+        self._map = sp.csr_matrix((T.data[ia] * T.data[jb], (position, k)),
+                                  shape=(keys.size, A.nnz))
+        self._indices = (keys % n).astype(np.int32)
+        self._indptr = np.searchsorted(keys // n, np.arange(n + 1)).astype(np.int32)
+        self._pattern = (A.shape, A.indptr.copy(), A.indices.copy())
+
+
 class ReducedSystem:
     """A :class:`~ancf_fem.model.system.System` after eliminating its linear constraints at ``t0``.
 
@@ -71,6 +116,9 @@ class ReducedSystem:
         self._Tt = self.T.T.tocsr()
         self._M = system.mass_matrix()
         self._mass = (self._Tt @ self._M @ self.T).tocsr()
+        # T^T A T of the tangent, damping, energy-conserving tangent and constraint Hessian
+        self._tangent, self._damping, self._discrete, self._hessian = (
+            Congruence(self.T) for _ in range(4))
         self._gravity = system.gravity_force()
         self.n_coordinates = self.T.shape[1]
         self.q0 = e0[self.elimination.independent]
@@ -78,6 +126,7 @@ class ReducedSystem:
         _check_satisfied(kept, e0, self.t0)
         dropped = self._prune(kept)
         self.n_constraints = sum(int(mask.sum()) for _, mask in self._rows)
+        self._no_constraints = (np.zeros(0), sp.csr_matrix((0, self.n_coordinates)))
         self.report = self._report(dropped)
 
     # Coordinates -------------------------------------------------------------------------
@@ -116,18 +165,20 @@ class ReducedSystem:
         """(R, K, D) at (q, v, t): R = T^T (f_int + f_d - f_ext + M g''), K = dR/dq, D = dR/dv.
 
         D is None without damping components; with them f_d(e, e') enters R,
-        its position Jacobian K and D = T^T (d f_d / d e') T.
+        its position Jacobian K and D = T^T (d f_d / d e') T. The reduced
+        matrices keep a fixed pattern (:class:`Congruence`).
         """
-        e = self.coordinates(q, t)
+        g, g1, g2 = self.elimination.particular(t)
+        e = self.T @ q + g
         f_int, K = self.system.internal_force_and_tangent(e)
-        residual = f_int - self.system.external_force(t) + self._M @ self.elimination.particular(t)[2]
+        residual = f_int - self.system.external_force(t) + self._M @ g2
         D = None
-        damping = self.system.damping_forces(e, self.velocities(v, t))
+        damping = self.system.damping_forces(e, self.T @ v + g1)
         if damping is not None:
             f_d, K_d, C_d = damping
             residual, K = residual + f_d, K + K_d
-            D = (self._Tt @ C_d @ self.T).tocsr()
-        return self._Tt @ residual, (self._Tt @ K @ self.T).tocsr(), D
+            D = self._damping(C_d)
+        return self._Tt @ residual, self._tangent(K), D
 
     def residual(self, q, v, t):
         """R of :meth:`forces` without the tangents (for the explicit integrators)."""
@@ -171,7 +222,7 @@ class ReducedSystem:
         loads = 0.5 * (self.system.external_force(t_previous) + self.system.external_force(t))
         prescribed = (self.elimination.particular(t)[1]
                       - self.elimination.particular(t_previous)[1]) / h
-        return self._Tt @ (f - loads + self._M @ prescribed), (self._Tt @ K @ self.T).tocsr()
+        return self._Tt @ (f - loads + self._M @ prescribed), self._discrete(K)
 
     def _jacobian_rows(self, constraint, mask, x, t):
         """The kept rows of the constraint's Jacobian as sparse rows of the full coordinates.
@@ -200,10 +251,14 @@ class ReducedSystem:
         return np.concatenate(values), sp.vstack(blocks).tocsr()
 
     def constraints(self, q, t):
+        if not self.n_constraints:
+            return self._no_constraints
         C, C_e = self._evaluate(self.coordinates(q, t), t)
         return C, (C_e @ self.T).tocsr()
 
     def constraint_hessian(self, q, multipliers, t):
+        if not self.n_constraints:
+            return sp.csr_matrix((self.n_coordinates, self.n_coordinates))
         e = self.coordinates(q, t)
         rows, cols, data = [], [], []
         start = 0
@@ -220,9 +275,11 @@ class ReducedSystem:
         H = sp.csr_matrix((np.concatenate(data or [np.zeros(0)]),
                            (np.concatenate(rows or [np.zeros(0, int)]),
                             np.concatenate(cols or [np.zeros(0, int)]))), shape=(e.size, e.size))
-        return (self._Tt @ H @ self.T).tocsr()
+        return self._hessian(H)
 
     def constraint_rates(self, q, v, t):
+        if not self.n_constraints:
+            return self._no_constraints[0], self._no_constraints[0]
         e, edot = self.coordinates(q, t), self.velocities(v, t)
         _, C_e = self._evaluate(e, t)
         _, g1, g2 = self.elimination.particular(t)
@@ -258,7 +315,7 @@ class ReducedSystem:
 
         def assemble(q):
             f_int, K = self.system.internal_force_and_tangent(self.T @ q + g)
-            return self._Tt @ f_int, (self._Tt @ K @ self.T).tocsr()
+            return self._Tt @ f_int, self._tangent(K)
         return assemble, self.q0.copy(), np.arange(self.n_coordinates), \
             self._Tt @ self.system.external_force(t)
 

@@ -39,6 +39,19 @@ def _rotation(axis, angle):
     return np.eye(3) + np.sin(angle) * W + (1 - np.cos(angle)) * W @ W, W
 
 
+def _block_diagonal(blocks):
+    """CSR block-diagonal matrix of square sparse ``blocks`` with all their stored entries."""
+    blocks = [sp.csr_matrix(K) for K in blocks]
+    if len(blocks) == 1:
+        return blocks[0]
+    offsets = np.cumsum([0] + [K.shape[0] for K in blocks])
+    starts = np.cumsum([0] + [K.nnz for K in blocks])
+    indptr = np.concatenate([[0]] + [K.indptr[1:] + start for K, start in zip(blocks, starts)])
+    indices = np.concatenate([K.indices + offset for K, offset in zip(blocks, offsets)])
+    return sp.csr_matrix((np.concatenate([K.data for K in blocks]), indices, indptr),
+                         shape=(offsets[-1], offsets[-1]))
+
+
 class System:
     """Bodies, loads and constraints of a multibody model.
 
@@ -92,11 +105,14 @@ class System:
         return sp.block_diag([body.mass_matrix() for body in self.bodies], format="csr")
 
     def _per_body(self, method, *states):
-        """Concatenated forces and block-diagonal tangents of ``body.method(*states)``."""
+        """Concatenated forces and block-diagonal tangents of ``body.method(*states)``.
+
+        The tangent keeps every stored entry of the bodies' tangents (explicit
+        zeros too), so bodies with fixed patterns give a fixed pattern.
+        """
         parts = [getattr(body, method)(*(x[self.block(body)] for x in states))
                  for body in self.bodies]
-        return (np.concatenate([f for f, _ in parts]),
-                sp.block_diag([K for _, K in parts], format="csr"))
+        return np.concatenate([f for f, _ in parts]), _block_diagonal([K for _, K in parts])
 
     def internal_force(self, e):
         """Internal force of all bodies (without tangents)."""

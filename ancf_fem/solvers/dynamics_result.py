@@ -15,6 +15,7 @@ from dataclasses import dataclass, field, fields
 from pathlib import Path
 
 import numpy as np
+import scipy.sparse as sp
 
 __all__ = ["Checkpoint", "DynamicsResult"]
 
@@ -44,13 +45,16 @@ class DynamicsResult:
         the explicit integrators).
     force_evaluations, tangent_evaluations : int
         Force evaluations, and those that also computed the tangents: the
-        implicit integrators get forces and tangents together (equal
-        counts), the explicit ones use forces alone where the problem
-        allows (see :func:`~ancf_fem.solvers.explicit.integrate_explicit`).
+        implicit integrators get forces and tangents together except in the
+        iterations of the modified Newton that keep the factorization, which
+        use forces alone where the problem allows (its ``residual``), and so
+        do the explicit ones (see :func:`~ancf_fem.solvers.explicit.integrate_explicit`).
     factorizations : int
-        Matrix factorizations: for the implicit integrators one sparse LU
-        per Newton iteration and one at the start, for the explicit ones the
-        Cholesky factorization of M.
+        Matrix factorizations: for the implicit integrators the sparse LU
+        factorizations (one at the start, one per renewal of the iteration
+        matrix: every Newton iteration with ``newton="full"``, far fewer with
+        the modified Newton), for the explicit ones the Cholesky
+        factorization of M.
     energies : dict of str to ndarray, shape (n_stored,)
         ``problem.energies`` at the stored states (no total is formed: only
         the caller knows whether the energies add up to a conserved one).
@@ -115,6 +119,11 @@ class Checkpoint:
     scales : tuple of 3 floats
         ``(force, length, constraint)`` scales of the convergence tests,
         fixed at the start of the original run.
+    matrix : scipy.sparse.csc_matrix or None
+        The iteration matrix whose factorization the modified Newton keeps
+        (None: none yet), so that a restart continues on the same path.
+    matrix_h : float or None
+        The step size of ``matrix``.
     """
 
     t: float
@@ -130,6 +139,8 @@ class Checkpoint:
     method: str
     scheme: tuple[float, ...]
     scales: tuple[float, float, float]
+    matrix: sp.csc_matrix | None = None
+    matrix_h: float | None = None
 
     def save(self, path) -> None:
         """Write an .npz file atomically: a temporary file in the same folder, then os.replace.
@@ -142,17 +153,25 @@ class Checkpoint:
         try:
             with os.fdopen(handle, "wb") as file:
                 np.savez(file, **{field.name: np.asarray(getattr(self, field.name))
-                                  for field in fields(self)})
+                                  for field in fields(self)[:-2]}, **self._matrix_arrays())
             os.replace(temporary, path)
         except BaseException:
             os.unlink(temporary)
             raise
 
+    def _matrix_arrays(self):
+        """The kept matrix as arrays (an empty shape and a NaN step size for none)."""
+        if self.matrix is None:
+            return {"matrix_shape": np.zeros(0, int), "matrix_h": np.nan}
+        A = sp.csc_matrix(self.matrix)
+        return {"matrix_shape": np.array(A.shape), "matrix_data": A.data,
+                "matrix_indices": A.indices, "matrix_indptr": A.indptr, "matrix_h": self.matrix_h}
+
     @classmethod
     def load(cls, path) -> Checkpoint:
         """Read a checkpoint written by :meth:`save`."""
         with np.load(path) as data:
-            missing = {field.name for field in fields(cls)} - set(data.files)
+            missing = {field.name for field in fields(cls)[:-2]} - set(data.files)
             if missing:
                 raise ValueError(f"restart: expected a checkpoint file, got {path!s} "
                                  f"without {sorted(missing)}")
@@ -161,4 +180,14 @@ class Checkpoint:
                        q=data["q"], v=data["v"], a=data["a"], qdd=data["qdd"],
                        multipliers=data["multipliers"], method=str(data["method"]),
                        scheme=tuple(float(x) for x in data["scheme"]),
-                       scales=tuple(float(x) for x in data["scales"]))
+                       scales=tuple(float(x) for x in data["scales"]), **cls._load_matrix(data))
+
+    @staticmethod
+    def _load_matrix(data):
+        """``matrix`` and ``matrix_h`` of a file (none in files written without them)."""
+        if "matrix_shape" not in data.files or data["matrix_shape"].size == 0:
+            return {}
+        return {"matrix": sp.csc_matrix((data["matrix_data"], data["matrix_indices"],
+                                         data["matrix_indptr"]),
+                                        shape=tuple(data["matrix_shape"])),
+                "matrix_h": float(data["matrix_h"])}

@@ -55,8 +55,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .scheme import saddle_matrix
-from .step import Calls, State, norm
+from .step import Calls, State, abs_product, norm
 
 __all__ = ["EnergyConserving", "EnergyConservingStep"]
 
@@ -83,7 +82,7 @@ class EnergyConservingStep:
     """
 
     def __init__(self, scheme: EnergyConserving, calls: Calls, M, s: State, h: float, t: float):
-        self.calls, self.M, self.abs_M, self.s = calls, M, abs(M), s
+        self.calls, self.M, self.s = calls, M, s
         self.h, self.t, self.t_mid = h, t, s.t + h / 2
         self.scale = h * h / 2
         self.lam_p = s.lam
@@ -91,23 +90,30 @@ class EnergyConservingStep:
         self.start = (s.q + h * s.v + self.scale * s.qdd, s.v + h * s.qdd, s.qdd)
         self.rates = (1.0, 2 / h, 1 / self.scale)
 
-    def evaluate(self, X, lam):
+    def evaluate(self, X, lam, tangent):
         s, calls = self.s, self.calls
         q, _, acceleration = X
-        R, self.K = calls.discrete_gradient_forces(s.q, q, s.t, self.t)
+        R, self.K = calls.discrete_gradient_forces(s.q, q, s.t, self.t)  # always with K
         C, self.C_q = calls.constraints(q, self.t)
-        _, self.C_mid = calls.constraints(0.5 * (s.q + q), self.t_mid)
-        r = self.M @ acceleration + R + self.C_mid.T @ lam
-        floor = np.finfo(float).eps * norm(
-            abs(self.K) @ np.abs(q) + self.abs_M @ np.abs(acceleration)
-            + abs(self.C_mid).T @ np.abs(lam))
-        return r, C, floor
+        r = self.M @ acceleration + R
+        self.C_mid = self.C_q
+        if calls.m:
+            _, self.C_mid = calls.constraints(0.5 * (s.q + q), self.t_mid)
+            r = r + self.C_mid.T @ lam
+        return r, C
 
-    def matrix(self, X, lam):
-        K = self.K
+    def floor(self, X, lam):
+        magnitude = abs_product(self.K, X[0]) + abs_product(self.M, X[2])
+        if self.calls.m:
+            magnitude = magnitude + abs_product(self.C_mid.T, lam)
+        return np.finfo(float).eps * norm(magnitude)
+
+    def matrix(self, X, lam, saddle):
+        terms = [(1.0, self.M), (self.scale, self.K)]
         if self.calls.m:  # d(C_q(q_m)^T lambda)/dq = H(q_m, lambda) / 2
-            K = K + 0.5 * self.calls.hessian(0.5 * (self.s.q + X[0]), lam, self.t_mid)
-        return saddle_matrix(self.M + self.scale * K, self.C_q, self.C_mid)
+            terms.append((self.scale / 2,
+                          self.calls.hessian(0.5 * (self.s.q + X[0]), lam, self.t_mid)))
+        return saddle(terms, self.C_q, self.C_mid)
 
     def state(self, X, lam):
         q, v, acceleration = X

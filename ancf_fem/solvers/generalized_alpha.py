@@ -38,7 +38,7 @@ from dataclasses import astuple
 import numpy as np
 
 from .scheme import Scheme, iteration_matrix
-from .step import Calls, State, norm
+from .step import Calls, State, abs_product, norm
 
 __all__ = ["GeneralizedAlphaStep"]
 
@@ -52,7 +52,7 @@ class GeneralizedAlphaStep:
 
     def __init__(self, scheme: Scheme, calls: Calls, M, s: State, h: float, t: float):
         am, af, beta, gamma = astuple(scheme)
-        self.scheme, self.calls, self.M, self.abs_M = scheme, calls, M, abs(M)
+        self.scheme, self.calls, self.M = scheme, calls, M
         self.h, self.t, self.lam_p = h, t, s.lam
         self.scale = beta * h * h
         a = (s.qdd - am * s.a) / (1 - am)
@@ -62,18 +62,33 @@ class GeneralizedAlphaStep:
         self.start = (q, v, a, s.qdd)
         self.rates = (1.0, gamma / (beta * h), 1 / self.scale, (1 - am) / (self.scale * (1 - af)))
 
-    def evaluate(self, X, lam):
+    def evaluate(self, X, lam, tangent):
         q, v, _, qdd = X
-        R, self.K, self.D = self.calls.forces(q, v, self.t)
+        if tangent or not self.calls.has_residual:
+            R, self.K, self.D = self.calls.forces(q, v, self.t)
+        else:  # the tangents follow in _tangents if the floor or a matrix needs them
+            R, self.K, self.D = self.calls.residual(q, v, self.t), None, None
         C, self.C_q = self.calls.constraints(q, self.t)
-        r = self.M @ qdd + R + self.C_q.T @ lam
-        floor = np.finfo(float).eps * norm(
-            abs(self.K) @ np.abs(q) + self.abs_M @ np.abs(qdd) + abs(self.C_q).T @ np.abs(lam))
-        return r, C, floor
+        r = self.M @ qdd + R
+        return (r + self.C_q.T @ lam if self.calls.m else r), C
 
-    def matrix(self, X, lam):
-        K = self.K + self.calls.hessian(X[0], lam, self.t) if self.calls.m else self.K
-        return iteration_matrix(self.scheme, self.h, self.M, K, self.D, self.C_q)
+    def _tangents(self, X):
+        """K and D at the last evaluated iterate X (evaluated there if evaluate left them)."""
+        if self.K is None:
+            _, self.K, self.D = self.calls.forces(X[0], X[1], self.t)
+        return self.K, self.D
+
+    def floor(self, X, lam):
+        q, qdd = X[0], X[3]
+        magnitude = abs_product(self._tangents(X)[0], q) + abs_product(self.M, qdd)
+        if self.calls.m:
+            magnitude = magnitude + abs_product(self.C_q.T, lam)
+        return np.finfo(float).eps * norm(magnitude)
+
+    def matrix(self, X, lam, saddle):
+        K, D = self._tangents(X)
+        H = self.calls.hessian(X[0], lam, self.t) if self.calls.m else None
+        return iteration_matrix(self.scheme, self.h, self.M, K, D, self.C_q, H, saddle)
 
     def state(self, X, lam):
         return State(self.t, *X, lam)

@@ -31,7 +31,8 @@ from .energy_conserving import EnergyConserving, EnergyConservingStep
 from .generalized_alpha import GeneralizedAlphaStep
 from .problem import DynamicProblem
 from .scheme import Scheme, saddle_matrix
-from .step import Calls, Counts, Scales, State, matrix_norm, newton, norm
+from .step import Calls, Counts, Factorization, Scales, State, matrix_norm, norm
+from .step import newton as newton_attempt
 
 __all__ = ["EnergyConserving", "Scheme", "integrate"]
 
@@ -155,7 +156,7 @@ class _Recorder:
 
 def integrate(problem: DynamicProblem, q0, v0, t_end: float, h: float, *,
               t0: float | None = None, scheme: Scheme | EnergyConserving | None = None,
-              adaptive: bool = False,
+              adaptive: bool = False, newton: str = "full",
               min_step: float | None = None, max_iterations: int = 20, tol: float = 1e-10,
               store_every: int = 1, callback: Callable | None = None,
               checkpoint=None, checkpoint_every: int | None = None, restart=None,
@@ -186,6 +187,17 @@ def integrate(problem: DynamicProblem, q0, v0, t_end: float, h: float, *,
     adaptive : bool
         Retry a failed step with half its size (see Notes). Without it the
         first failed step ends the run.
+    newton : {"modified", "full"}
+        Full Newton (default) factorizes the iteration matrix at every
+        iteration; modified Newton keeps the LU factorization across
+        iterations and steps and renews it only when the residual contracts
+        poorly, the step size changes or a step fails (see Notes). Both solve
+        each step to the same tests. Measured on the 16-element pendulums
+        (3243 and 2222, h = 2e-3 ... 5e-4) the modified one needs about 1.5
+        times the iterations and, because the round-off floor of the residual
+        test needs the tangents at nearly every iterate, no fewer tangent
+        evaluations: it pays where a factorization costs more than a
+        force and tangent evaluation (large models).
     min_step : float in (0, h], optional
         Smallest step tried with ``adaptive``; default ``h / 1024``.
     max_iterations : int >= 1
@@ -253,7 +265,23 @@ def integrate(problem: DynamicProblem, q0, v0, t_end: float, h: float, *,
       step with the default tol);
     * ``max|dq| <= tol max(max|q|, L)`` for the last increment dq.
 
-    hold. An attempt fails on: ``forces`` raising InadmissibleStateError,
+    hold. The iteration matrix is the exact Jacobian of the step equations
+    at the iterate where it was last factorized. With ``newton="modified"``
+    that factorization is kept, from iteration to iteration and from step to
+    step, until an iteration reduces the normalized residual
+    ``max(|r|/F, |C|/G)`` by less than the factor ``CONTRACTION`` (0.1) while
+    the residual tests still fail, an attempt has made ``KEPT_SOLVES`` (3)
+    solves with a factorization of an earlier attempt, the step size
+    changes, or an attempt fails: it is then renewed at the current iterate.
+    Iterations that keep it evaluate the forces without tangents where the
+    problem has ``residual`` (the tangents follow only where the round-off
+    floor of the residual test decides). An attempt that fails
+    after solving with a kept factorization is repeated, from the predictor,
+    by full Newton before the step counts as failed. ``newton="full"``
+    renews it at every iteration. A checkpoint keeps the factorized matrix,
+    so that a restart continues on the same path.
+
+    An attempt fails on: ``forces`` raising InadmissibleStateError,
     a non-finite residual or increment, an exactly singular matrix, a
     normalized residual ``max(|r|/F, |C|/G)`` above ``DIVERGENCE_FACTOR``
     times max(1, its value at the predictor), or ``max_iterations``.
@@ -287,6 +315,7 @@ def integrate(problem: DynamicProblem, q0, v0, t_end: float, h: float, *,
         raise ValueError(f"t_end: expected a finite number > t0 = {t0!r}, got {t_end!r}")
     instance("adaptive", adaptive, (bool, np.bool_), "a bool")
     instance("progress", progress, (bool, np.bool_), "a bool")
+    factorization = Factorization(newton, counts)
     min_step = h / 1024 if min_step is None else number_in("min_step", min_step, 0.0, h)
     max_iterations = positive_int("max_iterations", max_iterations)
     tol = positive("tol", tol)
@@ -316,13 +345,16 @@ def integrate(problem: DynamicProblem, q0, v0, t_end: float, h: float, *,
         scales = Scales(*saved.scales)
         step, streak = (saved.step, saved.streak) if saved.h == h else (h, 0)
         index = saved.index
+        if saved.matrix is not None and newton == "modified":
+            factorization.restore(saved.matrix, saved.matrix_h)
     equations = STEPS[type(scheme)]
     recorder = _Recorder(calls, callback)
     recorder.store(state)
 
     def save():
         Checkpoint(state.t, h, step, streak, index, state.q, state.v, state.a, state.qdd,
-                   state.lam, scheme.name, astuple(scheme), astuple(scales)).save(checkpoint)
+                   state.lam, scheme.name, astuple(scheme), astuple(scales),
+                   factorization.matrix, factorization.h).save(checkpoint)
 
     n_steps = rejected = 0
     success, message = True, "the run reached t_end"
@@ -332,9 +364,13 @@ def integrate(problem: DynamicProblem, q0, v0, t_end: float, h: float, *,
         while state.t < t_end:
             rest = t_end - state.t
             d, t_new = (rest, t_end) if rest <= step * (1 + 1e-8) else (step, state.t + step)
-            new, reason = newton(equations(scheme, calls, M, state, d, t_new), calls, scales,
-                                 max_iterations, tol)
+            for full in (False, True):  # a failed modified attempt is repeated by full Newton
+                new, reason = newton_attempt(equations(scheme, calls, M, state, d, t_new), calls,
+                                             scales, max_iterations, tol, factorization, full)
+                if new is not None or not factorization.reused:
+                    break
             if new is None:
+                factorization.discard()
                 rejected += 1
                 if adaptive and d / 2 >= min_step:
                     step, streak = d / 2, 0
@@ -361,5 +397,5 @@ def integrate(problem: DynamicProblem, q0, v0, t_end: float, h: float, *,
     return recorder.result(
         success=success, message=message, n_steps=n_steps, rejected_steps=rejected,
         newton_iterations=counts.newton_iterations, force_evaluations=counts.force_evaluations,
-        tangent_evaluations=counts.force_evaluations, factorizations=counts.factorizations,
+        tangent_evaluations=counts.tangent_evaluations, factorizations=counts.factorizations,
         seconds=time.perf_counter() - clock, scales=asdict(scales))

@@ -86,31 +86,79 @@ class Scheme:
         return cls(0.0, 0.0, beta, gamma)
 
 
-def iteration_matrix(scheme: Scheme, h: float, M, K, D, C_q) -> sp.csc_matrix:
-    """Scaled Newton matrix of a step: [[M' + gamma h D + beta h^2 K, C_q^T], [C_q, 0]].
+def iteration_matrix(scheme: Scheme, h: float, M, K, D, C_q, H=None,
+                     saddle: SaddleMatrix | None = None) -> sp.csc_matrix:
+    """Scaled Newton matrix of a step: [[M' + gamma h D + beta h^2 (K + H), C_q^T], [C_q, 0]].
 
-    ``M' = M (1 - a_m)/(1 - a_f)``; ``K`` includes ``H = d(C_q^T lambda)/dq``;
-    ``D`` may be None (zero). It is the matrix [[M b' + D g' + K, C_q^T], [C_q, 0]]
-    of the unknowns (q, lambda) with the dynamic rows multiplied by beta h^2 and
-    the unknowns (q, beta h^2 lambda), so that its condition number stays bounded
-    as h -> 0 (Bottasso et al. 2007). Without constraints it is the upper-left block.
+    ``M' = M (1 - a_m)/(1 - a_f)``; ``H = d(C_q^T lambda)/dq`` (None: zero,
+    or already in ``K``); ``D`` may be None (zero). It is the matrix
+    [[M b' + D g' + K + H, C_q^T], [C_q, 0]] of the unknowns (q, lambda) with
+    the dynamic rows multiplied by beta h^2 and the unknowns (q, beta h^2 lambda),
+    so that its condition number stays bounded as h -> 0 (Bottasso et al. 2007).
+    Without constraints it is the upper-left block. ``saddle`` keeps the
+    pattern between calls (default: a new :class:`SaddleMatrix`).
     """
-    S = M * ((1 - scheme.alpha_m) / (1 - scheme.alpha_f)) + (scheme.beta * h * h) * K
-    if D is not None:
-        S = S + (scheme.gamma * h) * D
-    return saddle_matrix(S, C_q)
+    stiffness = scheme.beta * h * h
+    terms = [((1 - scheme.alpha_m) / (1 - scheme.alpha_f), M), (stiffness, K)]
+    terms += [(stiffness, H)] if H is not None else []
+    terms += [(scheme.gamma * h, D)] if D is not None else []
+    return (saddle or SaddleMatrix())(terms, C_q)
 
 
 def saddle_matrix(S, C_q, C_force=None) -> sp.csc_matrix:
-    """[[S, C_force^T], [C_q, 0]] (S alone without constraints), assembled from COO triplets.
+    """[[S, C_force^T], [C_q, 0]] (S alone without constraints), see :class:`SaddleMatrix`."""
+    return SaddleMatrix()([(1.0, S)], C_q, C_force)
+
+
+class SaddleMatrix:
+    """[[sum_k c_k S_k, C_force^T], [C_q, 0]] as a CSC matrix of a fixed pattern.
 
     ``C_force`` (the Jacobian whose transpose carries the multiplier forces)
-    defaults to ``C_q``, which gives the symmetric saddle point matrix.
+    defaults to ``C_q``, which gives the symmetric saddle point matrix;
+    without constraints (``C_q`` with no rows) the matrix is the sum alone.
+    The pattern is the union of the blocks' stored entries (explicit zeros
+    included); it is computed once, with the position of every stored value
+    of every block in it, and again whenever a block arrives with another
+    pattern. A call then only sums the scaled values into their positions.
     """
-    n, m = S.shape[0], C_q.shape[0]
-    S, G = sp.coo_matrix(S), sp.coo_matrix(C_q)
-    H = G if C_force is None else sp.coo_matrix(C_force)
-    rows = np.concatenate([S.row, H.col, n + G.row])
-    cols = np.concatenate([S.col, n + H.row, G.col])
-    data = np.concatenate([S.data, H.data, G.data])
-    return sp.csc_matrix((data, (rows, cols)), shape=(n + m, n + m))
+
+    def __init__(self):
+        self._patterns = None  # (shape, indptr, indices) of every block, for the positions
+
+    def __call__(self, terms, C_q, C_force=None) -> sp.csc_matrix:
+        blocks = [sp.csr_matrix(S) for _, S in terms]
+        coefficients = [float(c) for c, _ in terms]
+        n, m = blocks[0].shape[0], C_q.shape[0]
+        if m:  # C_force^T in the upper right, C_q in the lower left
+            blocks += [sp.csr_matrix(C_q if C_force is None else C_force), sp.csr_matrix(C_q)]
+            coefficients += [1.0, 1.0]
+        if not self._same_patterns(blocks):
+            self._build(blocks, n, m)
+        data = np.bincount(self._positions, minlength=self._indices.size, weights=np.concatenate(
+            [c * B.data for c, B in zip(coefficients, blocks)]))
+        return sp.csc_matrix((data, self._indices, self._indptr), shape=(n + m, n + m))
+
+    def _same_patterns(self, blocks) -> bool:
+        return self._patterns is not None and len(blocks) == len(self._patterns) and all(
+            B.shape == shape and np.array_equal(B.indptr, indptr)
+            and np.array_equal(B.indices, indices)
+            for B, (shape, indptr, indices) in zip(blocks, self._patterns))
+
+    def _build(self, blocks, n, m):
+        """The output pattern and the position in it of each stored value of ``blocks``."""
+        size = n + m
+        rows, cols = [], []
+        for k, B in enumerate(blocks):
+            i = np.repeat(np.arange(B.shape[0]), np.diff(B.indptr))
+            j = B.indices
+            if m and k == len(blocks) - 2:  # C_force (m, n) transposed into rows 0..n, cols n..
+                i, j = j, n + i
+            elif m and k == len(blocks) - 1:  # C_q into rows n..
+                i = n + i
+            rows.append(i)
+            cols.append(j)
+        keys = np.concatenate(cols).astype(np.int64) * size + np.concatenate(rows)  # column-major
+        keys, self._positions = np.unique(keys, return_inverse=True)
+        self._indices = (keys % size).astype(np.int32)
+        self._indptr = np.searchsorted(keys // size, np.arange(size + 1)).astype(np.int32)
+        self._patterns = [(B.shape, B.indptr.copy(), B.indices.copy()) for B in blocks]
