@@ -22,21 +22,33 @@ Prints one JSON object per (integrator, dt or rtol), with the same keys:
 ``--quick`` runs the step 4e-3 and rtol 1e-6 only, once, over 0.5 s against
 a reference at rtol 1e-10.
 
-    python benchmarks/bench_dynamics.py [--quick] [--label NAME]
+``--newton`` prints instead, for generalized-alpha rho_inf = 0.8 on the 3243
+pendulum and on the 2222 cable of ``demos/pendulum.py`` (16 elements, the
+steps 2e-3, 1e-3, 5e-4; with ``--quick`` 2e-3 only, over 0.2 s) one row per
+Newton mode of ``integrate`` ("full", "modified") with the keys above plus
+``newton``, ``element``, ``tangent_evaluations``, ``s_per_iteration`` and
+``ratio_to_full`` (wall time over that of the full Newton, the same run),
+and the same two rows for Hex2 solid cantilevers (``cantilever_solids``, L/h = 20,
+nu = 0.3, 40 x 2 x 2 and 60 x 3 x 3 bricks; 20 x 1 x 1 with ``--quick``) released
+from rest under 100 g for 20 steps of 1e-3 s, where a factorization costs more than
+an evaluation of the forces and tangents (their ``tip_error`` is the largest
+coordinate difference to the full Newton's end state).
+
+    python benchmarks/bench_dynamics.py [--quick] [--newton] [--label NAME]
 """
 
 import argparse
 import functools
 import json
 import statistics
-import sys
 import time
-from pathlib import Path
 
-from ancf_fem.solvers import Scheme
+import numpy as np
 
-sys.path.insert(0, str(Path(__file__).parents[1] / "demos"))
-import pendulum  # noqa: E402  (the demo's model builder; demos/ is not a package)
+from ancf_fem import System
+from ancf_fem.solvers import Scheme, integrate
+from ancf_fem.studies.cantilever_solids import Cantilever, solid_model
+from ancf_fem.studies.scenes import pendulum
 
 IMPLICIT = {**pendulum.IMPLICIT, "HHT alpha=0.1": Scheme.hht(0.1)}
 INTEGRATORS = (*IMPLICIT, *pendulum.EXPLICIT)
@@ -80,13 +92,90 @@ def run(integrator, setting, repeats, t_end=pendulum.T_END,
             "force_evaluations": result.force_evaluations, "t_s": statistics.median(times)}
 
 
+def newton_modes(reduced, t_end, h, repeats, element, errors):
+    """Rows of the full and the modified Newton on ``reduced``; ``errors(result)`` gives the error keys."""
+    rows = []
+    for mode in ("full", "modified"):
+        times = []
+        for _ in range(repeats):
+            start = time.perf_counter()
+            result = integrate(reduced, *reduced.initial_state(), t_end, h,
+                               scheme=Scheme.generalized_alpha(0.8), newton=mode, progress=False)
+            times.append(time.perf_counter() - start)
+        rows.append({"integrator": "generalized-alpha rho_inf=0.8", "newton": mode,
+                     "element": element, "dt": h, "t_end": t_end,
+                     "n_dofs": reduced.n_coordinates, **errors(result),
+                     "newton_iterations": result.newton_iterations,
+                     "factorizations": result.factorizations,
+                     "force_evaluations": result.force_evaluations,
+                     "tangent_evaluations": result.tangent_evaluations,
+                     "t_s": statistics.median(times),
+                     "s_per_iteration": statistics.median(times) / result.newton_iterations})
+    for row in rows:
+        row["ratio_to_full"] = row["t_s"] / rows[0]["t_s"]
+    return rows
+
+
+def pendulum_newton_rows(element, h, repeats, t_end):
+    """:func:`newton_modes` of ``element``'s pendulum, tip errors against its DOP853 reference."""
+    beam, reduced = pendulum.build(element=element)
+    tip = reference_of(element, t_end)
+
+    def errors(result):
+        error, error_max = pendulum.tip_errors(result, pendulum.tip_positions(beam, reduced, result),
+                                               tip)
+        return {"tip_error": error, "tip_error_max": error_max}
+    return newton_modes(reduced, t_end, h, repeats, element, errors)
+
+
+def solid_newton_rows(divisions, repeats, steps=20, h=1e-3):
+    """:func:`newton_modes` of a clamped Hex2 cantilever released under 100 g.
+
+    ``tip_error`` is the largest coordinate difference of the end state to
+    the full Newton's (the first run).
+    """
+    model = solid_model(Cantilever(20.0, 0.3, 3e-4), "hex2", divisions)
+    system = System(gravity=(0.0, -100 * 9.81, 0.0))
+    system.add(model.body)
+    system.fix(model.body, np.setdiff1d(np.arange(model.body.n_dofs), model.free))
+    ends = []
+
+    def errors(result):
+        ends.append(result.q[-1])
+        return {"tip_error": float(np.max(np.abs(ends[-1] - ends[0])))}
+    return newton_modes(system.reduce(), steps * h, h, repeats,
+                        "hex2 " + "x".join(map(str, divisions)), errors)
+
+
+@functools.lru_cache(maxsize=None)
+def reference_of(element, t_end):
+    """The reference tip of ``element``'s pendulum: DOP853 at pendulum.REFERENCE_RTOL."""
+    beam, reduced = pendulum.build(element=element)
+    result = pendulum.simulate_explicit(reduced, "DOP853", pendulum.REFERENCE_RTOL, t_end)
+    return pendulum.reference_tip(beam, reduced, result)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true",
                         help="the step 4e-3 and rtol 1e-6 only, one run over 0.5 s, reference "
                              "at rtol 1e-10")
     parser.add_argument("--label", default=None, help="add a 'label' key to every row")
+    parser.add_argument("--newton", action="store_true",
+                        help="full against modified Newton (generalized-alpha, both models)")
     args = parser.parse_args()
+    if args.newton:
+        steps, repeats, t_end = ((2e-3,), 1, 0.2) if args.quick else (pendulum.CABLE_STEPS, 3,
+                                                                      pendulum.T_END)
+        solids = ((20, 1, 1),) if args.quick else ((40, 2, 2), (60, 3, 3))
+        runs = [(pendulum_newton_rows, (element, h, repeats, t_end))
+                for element in pendulum.ELEMENTS for h in steps]
+        runs += [(solid_newton_rows, (divisions, 1)) for divisions in solids]
+        for function, arguments in runs:
+            for row in function(*arguments):
+                print(json.dumps(row if args.label is None else {"label": args.label, **row}),
+                      flush=True)
+        return
     steps, rtols, repeats, t_end, reference_rtol = QUICK if args.quick else FULL
     for integrator in INTEGRATORS:
         for setting in steps if integrator in IMPLICIT else rtols:

@@ -1,7 +1,8 @@
 """Large-deflection cantilever under a dead tip load against the Euler elastica.
 
-A straight, slender (L/h = 100) 3243 beam, nu = 0, fully clamped at x = 0,
-carries a vertical dead force P at the tip, k = P L^2 / (E I) = 1, 3, 10.
+A straight, slender (L/h = 100) 3243 beam, nu = 0 (the beam of
+:mod:`ancf_fem.studies.scenes.cantilever`), fully clamped at x = 0, carries
+a vertical dead force P at the tip, k = P L^2 / (E I) = 1, 3, 10.
 For a mesh series and both integrations of the transverse strains
 (``Beam(transverse=...)``: "gauss", the textbook element, and "nodal", free
 of the transverse locking under large rotations) the table gives the tip
@@ -23,15 +24,13 @@ from pathlib import Path
 import numpy as np
 from skfem import MeshLine1
 
-from ancf_fem import Beam, Material, RectangularSection, straight_beam
+from ancf_fem import Beam, straight_beam
 from ancf_fem.model.constraints import clamp, free_coordinates
 from ancf_fem.elastica import elastica_tip_load
 from ancf_fem.model.io import write_vtu
 from ancf_fem.solvers.static import solve_static
+from ancf_fem.studies.scenes.cantilever import LENGTH, MATERIAL, SECTION
 
-LENGTH = 1.0
-SECTION = RectangularSection(height=0.01, width=0.01)
-MATERIAL = Material(E=2.1e11, nu=0.0, rho=7850.0)
 LOADS = (1.0, 3.0, 10.0)
 MESHES = (2, 4, 8, 16, 32, 64)
 TRANSVERSE = ("gauss", "nodal")

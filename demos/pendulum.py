@@ -1,14 +1,12 @@
 """Flexible pendulum of Berzeri and Shabana: energy, accuracy and cost of every integrator.
 
-The data of BENCHMARKS.md sec. 5: L = 1.2 m, A = 0.0018 m^2, I = 1.215e-8 m^4,
-rho = 5540 kg/m^3, E = 0.7e6 N/m^2, g = 9.81 m/s^2. The benchmark gives no
-Poisson ratio and no section shape; here nu = 0 and a rectangle of height
-h = sqrt(12 I / A) = 0.009 m in the plane of motion (the section axis x2 = +y)
-and width A / h = 0.2 m, so that A and I = width h^3 / 12 are the given ones.
-The beam (default model: ECM, nodal transverse strains; 16 elements) lies
-along +x from a pin at the origin, a spherical joint at node 0 eliminated
-before the run, and is released at rest from the horizontal under gravity
-along -y. With the pin as datum the total energy is E(0) = 0.
+The model, BENCHMARKS.md sec. 5 (L = 1.2 m, A = 0.0018 m^2, I = 1.215e-8 m^4,
+rho = 5540 kg/m^3, E = 0.7e6 N/m^2, g = 9.81 m/s^2; nu = 0 and a rectangle of
+height 0.009 m in the plane of motion), its integrators, runs and errors are
+:mod:`ancf_fem.studies.scenes.pendulum`: a 3243 beam (default model, 16
+elements) along +x from a pin at the origin, a spherical joint at node 0
+eliminated before the run, released at rest from the horizontal under
+gravity along -y; with the pin as datum the total energy is E(0) = 0.
 
 The implicit schemes (generalized-alpha with rho_inf = 1, the trapezoidal
 rule, and 0.8; the energy-conserving scheme) run with halved fixed steps, the
@@ -64,15 +62,11 @@ accuracy needs (stiffer materials: the stable step scales with 1/sqrt(E)),
 and where constraints stay as multipliers, which the explicit integrators
 cannot take.
 
-The same pendulum with the planar cable (``element="2222"``): a
-:class:`~ancf_fem.model.cable.Cable` of ElementCableANCF2222 elements (the
-same length, section and material, EA and EI = E I3 as given; engineering
-axial strain, elastica curvature) in the x-y plane, pinned at node 0 by the
-same eliminated spherical joint (16 elements: 68 coordinates, 66 after the
-pin). It runs every integrator but the energy-conserving scheme: the
-cable's strain energy (|r'| and its curvature are not polynomials of e) has
-no exact discrete gradient, and the scheme refuses it with a ValueError
-(:func:`implicit_integrators`). Its full run uses the steps CABLE_STEPS
+The same pendulum with the planar cable (``element="2222"``, the scene's
+:class:`~ancf_fem.model.cable.Cable`: 16 elements, 68 coordinates, 66 after
+the pin) runs every integrator but the energy-conserving scheme, which has no
+exact discrete gradient of the cable's strain energy
+(``implicit_integrators``). Its full run uses the steps CABLE_STEPS
 (2e-3, 1e-3, 5e-4): at 4e-3 the trapezoidal rule's Newton iteration fails in
 the whip (t = 0.856 s). Measured over 1 s (the reference: 2786 steps, 7.2 s):
 
@@ -110,135 +104,16 @@ import time
 from pathlib import Path
 
 import numpy as np
-from scipy.interpolate import CubicHermiteSpline
-from skfem import MeshLine1
 
-from ancf_fem import Beam, Material, RectangularSection, System, straight_beam
-from ancf_fem.elements import cable_coordinates
-from ancf_fem.model.cable import Cable
 from ancf_fem.model.output import SeriesWriter
-from ancf_fem.solvers import EnergyConserving, Scheme, integrate, integrate_explicit
+from ancf_fem.studies.scenes.pendulum import (CABLE_STEPS, ELEMENTS, ENERGY_SCALE, EXPLICIT,
+                                              FULL, LENGTH, QUICK, build, energy_error,
+                                              implicit_integrators, reference_tip, simulate,
+                                              simulate_explicit, tip_errors, tip_positions,
+                                              total_energy)
 
-LENGTH = 1.2
-AREA = 0.0018
-SECOND_MOMENT = 1.215e-8
-HEIGHT = np.sqrt(12 * SECOND_MOMENT / AREA)  # 0.009 m, in the plane of motion
-SECTION = RectangularSection(height=HEIGHT, width=AREA / HEIGHT)
-MATERIAL = Material(E=0.7e6, nu=0.0, rho=5540.0)  # nu is not part of the benchmark
-GRAVITY = 9.81
-N_ELEMENTS = 16
-T_END = 1.0
-#: The models of the rod (``element``): the 3243 beam and the planar 2222 cable.
-ELEMENTS = ("3243", "2222")
 #: The file names of each model's plot and VTU series.
 OUTPUT_STEMS = {"3243": "pendulum", "2222": "pendulum_cable"}
-#: The implicit integrators, run with the fixed steps STEPS (Newton tolerance 1e-10).
-IMPLICIT = {"generalized-alpha rho_inf=1": Scheme.generalized_alpha(1.0),
-            "generalized-alpha rho_inf=0.8": Scheme.generalized_alpha(0.8),
-            "energy-conserving": EnergyConserving()}
-#: The explicit integrators (Cholesky coordinates, error control), run with the tolerances RTOLS.
-EXPLICIT = ("DOP853", "adams")
-STEPS = (4e-3, 2e-3, 1e-3)
-RTOLS = (1e-6, 1e-8)
-#: The reference: DOP853 at this relative tolerance (the same model, time-exact to its tolerance).
-REFERENCE_RTOL = 1e-12
-FULL = {"n_elements": N_ELEMENTS, "t_end": T_END, "steps": STEPS, "rtols": RTOLS,
-        "reference_rtol": REFERENCE_RTOL}
-#: The cable's steps in the full run: at 4e-3 s the trapezoidal rule (rho_inf = 1, no
-#: numerical damping) does not resolve the whip and its Newton iteration fails at t = 0.856 s.
-CABLE_STEPS = (2e-3, 1e-3, 5e-4)
-#: Quick mode: 8 elements, 0.2 s, two steps, one tolerance and a looser reference.
-QUICK = {"n_elements": 8, "t_end": 0.2, "steps": (4e-3, 2e-3), "rtols": (1e-6,),
-         "reference_rtol": 1e-10}
-#: Energy scale m g L / 2: the potential energy released when the pendulum hangs rigidly.
-ENERGY_SCALE = MATERIAL.rho * AREA * LENGTH * GRAVITY * LENGTH / 2
-
-
-def build(n_elements=N_ELEMENTS, element="3243"):
-    """(body, reduced system) of the pendulum with ``n_elements`` elements of ``element``.
-
-    ``"3243"``: a :class:`~ancf_fem.Beam` (default model) with its section axis
-    x2 along +y; ``"2222"``: a planar :class:`~ancf_fem.model.cable.Cable`
-    along +x in the x-y plane (default strains: engineering axial strain,
-    elastica curvature; EA and EI = E I3 of the same section). Both are
-    pinned at node 0 by an eliminated spherical joint.
-    """
-    if element not in ELEMENTS:
-        raise ValueError(f"element: expected one of {ELEMENTS}, got {element!r}")
-    mesh = MeshLine1.init_tensor(np.linspace(0.0, LENGTH, n_elements + 1))
-    if element == "3243":
-        body = Beam(mesh, straight_beam(mesh, section_axis=(0.0, 1.0, 0.0)), SECTION, MATERIAL)
-    else:
-        body = Cable(mesh, cable_coordinates(mesh, lambda x: (
-            np.vstack([x, np.zeros_like(x)]), np.vstack([np.ones_like(x), np.zeros_like(x)]))),
-            SECTION, MATERIAL)
-    system = System(gravity=(0.0, -GRAVITY, 0.0))
-    system.add(body)
-    system.spherical((body, 0), np.zeros(body.dim), name="pin")
-    return body, system.reduce()
-
-
-def implicit_integrators(element):
-    """The integrators of IMPLICIT that apply to ``element``: all but the energy-conserving
-    scheme for the cable, whose strain energy has no exact discrete gradient."""
-    return {name: scheme for name, scheme in IMPLICIT.items()
-            if element == "3243" or name != "energy-conserving"}
-
-
-def tip_positions(beam, reduced, result):
-    """Tip positions (n_stored, 3) of the stored states (the last node's position coordinates)."""
-    rows = beam.point_rows(-1)
-    return np.array([rows @ reduced.coordinates(q, t) for t, q in zip(result.t, result.q)])
-
-
-def total_energy(result):
-    """Kinetic + gravitational + strain energy of the stored states."""
-    return sum(result.energies.values())
-
-
-def energy_error(result):
-    """max_t |E(t) - E(0)| / (m g L / 2)."""
-    energy = total_energy(result)
-    return float(np.abs(energy - energy[0]).max() / ENERGY_SCALE)
-
-
-def simulate(beam, reduced, scheme, h, t_end=T_END):
-    """Integrate from rest at the horizontal with an implicit ``scheme`` and the step ``h``.
-
-    Returns the DynamicsResult (every step stored).
-    """
-    q0, v0 = reduced.initial_state()
-    result = integrate(reduced, q0, v0, t_end, h, scheme=scheme, progress=False)
-    if not result.success:
-        raise RuntimeError(f"pendulum with h = {h:g}: {result.message}")
-    return result
-
-
-def simulate_explicit(reduced, method, rtol, t_end=T_END):
-    """Integrate from rest at the horizontal by ``integrate_explicit`` (every step stored)."""
-    q0, v0 = reduced.initial_state()
-    result = integrate_explicit(reduced, q0, v0, t_end, method=method, rtol=rtol, progress=False)
-    if not result.success:
-        raise RuntimeError(f"pendulum with {method} at rtol = {rtol:g}: {result.message}")
-    return result
-
-
-def reference_tip(beam, reduced, reference):
-    """The reference tip r(t) as the cubic Hermite spline of its stored positions and velocities.
-
-    Its interpolation error between the reference's steps h_r is O(h_r^4) (a
-    linear one, O(h_r^2) ~ g h_r^2 / 8, would be 1e-6 L at the DOP853 steps).
-    """
-    rows = beam.point_rows(-1)
-    velocities = [rows @ reduced.velocities(v, t) for t, v in zip(reference.t, reference.v)]
-    return CubicHermiteSpline(reference.t, tip_positions(beam, reduced, reference),
-                              np.array(velocities))
-
-
-def tip_errors(result, tips, reference_tip):
-    """(tip error at t_end, max over the stored times) relative to L, against the reference tip."""
-    errors = np.linalg.norm(tips - reference_tip(result.t), axis=1) / LENGTH
-    return float(errors[-1]), float(errors.max())
 
 
 def observed_orders(rows, names, key="tip_error"):

@@ -10,7 +10,7 @@ EA = 1.28e7 N), crank mass 0.36 kg with J = 0.002727 kg m^2 about the pivot,
 slider mass 0.075552 kg (half the rod's), no gravity, crank speed
 omega = 150 rad/s. Simeon's crank is driven at constant speed from t = 0; here
 the speed is ramped up smoothly from rest with the spin-up drive of
-``demos/spin_up.py`` (:func:`spin_up.hub_angle`: theta'' = omega / T_s
+``demos/spin_up.py`` (:func:`ancf_fem.studies.scenes.spin_up.hub_angle`: theta'' = omega / T_s
 (1 - cos(2 pi t / T_s)) for t <= T_s, then omega), so that the rest state is
 a consistent start and the ramp excites little free vibration; T_s = 0.05 s
 (ten periods of the rod's first bending mode, 1277 rad/s pinned-pinned).
@@ -79,7 +79,7 @@ from skfem import MeshLine1
 
 from ancf_fem import Beam, Material, RectangularSection, RigidBody, System, straight_beam
 from ancf_fem.solvers import Scheme, integrate
-from spin_up import hub_angle
+from ancf_fem.studies.scenes.spin_up import hub_angle
 
 CRANK_LENGTH = 0.15
 ROD_LENGTH = 0.30

@@ -1,4 +1,5 @@
-"""The time-to-error benchmark (benchmarks/bench_cantilever.py): rows, errors, summary, peer."""
+"""The time-to-error cantilever (ancf_fem.studies.scenes.cantilever) and its benchmark script
+(benchmarks/bench_cantilever.py): rows, errors, summary, peer."""
 
 import json
 import math
@@ -9,6 +10,8 @@ import numpy as np
 import pytest
 
 from ancf_fem.elastica import elastica_tip_load
+from ancf_fem.studies.scenes import cantilever
+from ancf_fem.studies.scenes.exudyn_peer import load_exudyn
 
 sys.path.insert(0, str(Path(__file__).parents[1] / "benchmarks"))
 import bench_cantilever  # noqa: E402
@@ -21,13 +24,13 @@ KEYS = {"code", "element", "variant", "n_elements", "n_dofs", "error", "tip", "n
 def test_reference_is_the_extensible_elastica_of_the_demo_beam():
     # L = 1, h = 0.01: EA L^2 / EI = 12 (L/h)^2 = 1.2e5 for the square section.
     exact = elastica_tip_load(3.0, axial_stiffness=1.2e5)
-    np.testing.assert_allclose(bench_cantilever.reference_tip(),
+    np.testing.assert_allclose(cantilever.reference_tip(),
                                (1 - exact.tip_shortening, -exact.tip_deflection), rtol=0,
                                atol=1e-14)
 
 
 def test_planar_cable_rows_converge_at_fourth_order():
-    rows = [bench_cantilever.run_ours("ElementCableANCF2222", n, repeats=1) for n in (4, 8)]
+    rows = [cantilever.run_ours("ElementCableANCF2222", n, repeats=1) for n in (4, 8)]
     for row, n in zip(rows, (4, 8)):
         json.dumps(row)
         assert row.keys() == KEYS
@@ -38,18 +41,18 @@ def test_planar_cable_rows_converge_at_fourth_order():
         # The error is the tip's distance to the reference, relative to L = 1.
         tip = np.array(row["tip"])
         assert row["error"] == pytest.approx(
-            np.linalg.norm(tip - bench_cantilever.reference_tip()), rel=1e-12)
+            np.linalg.norm(tip - cantilever.reference_tip()), rel=1e-12)
     # Measured 1.014e-4 and 6.28e-6 (log2 ratio 4.01): the O(h^4) tip error of the cable.
     assert 5e-5 < rows[0]["error"] < 2e-4
     assert 3.7 < math.log2(rows[0]["error"] / rows[1]["error"]) < 4.3
 
 
 def test_the_3243_row_says_what_it_converges_to():
-    row = bench_cantilever.run_ours("ElementBeamANCF3243", 2, repeats=1)
+    row = cantilever.run_ours("ElementBeamANCF3243", 2, repeats=1)
     assert row.keys() == KEYS and row["n_dofs"] == 3 * 12
     assert row["converges_to"].startswith("shear-deformable")
     with pytest.raises(ValueError, match="element"):
-        bench_cantilever.build("ElementBeam", 2)
+        cantilever.build("ElementBeam", 2)
 
 
 def _synthetic(code, element, variant, factor, meshes=(2, 4, 8, 16, 32, 64)):
@@ -63,7 +66,7 @@ def test_time_to_error_interpolates_log_log_and_divides_by_the_peer():
             + _synthetic("exudyn", "ObjectANCFCable2D", "default", 1e-3)
             + _synthetic("exudyn", "ObjectANCFCable2D", "useReducedOrderIntegration=2", 4e-3,
                          meshes=(8, 16)))
-    summary = bench_cantilever.time_to_error(rows)
+    summary = cantilever.time_to_error(rows)
     json.dumps(summary)
     ours = summary["entries"][0]
     # 1e-6 = n^-4 at n = 10^1.5, between 16 (1.5e-5) and 32 (9.5e-7); first reached at 32.
@@ -77,7 +80,7 @@ def test_time_to_error_interpolates_log_log_and_divides_by_the_peer():
     ratios = summary["ratios"]["1e-06"]["ElementCableANCF2222 / ObjectANCFCable2D default"]
     assert ratios["interpolated"] == pytest.approx(1.5) and ratios["first_reached"] == 1.5
     assert summary["goal_met"] is True
-    slower = bench_cantilever.time_to_error(
+    slower = cantilever.time_to_error(
         _synthetic("ancf_fem", "ElementCableANCF2222", "default", 3e-3) + rows[6:12])
     assert slower["goal_met"] is False
     # The variant on (8, 16): 1e-3 already below at its first mesh, 1e-6 never reached.
@@ -94,7 +97,7 @@ def test_without_the_peer_the_script_says_it_skipped_it(monkeypatch, capsys):
     monkeypatch.setitem(sys.modules, "exudyn", None)  # import exudyn raises ImportError
     monkeypatch.setattr(bench_cantilever, "QUICK_MESHES", (2, 4))
     monkeypatch.setattr(bench_cantilever, "ELEMENTS", ("ElementCableANCF2222",))
-    assert bench_cantilever.load_exudyn() is None
+    assert load_exudyn() is None
     bench_cantilever.main(["--quick", "--label", "test"])
     lines = [json.loads(line) for line in capsys.readouterr().out.splitlines()]
     assert [line["n_elements"] for line in lines[:2]] == [2, 4]
@@ -111,8 +114,8 @@ def test_without_the_peer_the_script_says_it_skipped_it(monkeypatch, capsys):
 
 def test_exudyn_planar_cable_rows():
     exu = pytest.importorskip("exudyn")
-    ours = bench_cantilever.run_ours("ElementCableANCF2222", 16, repeats=1)
-    row = bench_cantilever.run_exudyn(exu, 16, "default", repeats=1)
+    ours = cantilever.run_ours("ElementCableANCF2222", 16, repeats=1)
+    row = cantilever.run_exudyn(exu, 16, "default", repeats=1)
     json.dumps(row)
     assert row.keys() == ours.keys()
     assert row["code"] == "exudyn" and row["element"] == "ObjectANCFCable2D" and row["converged"]

@@ -6,6 +6,8 @@ from pathlib import Path
 import meshio
 import pytest
 
+from ancf_fem.studies.scenes.pendulum import IMPLICIT, build, implicit_integrators, simulate
+
 sys.path.insert(0, str(Path(__file__).parents[1] / "demos"))
 
 
@@ -17,7 +19,7 @@ def test_cable_pendulum_demo_quick(tmp_path):
     rows = {(row["integrator"], row["tolerance"] if row["newton_iterations"] == 0 else row["dt"]):
             row for row in out["rows"]}
     # The energy-conserving scheme refuses the cable (no exact discrete gradient): not run.
-    implicit = [(name, h) for name in pendulum.IMPLICIT if name != "energy-conserving"
+    implicit = [(name, h) for name in IMPLICIT if name != "energy-conserving"
                 for h in (4e-3, 2e-3)]
     assert list(rows) == implicit + [("DOP853", 1e-6), ("adams", 1e-6)]
     # Generalized-alpha is second order: halving the step divides the tip error against the
@@ -44,12 +46,11 @@ def test_cable_pendulum_demo_quick(tmp_path):
 
 
 def test_energy_conserving_scheme_is_skipped_for_the_cable():
-    import pendulum
-    assert "energy-conserving" in pendulum.implicit_integrators("3243")
-    assert "energy-conserving" not in pendulum.implicit_integrators("2222")
+    assert "energy-conserving" in implicit_integrators("3243")
+    assert "energy-conserving" not in implicit_integrators("2222")
     with pytest.raises(ValueError, match=r"^element: expected one of \('3243', '2222'\), got 'x'"):
-        pendulum.build(2, element="x")
-    body, reduced = pendulum.build(2, element="2222")
+        build(2, element="x")
+    body, reduced = build(2, element="2222")
     with pytest.raises(ValueError, match=r"^scheme: the energy-conserving scheme needs a discrete "
                                          r"gradient"):
-        pendulum.simulate(body, reduced, pendulum.IMPLICIT["energy-conserving"], 1e-3, 1e-3)
+        simulate(body, reduced, IMPLICIT["energy-conserving"], 1e-3, 1e-3)

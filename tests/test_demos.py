@@ -6,6 +6,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from ancf_fem.studies.scenes.pendulum import IMPLICIT
+from ancf_fem.studies.scenes.spin_up import SPIN_UP_TIME, hub_angle
+
 DEMOS = Path(__file__).parents[1] / "demos"
 sys.path.insert(0, str(DEMOS))
 TESTED = {"cantilever", "chain", "inverse_dynamics", "pendulum", "roll_up", "slider_crank",
@@ -36,7 +39,7 @@ def test_pendulum_demo_quick(tmp_path):
     assert (out["coordinates"], out["independent_coordinates"]) == (108, 105)
     rows = {(row["integrator"], row["tolerance"] if row["newton_iterations"] == 0 else row["dt"]):
             row for row in out["rows"]}
-    implicit = [(name, h) for name in pendulum.IMPLICIT for h in (4e-3, 2e-3)]
+    implicit = [(name, h) for name in IMPLICIT for h in (4e-3, 2e-3)]
     assert list(rows) == implicit + [("DOP853", 1e-6), ("adams", 1e-6)]
     # The system is conservative. The trapezoidal rule (rho_inf = 1) keeps the energy up to
     # O(h^2) on a nonlinear problem: measured 5.1e-5 m g L / 2 at h = 4e-3 over 0.2 s (1.3e-5
@@ -48,7 +51,7 @@ def test_pendulum_demo_quick(tmp_path):
     assert max(rows[(ec, h)]["energy_error"] for h in (4e-3, 2e-3)) < 1e-12
     # Every implicit scheme is second order; measured tip errors 3.6e-5 to 5.8e-5 L at 4e-3,
     # observed orders 2.6 to 2.9 against the DOP853 reference (rtol 1e-10) over this short run.
-    for name in pendulum.IMPLICIT:
+    for name in IMPLICIT:
         assert rows[(name, 4e-3)]["tip_error"] < 1e-4
         assert rows[(name, 2e-3)]["tip_error"] < rows[(name, 4e-3)]["tip_error"] / 2**1.5
         assert out["orders"]["tip_error"][name][0] > 1.5
@@ -61,9 +64,8 @@ def test_pendulum_demo_quick(tmp_path):
 
 
 def test_spin_up_drive_derivatives():
-    import spin_up
-    omega, T = 6.0, spin_up.SPIN_UP_TIME
-    angle = spin_up.hub_angle(omega)
+    omega, T = 6.0, SPIN_UP_TIME
+    angle = hub_angle(omega)
     assert angle(0.0) == (0.0, 0.0, 0.0)  # starts from rest
     # theta, theta' and theta'' are continuous at T_s (the ramp ends with theta'' = 0).
     np.testing.assert_allclose(angle(T), (omega * T / 2, omega, 0.0), atol=1e-12)

@@ -14,21 +14,16 @@ with max|r| <= tol F (the force scale of the run, result.scales) once the
 round-off floor of the residual is below tol F, and |C| <= tol G.
 """
 
-import sys
-from pathlib import Path
-
 import numpy as np
 import pytest
 from skfem import MeshHex, asm
 
 from ancf_fem import Material, RigidBody, SolidBody, System, forms
 from ancf_fem.solvers import Checkpoint, EnergyConserving, Scheme, integrate
+from ancf_fem.studies.scenes import pendulum
 
 from conftest import ELEMENTS, MODELS, central_differences, curved, deformed, straight
 from dynamics_problems import Oscillator, Pendulum
-
-sys.path.insert(0, str(Path(__file__).parents[1] / "demos"))
-import pendulum  # noqa: E402  (the demo's flexible pendulum model)
 
 EPS = np.finfo(float).eps
 

@@ -9,9 +9,7 @@ period of the fastest component. The numbers each test rests on were measured
 and are quoted next to its bound.
 """
 
-import sys
 from functools import lru_cache
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -20,9 +18,8 @@ from scipy.integrate import solve_ivp
 
 from ancf_fem.errors import InadmissibleStateError
 from ancf_fem.solvers.explicit import integrate_explicit
+from ancf_fem.studies.scenes import pendulum
 from dynamics_problems import Oscillator, Pendulum, Wall
-
-sys.path.insert(0, str(Path(__file__).parents[1] / "demos"))
 
 
 class CoupledDuffing:
@@ -161,13 +158,12 @@ def test_adams_keeps_the_amplitude_of_a_high_frequency_component():
 # A real model -----------------------------------------------------------------------------
 
 def test_flexible_pendulum_dop853_and_adams_agree():
-    """The pendulum of demos/pendulum.py on 2 elements (33 coordinates, the pin eliminated)
+    """The pendulum scene on 2 elements (33 coordinates, the pin eliminated)
     over 0.05 s at rtol 1e-8. The thickness modes (7.5e3 rad/s) limit DOP853's step (74
     steps, 26 rejected); stages of its first attempts reach det F <= 0 (2 refused states),
     which only shortens them. Measured: max |q_DOP853 - q_adams| = 8.6e-7 max|q| (0.12 of
     n_steps rtol max|q| with adams' 742 steps), tip positions within 4.8e-11 L, energy
     errors 4.7e-13 (DOP853) and 2.1e-11 (adams) m g L / 2."""
-    import pendulum
     beam, reduced = pendulum.build(2)
     q0, v0 = reduced.initial_state()
     rtol, runs = 1e-8, {}

@@ -5,17 +5,12 @@ every constraint is eliminated; positions and multipliers against a fine run
 of the same scheme where constraints are kept with multipliers.
 """
 
-import sys
-from pathlib import Path
-
 import numpy as np
 import pytest
 
 from ancf_fem import RigidBody, System
 from ancf_fem.solvers import EnergyConserving, Scheme, integrate, integrate_explicit
-
-sys.path.insert(0, str(Path(__file__).parents[1] / "demos"))
-import pendulum  # noqa: E402  (the demo's flexible pendulum model)
+from ancf_fem.studies.scenes import pendulum
 
 SCHEMES = {"generalized-alpha 0.8": Scheme.generalized_alpha(0.8),
            "energy-conserving": EnergyConserving()}
@@ -28,7 +23,7 @@ def observed_orders(errors):
 
 @pytest.fixture(scope="module")
 def flexible_pendulum():
-    """The demo's pendulum on 4 elements (pin eliminated) and its DOP853 state at t = 0.2 s."""
+    """The pendulum scene on 4 elements (pin eliminated) and its DOP853 state at t = 0.2 s."""
     _, reduced = pendulum.build(4)
     q0, v0 = reduced.initial_state()
     reference = integrate_explicit(reduced, q0, v0, 0.2, rtol=1e-12, progress=False,

@@ -1,15 +1,13 @@
 """The study harness (ancf_fem.studies.harness): orders, references, costs, CSV, plots.
 
 Manufactured cases with known error laws check the numbers the harness
-computes; the planar cable cantilever of benchmarks/bench_cantilever.py
+computes; the planar cable cantilever of ancf_fem.studies.scenes.cantilever
 checks it on a real ANCF case.
 """
 
 import math
-import sys
 import time
 from dataclasses import astuple, dataclass, replace
-from pathlib import Path
 from typing import Callable
 
 import numpy as np
@@ -18,9 +16,7 @@ import pytest
 from ancf_fem.solvers.static import solve_static
 from ancf_fem.studies import (Reference, Row, Sample, Stopwatch, Study, observed_orders, plot,
                               read_csv, run_study, write_csv)
-
-sys.path.insert(0, str(Path(__file__).parents[1] / "benchmarks"))
-import bench_cantilever  # noqa: E402
+from ancf_fem.studies.scenes import cantilever
 
 EPS = np.finfo(float).eps
 
@@ -89,16 +85,16 @@ class Sleeper:
 
 @dataclass(frozen=True)
 class CableCantilever:
-    """The k = 3 planar cable cantilever (L/h = 100) of bench_cantilever: tip / L."""
+    """The k = 3 planar cable cantilever (L/h = 100) of scenes.cantilever: tip / L."""
 
     levels: tuple = (2, 4, 8, 16)
     name: str = "planar cable cantilever k = 3"
     measure: str = "h = L / n_elements"
 
     def run(self, n):
-        body, free, load = bench_cantilever.build("ElementCableANCF2222", n)
+        body, free, load = cantilever.build("ElementCableANCF2222", n)
         result = solve_static(body.internal_force_and_tangent, body.e0, free, load)
-        length = bench_cantilever.LENGTH
+        length = cantilever.LENGTH
         return Sample(body.position(result.e, length) / length, body.n_dofs, length / n,
                       result.total_iterations, result.seconds)
 
@@ -236,7 +232,7 @@ def test_planar_cable_cantilever_converges_at_fourth_order():
     # orders deviate from 4 by the next terms of the error only: 0.14 at 2 -> 4 elements, hence
     # 0.2 there and 0.05 on the finer pairs.
     case = CableCantilever()
-    reference = np.array(bench_cantilever.reference_tip()) / bench_cantilever.LENGTH
+    reference = np.array(cantilever.reference_tip()) / cantilever.LENGTH
     study = run_study(case, Reference.exact(reference, "extensible elastica"), repeats=1,
                       progress=False)
     orders = study.column("order")

@@ -7,6 +7,8 @@ import numpy as np
 import pytest
 
 from ancf_fem.studies import peers
+from ancf_fem.studies.scenes import pendulum
+from ancf_fem.studies.scenes.exudyn_peer import PEER_VARIANTS
 
 
 @pytest.fixture(scope="module")
@@ -47,7 +49,7 @@ def test_both_codes_converge_at_second_order_against_their_own_reference(quick_r
         reference = references[model]
         for row in series:
             assert row["error"] == pytest.approx(np.linalg.norm(
-                np.subtract(row["tip"], reference["tip"])) / peers.pendulum.LENGTH, rel=1e-12)
+                np.subtract(row["tip"], reference["tip"])) / pendulum.LENGTH, rel=1e-12)
         # The reference is far finer than the finest step, so the order is the integrator's:
         # Exudyn's Richardson estimate (measured 1e-7 L) is below 1 % of the finest error
         # (2.6e-5 L); ours is DOP853 at rtol 1e-12 (None: time-exact to its tolerance).
@@ -61,13 +63,13 @@ def test_both_codes_converge_at_second_order_against_their_own_reference(quick_r
 def test_model_difference_is_reported_per_exudyn_variant(quick_rows):
     references = {(row["code"], row["variant"]): row for row in _kind(quick_rows, "reference")}
     differences = _kind(quick_rows, "model difference")
-    assert [row["variant"] for row in differences] == list(peers.bench.PEER_VARIANTS)
+    assert [row["variant"] for row in differences] == list(PEER_VARIANTS)
     ours = references["ancf_fem", "default"]
     for row in differences:
         peer = references["exudyn", row["variant"]]
         assert row["tip_ancf_fem"] == ours["tip"] and row["tip_exudyn"] == peer["tip"]
         assert row["error"] == pytest.approx(np.linalg.norm(
-            np.subtract(ours["tip"], peer["tip"])) / peers.pendulum.LENGTH, rel=1e-12)
+            np.subtract(ours["tip"], peer["tip"])) / pendulum.LENGTH, rel=1e-12)
         assert row["reference_errors"] == [ours["error"], peer["error"]]
 
 

@@ -2,7 +2,9 @@
 
 :mod:`ancf_fem.studies.harness` runs a case over a refinement series and records
 errors, observed orders and costs (see its docstring); cases measure their
-phases with :class:`~ancf_fem.solvers.timing.Stopwatch`.
+phases with :class:`~ancf_fem.solvers.timing.Stopwatch`. The models the studies
+run (and the demos and benchmarks import) are :mod:`ancf_fem.studies.scenes`;
+:mod:`ancf_fem.studies.report` writes the report.
 """
 
 from ..solvers.timing import Stopwatch

@@ -1,6 +1,8 @@
 """Work-precision of the time integrators: the flexible pendulum and the spin-up beam.
 
-Three models, from the demos (``demos/pendulum.py``, ``demos/spin_up.py``):
+Three models, from the scenes :mod:`~ancf_fem.studies.scenes.pendulum` and
+:mod:`~ancf_fem.studies.scenes.spin_up` (those of ``demos/pendulum.py`` and
+``demos/spin_up.py``):
 
 * ``pendulum 3243``: the flexible pendulum of Berzeri and Shabana, 3243 beam,
   released from rest at the horizontal under gravity (conservative);
@@ -85,7 +87,6 @@ from __future__ import annotations
 
 import csv
 import functools
-import importlib.util
 import math
 import re
 from dataclasses import dataclass, field, replace
@@ -97,6 +98,7 @@ from ..solvers import Scheme, integrate, integrate_explicit
 from ..solvers.timing import Stopwatch
 from ..validation import positive_int
 from .harness import Reference, Sample, Study, observed_orders, run_study, write_csv
+from .scenes import pendulum, spin_up
 
 __all__ = ["ENERGY_REFERENCE", "FULL", "QUICK", "DynamicsCase", "Model", "cases", "file_stem",
            "integrators", "is_energy_study", "plot_work_precision", "reference", "skipped",
@@ -114,22 +116,6 @@ SPIN_UP_REFERENCE_RHO_INF = 0.8
 PROBE_SPAN = {"pendulum": 2e-2, "spin-up": 5e-5}
 #: Newton tolerance of the implicit runs (integrate's default, the demos' setting).
 NEWTON_TOL = 1e-10
-
-
-def _load_demo(name: str):
-    """The demo module ``demos/<name>.py`` of the source tree (demos/ is not a package)."""
-    path = Path(__file__).resolve().parents[2] / "demos" / f"{name}.py"
-    if not path.is_file():
-        raise ImportError(f"ancf_fem.studies.dynamics: expected the demo {path} of the source "
-                          "tree (install with pip install -e)")
-    spec = importlib.util.spec_from_file_location(f"_ancf_fem_demo_{name}", path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-pendulum = _load_demo("pendulum")
-spin_up = _load_demo("spin_up")
 
 
 @dataclass(frozen=True)
@@ -185,7 +171,7 @@ class Model:
 def integrators(model: Model) -> dict[str, object]:
     """{name: scheme} of the implicit integrators, {name: None} of the explicit ones of ``model``.
 
-    The implicit ones are the pendulum demo's (``pendulum.implicit_integrators``:
+    The implicit ones are the pendulum scene's (``pendulum.implicit_integrators``:
     no energy-conserving scheme for the cable); the explicit ones only if
     the model has tolerance levels.
     """
@@ -226,7 +212,7 @@ def _integrate(model: Model, integrator: str, level: float, problem):
     """The run of ``integrator`` at the step or rtol ``level`` on ``problem`` (a DynamicsResult).
 
     The pendulum stores every state (the energy error is a maximum over the
-    run) through the demo's ``simulate`` and ``simulate_explicit``; the
+    run) through the scene's ``simulate`` and ``simulate_explicit``; the
     spin-up stores the first and the last state and retries failed steps
     with half the size (``adaptive``), as its demo does.
     """

@@ -1,12 +1,12 @@
 """Peer rows: our planar cable pendulum against Exudyn's, time to error in the same run.
 
-The flexible pendulum of Berzeri and Shabana (``demos/pendulum.py``, BENCHMARKS.md
-sec. 5) with the planar cable: L = 1.2 m, A = 0.0018 m^2, I = 1.215e-8 m^4,
-rho = 5540 kg/m^3, E = 0.7e6 N/m^2 (EA = 1260 N, EI = 8.505e-3 N m^2,
-rho A = 9.972 kg/m), gravity 9.81 m/s^2 along -y, pinned at node 0 and
-released from rest along +x. Two codes integrate it with generalized-alpha
-(Chung-Hulbert parameters of the same spectral radius :data:`RHO_INF` in
-both) over the same halving fixed steps:
+The flexible pendulum of Berzeri and Shabana (BENCHMARKS.md sec. 5,
+:mod:`~ancf_fem.studies.scenes.pendulum`) with the planar cable: L = 1.2 m,
+A = 0.0018 m^2, I = 1.215e-8 m^4, rho = 5540 kg/m^3, E = 0.7e6 N/m^2
+(EA = 1260 N, EI = 8.505e-3 N m^2, rho A = 9.972 kg/m), gravity 9.81 m/s^2
+along -y, pinned at node 0 and released from rest along +x. Two codes
+integrate it with generalized-alpha (Chung-Hulbert parameters of the same
+spectral radius :data:`RHO_INF` in both) over the same halving fixed steps:
 
 * ours: ``pendulum.build(n_elements, element="2222")`` (a
   :class:`~ancf_fem.model.cable.Cable`, the pin eliminated before the run),
@@ -23,7 +23,7 @@ both) over the same halving fixed steps:
   RHO_INF, fixed steps, its default modified Newton (``relativeTolerance``
   1e-8, ``absoluteTolerance`` 1e-10; the Jacobian is kept over steps while
   the iteration contracts) and the sparse LU (``EigenSparse``), for each
-  integration variant of ``bench_cantilever.PEER_VARIANTS`` (``"default"``:
+  integration variant of ``exudyn_peer.PEER_VARIANTS`` (``"default"``:
   9th- and 5th-order Gauss rules for the axial and bending terms;
   ``"useReducedOrderIntegration=2"``: 3 Lobatto points axial and 2 Gauss
   bending, the closest to our 3 Lobatto + 3 Gauss). Its reference is the
@@ -67,7 +67,7 @@ unless the caller set it, because ``python -m`` imports numpy (through
 ``ancf_fem``) before this module runs; a caller in its own process (the
 report) sets it itself. ``blas_threads`` records the setting.
 
-Time to error (:func:`time_to_error_rows`): ``bench_cantilever.time_to_error``
+Time to error (:func:`time_to_error_rows`): ``scenes.cantilever.time_to_error``
 with the number of steps as its refinement level: the solve time
 interpolated log-log in the error between the two steps around each target,
 and the ratios of our time to each Exudyn variant's.
@@ -118,12 +118,6 @@ Exudyn rows, ``ratio_ours`` and ``ratio_ours_first`` (our time / theirs);
 its ``error`` is the target, so that the report's summary line of a model
 (its last row) reads as the time to reach the last target.
 
-These functions import ``benchmarks/bench_cantilever.py`` (``load_exudyn``,
-``peer_skipped_row``, ``time_to_error``, ``PEER_VARIANTS``, ``PEER_ELEMENT``,
-``BLAS_THREADS``) and ``demos/pendulum.py`` (the model and its reference)
-from the source tree beside the package (an editable install, ``pip install
--e .``); without them the import raises an ImportError that says so.
-
     python -m ancf_fem.studies.peers [--quick] [--profile]
 
 prints one JSON object per row (``--profile``: a last line from
@@ -134,8 +128,6 @@ from __future__ import annotations
 
 import argparse
 import cProfile
-import importlib
-import importlib.metadata
 import json
 import math
 import os
@@ -150,38 +142,21 @@ import numpy as np
 from ..solvers import Scheme, integrate
 from ..validation import number_in, positive_int
 from .harness import observed_orders
+from .provenance import blas_threads, package_version
+from .scenes import pendulum
+from .scenes.cantilever import target_key, time_to_error
+from .scenes.exudyn_peer import PEER_ELEMENT, PEER_VARIANTS, load_exudyn, peer_skipped_row
 
 __all__ = ["FULL", "QUICK", "REFERENCE_REFINEMENT", "RHO_INF", "TARGETS",
            "build_exudyn_pendulum", "exudyn_pendulum", "main", "model_difference",
            "our_pendulum", "peer_comparison", "pendulum_rows", "profile_ours", "skipped_row",
            "time_to_error_rows"]
 
-#: The repository root: demos/ and benchmarks/ are scripts beside the package, not in it.
-ROOT = Path(__file__).resolve().parents[2]
-
-
-def _source_module(folder: str, name: str):
-    """``<ROOT>/<folder>/<name>.py`` imported as the top-level module ``name``."""
-    path = ROOT / folder
-    if not (path / f"{name}.py").is_file():
-        raise ImportError(f"ancf_fem.studies.peers needs {folder}/{name}.py of the source tree "
-                          f"beside the package (an editable install: pip install -e .); "
-                          f"not found under {ROOT}")
-    if str(path) not in sys.path:
-        sys.path.insert(0, str(path))
-    return importlib.import_module(name)
-
-
-bench = _source_module("benchmarks", "bench_cantilever")
-pendulum = _source_module("demos", "pendulum")
-#: The loader of the optional extra: the ``exudyn`` module or None (tests replace it).
-load_exudyn = bench.load_exudyn
-
 #: Spectral radius of generalized-alpha at h omega -> inf, both codes (Exudyn needs < 1 with
 #: its index-3 constraints).
 RHO_INF = 0.8
-#: Our element and Exudyn's, the names ``bench.time_to_error`` compares.
-OUR_ELEMENT, PEER_ELEMENT = "ElementCableANCF2222", bench.PEER_ELEMENT
+#: Our element, compared by ``time_to_error`` with Exudyn's ``PEER_ELEMENT``.
+OUR_ELEMENT = "ElementCableANCF2222"
 #: Exudyn's reference step is the finest step of the series divided by this.
 REFERENCE_REFINEMENT = 16
 #: Errors / L whose time to reach the summary gives.
@@ -207,21 +182,10 @@ PEER_SETTINGS = (f"SolveDynamic GeneralizedAlpha spectralRadius={RHO_INF}, fixed
 BLAS_VARIABLES = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
 
 
-def _blas_threads() -> str:
-    return os.environ.get("OPENBLAS_NUM_THREADS", "default")
-
-
-def _our_version():
-    try:
-        return importlib.metadata.version("ancf_fem")
-    except importlib.metadata.PackageNotFoundError:  # a source tree without install
-        return None
-
-
 def skipped_row() -> dict:
-    """The row saying that Exudyn is not installed (``bench_cantilever.peer_skipped_row``)."""
+    """The row saying that Exudyn is not installed (``exudyn_peer.peer_skipped_row``)."""
     return {"study": "pendulum", "kind": "skipped", "model": "exudyn", "error": None,
-            "seconds": None, **bench.peer_skipped_row()}
+            "seconds": None, **peer_skipped_row()}
 
 
 def _check_series(t_end, steps):
@@ -249,7 +213,7 @@ def _row(kind, code, variant, n_elements, h, n_steps, t_end, tip, solves, builds
             "h": h, "n_steps": n_steps, "t_end": t_end,
             "tip": None if tip is None else [float(x) for x in tip],
             "seconds": seconds, "t_solve_s": seconds, "t_build_s": statistics.median(builds),
-            "repeats": len(solves), "blas_threads": _blas_threads(), **more}
+            "repeats": len(solves), "blas_threads": blas_threads(), **more}
 
 
 def _with_errors(reference, runs):
@@ -294,7 +258,7 @@ def _our_reference(n_elements, t_end):
                 method=f"DOP853 at rtol {pendulum.REFERENCE_RTOL:g} (error-controlled steps), "
                        f"time-exact to its tolerance",
                 integrator="DOP853", settings="integrate_explicit (Cholesky coordinates)",
-                version=_our_version(), success=True, message="",
+                version=package_version(), success=True, message="",
                 **_our_sizes(reduced), newton_iterations=0, jacobians=0)
 
 
@@ -318,7 +282,7 @@ def our_pendulum(n_elements, t_end, steps, repeats=3) -> list[dict]:
             solves.append(solve_s)
         runs.append(_row("run", "ancf_fem", "default", n_elements, h, n_steps, t_end, tip, solves,
                          builds, integrator=f"generalized-alpha rho_inf={RHO_INF}",
-                         settings=OUR_SETTINGS, version=_our_version(),
+                         settings=OUR_SETTINGS, version=package_version(),
                          success=bool(result.success), message=result.message,
                          **_our_sizes(reduced),
                          newton_iterations=int(result.newton_iterations),
@@ -393,7 +357,7 @@ def _exudyn_row(exu, kind, variant, n_elements, h, t_end, n_steps, repeats):
     builds, solves = [], []
     for _ in range(repeats):
         build_s, solve_s, tip, success, message, counts, mbs = _run_exudyn(
-            exu, n_elements, bench.PEER_VARIANTS[variant], h, t_end, n_steps)
+            exu, n_elements, PEER_VARIANTS[variant], h, t_end, n_steps)
         builds.append(build_s)
         solves.append(solve_s)
     n_dofs = mbs.systemData.ODE2Size()
@@ -412,8 +376,8 @@ def exudyn_pendulum(exu, n_elements, t_end, steps, variant="default", repeats=3)
     """
     n_elements = positive_int("n_elements", n_elements, 1)
     repeats = positive_int("repeats", repeats, 1)
-    if variant not in bench.PEER_VARIANTS:
-        raise ValueError(f"variant: expected one of {tuple(bench.PEER_VARIANTS)}, got "
+    if variant not in PEER_VARIANTS:
+        raise ValueError(f"variant: expected one of {tuple(PEER_VARIANTS)}, got "
                          f"{variant!r}")
     t_end, steps, counts = _check_series(t_end, steps)
     runs = [_exudyn_row(exu, "run", variant, n_elements, h, t_end, n, repeats)
@@ -458,19 +422,19 @@ def model_difference(ours, peer) -> dict:
 
 
 def time_to_error_rows(rows, targets=TARGETS) -> list[dict]:
-    """One row per (code, variant, target) of the run rows: ``bench.time_to_error`` by steps.
+    """One row per (code, variant, target) of the run rows: ``time_to_error`` by steps.
 
-    ``bench.time_to_error`` orders and interpolates a code's rows by
+    ``time_to_error`` orders and interpolates a code's rows by
     ``n_elements``; here the refinement is the number of steps, so the rows go
     in with ``n_elements`` = ``n_steps`` and its answers come out as
     ``n_steps`` and ``n_steps_first``.
     """
     runs = [{**row, "n_elements": row["n_steps"]} for row in rows if row.get("kind") == "run"]
-    summary = bench.time_to_error(runs, targets, ours=OUR_ELEMENT, peer=PEER_ELEMENT)
+    summary = time_to_error(runs, targets, ours=OUR_ELEMENT, peer=PEER_ELEMENT)
     out = []
     for entry in summary["entries"]:
         for target in targets:
-            reach = entry[bench._key(target)]
+            reach = entry[target_key(target)]
             line = {"study": "pendulum", "kind": "time to error", "code": entry["code"],
                     "variant": entry["variant"],
                     "model": f"{entry['code']} {entry['element']} {entry['variant']}",
@@ -479,7 +443,7 @@ def time_to_error_rows(rows, targets=TARGETS) -> list[dict]:
                     "t_first_s": reach["t_first_s"], "n_steps_first": reach["n_elements_first"],
                     "method": reach["method"].replace("elements", "steps")}
             if entry["code"] == "exudyn":
-                ratio = summary["ratios"][bench._key(target)][
+                ratio = summary["ratios"][target_key(target)][
                     f"{OUR_ELEMENT} / {PEER_ELEMENT} {entry['variant']}"]
                 line.update(ratio_ours=ratio["interpolated"],
                             ratio_ours_first=ratio["first_reached"])
@@ -500,7 +464,7 @@ def pendulum_rows(n_elements, t_end, steps, repeats=3, targets=TARGETS) -> list[
     if exu is None:
         return [*ours, *time_to_error_rows(ours, targets), skipped_row()]
     peers = {variant: exudyn_pendulum(exu, n_elements, t_end, steps, variant, repeats)
-             for variant in bench.PEER_VARIANTS}
+             for variant in PEER_VARIANTS}
     differences = [model_difference(ours[0], rows[0]) for rows in peers.values()]
     everything = [*ours, *(row for rows in peers.values() for row in rows)]
     return [*everything, *differences, *time_to_error_rows(everything, targets)]
@@ -556,7 +520,7 @@ def profile_ours(n_elements, t_end, h) -> dict:
             "seconds_per_iteration": total / max(result.newton_iterations, 1),
             "shares": {name: seconds / total for name, seconds in phases.items()},
             "top_cumulative": [[name, seconds / total] for seconds, name in top],
-            "error": None, "seconds": total, "blas_threads": _blas_threads(),
+            "error": None, "seconds": total, "blas_threads": blas_threads(),
             "note": "shares of the profiled integrate() time (cProfile adds overhead)"}
 
 

@@ -1,0 +1,93 @@
+"""The report's hooks: the sections other studies provide (the contract: ancf_fem.studies.report).
+
+A :class:`Hook` names a module and its function; :data:`HOOKS` are the
+modal comparison, the pendulum and spin-up, and the peers.
+"""
+
+from __future__ import annotations
+
+import importlib
+import importlib.util
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+from .harness import Study
+from .report_parts import (Mode, Section, SummaryRow, cell, grouped, markdown_table,
+                           write_rows_csv)
+
+__all__ = ["HOOKS", "Hook"]
+
+
+@dataclass(frozen=True)
+class Hook:
+    """A section another module provides (the contract is in the report's module docstring).
+
+    ``title`` is the section's heading, ``module`` the module to import,
+    ``function`` the function that returns the results; ``slug`` names the
+    subfolder (and the CSV) of its files.
+    """
+
+    title: str
+    module: str
+    function: str
+    slug: str
+
+    def section(self, mode: Mode, out: Path) -> Section:
+        """The hook's section: its results as a table and its files; or a line saying it skipped."""
+        if importlib.util.find_spec(self.module) is None:
+            return _skipped(self.title, f"`{self.module}` does not exist yet")
+        module = importlib.import_module(self.module)
+        compute = getattr(module, self.function, None)
+        if compute is None:
+            return _skipped(self.title, f"`{self.module}` has no `{self.function}` yet")
+        call, quick = f"{self.module}.{self.function}", not mode.full
+        results = compute(quick=quick)
+        rows = _hook_rows(call, results)
+        columns = tuple(dict.fromkeys(key for row in rows for key in row))
+        folder = out / self.slug
+        folder.mkdir(exist_ok=True)
+        writer = getattr(module, f"write_{self.function}", None)
+        if writer is None:
+            files = [write_rows_csv(folder / f"{self.slug}.csv", columns, rows)]
+        else:
+            written = writer(folder, results, quick=quick)
+            files = [Path(path) for path in
+                     (written.values() if isinstance(written, Mapping) else written)]
+        table = markdown_table(columns, [[cell(row.get(key)) for key in columns] for row in rows])
+        text = f"From `{call}(quick={quick})`" + (
+            "" if writer is None else f" and `{self.module}.write_{self.function}`") + \
+            f".\n\n{table}\n"
+        summary = ()
+        if all({"model", "error", "seconds"} <= row.keys() for row in rows):
+            summary = tuple(SummaryRow(str(model), f"error {cell(group[-1]['error'])}",
+                                       f"{cell(group[-1]['seconds'])} s")
+                            for model, group in grouped(rows, lambda r: r["model"]).items())
+        return Section(self.title, text, tuple(files), summary)
+
+
+def _hook_rows(call, results) -> list[dict]:
+    """A hook's results as table rows: its dicts, or one row per level of each harness Study."""
+    if isinstance(results, (str, bytes)) or not isinstance(results, Sequence) or not results:
+        raise TypeError(f"{call}: expected a non-empty list of dicts or of Studies, got "
+                        f"{results!r:.200}")
+    if all(isinstance(result, Study) for result in results):
+        return [{"model": study.name, "reference": study.reference, "level": row.level,
+                 "n_dofs": row.n_dofs, "error": row.error, "order": row.order,
+                 "iterations": row.iterations, "seconds": row.t_total_s}
+                for study in results for row in study.rows]
+    if all(isinstance(result, Mapping) for result in results):
+        return [dict(result) for result in results]
+    raise TypeError(f"{call}: expected a list of dicts or a list of Studies, got a list of "
+                    f"{sorted({type(result).__name__ for result in results})}")
+
+
+HOOKS = (
+    Hook("Modal comparison", "ancf_fem.studies.free_beam_modes", "compare", "modal"),
+    Hook("Pendulum and spin-up", "ancf_fem.studies.dynamics", "work_precision", "dynamics"),
+    Hook("Peers", "ancf_fem.studies.peers", "peer_comparison", "peers"),
+)
+
+
+def _skipped(title, reason) -> Section:
+    return Section(title, f"Skipped: {reason}.\n", (), (SummaryRow("-", "skipped", reason),))

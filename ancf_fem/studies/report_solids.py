@@ -1,0 +1,192 @@
+"""The report's section on the 3243 beam against Lagrange solids (section 3 of the report).
+
+:func:`solids_section` runs the cases of
+:mod:`ancf_fem.studies.cantilever_solids`: :data:`SOLIDS_SUBSET`,
+:data:`SOLIDS_QUICK` in the quick mode or the whole sweep in the full mode.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import statistics
+from pathlib import Path
+
+from .cantilever_solids import CASES, Cantilever, beam_model, meshes, solid_model, solve
+from .report_parts import (Mode, Section, SummaryRow, fixed, grouped, markdown_table, plot_errors,
+                           signed, write_rows_csv)
+
+__all__ = ["LINEAR_DEFLECTION", "SOLIDS_QUICK", "SOLIDS_SUBSET", "solids_section"]
+
+#: Timoshenko's linear deflection is compared only below this deflection / L.
+LINEAR_DEFLECTION = 1e-2
+
+#: The cases and models of the default and quick modes, each with its finest Hex2 last (the
+#: reference), all within the full sweep of :func:`~ancf_fem.studies.cantilever_solids.meshes`:
+#: the slender bar at nu = 0 (beam, solid and Timoshenko agree), the stubby bar at nu = 0.3
+#: (the clamped-face boundary layer; plain SVK's Poisson locking; Hex1's shear locking) and the
+#: slender bar under the large load (the Gauss rule's transverse-strain locking).
+SOLIDS_SUBSET = (
+    (Cantilever(20.0, 0.0, 3e-4),
+     ((beam_model, (16, "ecm-nodal")), (beam_model, (32, "ecm-nodal")),
+      (solid_model, ("hex2", (20, 1, 1))), (solid_model, ("hex2", (40, 2, 2))))),
+    (Cantilever(4.0, 0.3, 3e-4),
+     ((beam_model, (16, "ecm-nodal")), (beam_model, (32, "ecm-nodal")),
+      (beam_model, (16, "svk")), (beam_model, (32, "svk")),
+      (solid_model, ("hex1", (8, 2, 2))), (solid_model, ("hex1", (16, 4, 4))),
+      (solid_model, ("hex2", (8, 2, 2))), (solid_model, ("hex2", (16, 4, 4))))),
+    (Cantilever(20.0, 0.0, 1.0),
+     ((beam_model, (4, "ecm-gauss")), (beam_model, (8, "ecm-gauss")),
+      (beam_model, (4, "ecm-nodal")), (beam_model, (8, "ecm-nodal")),
+      (solid_model, ("hex2", (20, 1, 1))), (solid_model, ("hex2", (40, 2, 2))))),
+)
+
+#: The cases of :data:`SOLIDS_SUBSET` on cheaper solids (the test-suite mode, ``--quick``): the
+#: stubby bar's bricks one level coarser (Hex2 8 x 2 x 2 the reference), the large load against
+#: Hex2 20 x 1 x 1 (3.4e-4 from the 60 x 3 x 3 of the full sweep).
+SOLIDS_QUICK = (
+    SOLIDS_SUBSET[0],
+    (SOLIDS_SUBSET[1][0],
+     SOLIDS_SUBSET[1][1][:4] + ((solid_model, ("hex1", (4, 1, 1))),
+                                (solid_model, ("hex1", (8, 2, 2))),
+                                (solid_model, ("hex2", (4, 1, 1))),
+                                (solid_model, ("hex2", (8, 2, 2))))),
+    (SOLIDS_SUBSET[2][0], SOLIDS_SUBSET[2][1][:5]),
+)
+
+SOLIDS_TEXT = """The same weak forms and the same Newton solver run on the 3243 beam and on
+scikit-fem hexahedral solids (`ancf_fem.studies.cantilever_solids`): a square bar clamped at
+x = 0 under a uniform dead shear traction on its end face, k = P L^2 / (E I); the result is the
+face-averaged end deflection. Errors are relative: against the finest Hex2 of the case (the last
+row of each case) and, for the small load, against Timoshenko's beam with Cowper's shear factor.
+Times: median of {repeats} solve(s) (`solve_static`, with its support and stability checks). {scope}
+
+{table}
+
+What the differences are:
+
+- **Slender bar, nu = 0, small load**: the 3243 (ECM, nodal transverse strains: the default
+  `Beam`) converges at O(h^2) to Timoshenko's beam, and the fine Hex2 solutions are within 4e-6
+  (L/h = 20) and 8e-5 (L/h = 4) of it: beam, solid and theory agree.
+- **Poisson locking of plain St. Venant-Kirchhoff** (`3243 svk`, nu > 0): its linear section field
+  couples the transverse strains to the axial one, and the section cannot contract as the 3D bar
+  does, so bending is too stiff at every mesh: tip deflection x 0.743 at nu = 0.3 on a slender
+  bar.{svk} The ECM law decouples E22, E33 from E11 and removes it.
+- **Hex1 shear locking**: the trilinear brick with the full 2 x 2 x 2 rule cannot bend without
+  parasitic shear strain; it is a third too stiff with one brick through the thickness and
+  converges slowly (about n^-2).{hex1}
+- **Clamped-face boundary layer, nu > 0**: the clamped face holds the transverse strains at zero
+  where the bent bar contracts and expands by -nu eps11, so the material within about h of the root
+  is stiffer; the root rotation and with it the deflection change by O(h / L). The 3243's clamped
+  section has no such layer: at nu = 0.3 its converged deflection exceeds the solid's by about
+  0.4 % at L/h = 20 and 1.7 % at L/h = 4 (full sweep).{layer} It is a difference of the models,
+  not a discretization error of either; the corner singularity makes the solids converge slowly
+  there (about n^-1.5).
+- **Transverse-strain locking of the Gauss rule at large deflection** (k = 1, about 0.3 L): the
+  linearly interpolated section gradients shrink inside a rotated element, and E22, E33 integrated
+  at the Gauss points stiffen the bending; `3243 ecm-nodal` samples them at the nodes, where the
+  interpolation is exact.{gauss} Timoshenko's linear theory does not apply to this load.
+"""
+
+
+def solids_section(mode: Mode, out: Path) -> Section:
+    """The 3243 against Lagrange solids: :data:`SOLIDS_SUBSET` (:data:`SOLIDS_QUICK` in quick mode),
+    or every case of the study in full mode.
+
+    Each model is built once and solved ``mode.repeats`` times
+    (:func:`~ancf_fem.studies.cantilever_solids.solve`); the deflection is
+    that of the first solve, the time the median.
+    """
+    if mode.full:
+        plan = tuple((case, tuple(meshes(case))) for case in CASES)
+    else:
+        plan = SOLIDS_QUICK if mode.quick else SOLIDS_SUBSET
+    rows = []
+    for case, runs in plan:
+        results = [_solve_median(case, builder(case, *args), mode.repeats)
+                   for builder, args in runs]
+        rows += [_solids_row(case, result, results[-1]) for result in results]
+    columns = ("case", "slenderness", "nu", "load", "model", "mesh", "n_dofs", "deflection_L",
+               "error_vs_reference", "error_vs_timoshenko", "newton_iterations", "seconds")
+    csv_path = write_rows_csv(out / "solids.csv", columns, rows)
+    cases = grouped(rows, lambda row: row["case"])
+    png = plot_errors(
+        [(name, {model: [(r["n_dofs"], abs(r["error_vs_reference"]), r["seconds"])
+                         for r in group]
+                 for model, group in grouped(case_rows, lambda r: r["model"]).items()})
+         for name, case_rows in cases.items()],
+        out / "solids.png", "median solve time [s]",
+        ylabel="|deflection error| against the finest Hex2")
+    table = markdown_table(
+        ("case", "model", "mesh", "DOFs", "deflection / L", "vs finest Hex2", "vs Timoshenko",
+         "Newton", "solve [s]"),
+        [(r["case"], r["model"], r["mesh"], r["n_dofs"], f"{r['deflection_L']:.6e}",
+          signed(r["error_vs_reference"]), signed(r["error_vs_timoshenko"]),
+          r["newton_iterations"], fixed(r["seconds"], 3)) for r in rows])
+    scope = ("The whole sweep of `cantilever_solids.study` (`--full`)." if mode.full else
+             "A subset of the study (`--full` runs every case, model and mesh).")
+    text = SOLIDS_TEXT.format(repeats=mode.repeats, scope=scope, table=table,
+                              **_solids_findings(rows))
+    summary = []
+    for name, case_rows in cases.items():
+        for model, group in grouped(case_rows, lambda r: r["model"]).items():
+            last = group[-1]
+            headline = ("reference" if last is case_rows[-1] else
+                        f"{signed(last['error_vs_reference'])} vs Hex2 {case_rows[-1]['mesh']}")
+            if last["error_vs_timoshenko"] is not None:
+                headline += f", {signed(last['error_vs_timoshenko'])} vs Timoshenko"
+            summary.append(SummaryRow(f"{name}: {model} {last['mesh']}", headline,
+                                      f"{fixed(last['seconds'], 3)} s, {last['n_dofs']} DOFs"))
+    return Section("ANCF against solids", text, (csv_path, png), tuple(summary))
+
+
+def _solve_median(case, model, repeats):
+    """The first :func:`solve` of ``model``, with the median seconds of ``repeats`` solves."""
+    results = [solve(case, model) for _ in range(repeats)]
+    return dataclasses.replace(results[0],
+                               seconds=statistics.median(r.seconds for r in results))
+
+
+def _solids_row(case, result, reference) -> dict:
+    """The CSV and table row of one solve: deflection / L and its relative errors."""
+    deflection = result.deflection / case.length
+    timoshenko = case.timoshenko_deflection() / case.length
+    return {"case": f"L/h = {case.slenderness:g}, nu = {case.nu:g}, k = {case.load:g}",
+            "slenderness": case.slenderness, "nu": case.nu, "load": case.load,
+            "model": result.model, "mesh": result.mesh, "n_dofs": result.n_dofs,
+            "deflection_L": deflection,
+            "error_vs_reference": result.deflection / reference.deflection - 1,
+            "error_vs_timoshenko": (deflection / timoshenko - 1
+                                    if timoshenko < LINEAR_DEFLECTION else None),
+            "newton_iterations": result.newton_iterations, "seconds": result.seconds}
+
+
+def _solids_findings(rows) -> dict:
+    """Sentences with this run's numbers for the explanation text ('' where the rows lack them)."""
+    def finest(case, model):
+        matches = [r for r in rows if r["case"] == case and r["model"] == model]
+        return matches[-1] if matches else None
+
+    svk, hex1, layer, gauss = [], [], [], []
+    for case, case_rows in grouped(rows, lambda row: row["case"]).items():
+        first = case_rows[0]
+        small = first["deflection_L"] < LINEAR_DEFLECTION
+        plain, ecm = finest(case, "3243 svk"), finest(case, "3243 ecm-nodal")
+        if first["nu"] > 0 and small and plain is not None and ecm is not None:
+            svk.append(f"x {plain['deflection_L'] / ecm['deflection_L']:.3f} of the ECM beam "
+                       f"({case}, {plain['mesh']} elements)")
+        if first["nu"] > 0 and small and ecm is not None:
+            layer.append(f"{signed(ecm['error_vs_reference'])} at {case} (3243 "
+                         f"{ecm['mesh']} elements against Hex2 {case_rows[-1]['mesh']})")
+        brick = finest(case, "hex1")
+        if brick is not None:
+            hex1.append(f"{signed(brick['error_vs_reference'])} at {brick['mesh']} ({case})")
+        locked = [r for r in case_rows if r["model"] == "3243 ecm-gauss"]
+        if not small and locked:
+            nodal = {r["mesh"]: r for r in case_rows if r["model"] == "3243 ecm-nodal"}
+            gauss += [f"{r['mesh']} elements {signed(r['error_vs_reference'])} (Gauss) against "
+                      f"{signed(nodal[r['mesh']]['error_vs_reference'])} (nodal) at {case}"
+                      for r in locked if r["mesh"] in nodal]
+    return {"svk": f" This run: {'; '.join(svk)}." if svk else "",
+            "hex1": f" This run: {'; '.join(hex1)}." if hex1 else "",
+            "layer": f" This run: {'; '.join(layer)}." if layer else "",
+            "gauss": f" This run: {'; '.join(gauss)}." if gauss else ""}
