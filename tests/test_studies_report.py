@@ -155,3 +155,24 @@ def test_out_must_be_a_folder(tmp_path, capsys):
     with pytest.raises(SystemExit):
         report.main(["--quick", "--out", str(file)])
     assert "--out: expected a folder" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("first_seconds, solves", [(0.2, 3), (2.0, 1)])
+def test_solids_are_timed_repeatedly_only_when_short(first_seconds, solves, monkeypatch):
+    import dataclasses
+
+    from ancf_fem.studies import report_solids
+    calls = []
+
+    @dataclasses.dataclass
+    class Result:
+        seconds: float
+
+    def fake_solve(case, model):
+        calls.append(model)
+        return Result(first_seconds if len(calls) == 1 else 0.1 * len(calls))
+    monkeypatch.setattr(report_solids, "solve", fake_solve)
+    result = report_solids._solve_median(None, "model", 3)
+    assert len(calls) == solves
+    # The median of 0.2, 0.2, 0.3 s; a long first solve is its own time.
+    assert result.seconds == (0.2 if solves == 3 else 2.0)

@@ -15,42 +15,63 @@ from .cantilever_solids import CASES, Cantilever, beam_model, meshes, solid_mode
 from .report_parts import (Mode, Section, SummaryRow, fixed, grouped, markdown_table, plot_errors,
                            signed, write_rows_csv)
 
-__all__ = ["LINEAR_DEFLECTION", "SOLIDS_QUICK", "SOLIDS_SUBSET", "solids_section"]
+__all__ = ["LINEAR_DEFLECTION", "SOLIDS_QUICK", "SOLIDS_SUBSET", "TIME_ONCE_ABOVE",
+           "solids_section"]
 
 #: Timoshenko's linear deflection is compared only below this deflection / L.
 LINEAR_DEFLECTION = 1e-2
+#: Solves longer than this (seconds) are timed once (:func:`_solve_median`).
+TIME_ONCE_ABOVE = 1.0
 
-#: The cases and models of the default and quick modes, each with its finest Hex2 last (the
-#: reference), all within the full sweep of :func:`~ancf_fem.studies.cantilever_solids.meshes`:
-#: the slender bar at nu = 0 (beam, solid and Timoshenko agree), the stubby bar at nu = 0.3
-#: (the clamped-face boundary layer; plain SVK's Poisson locking; Hex1's shear locking) and the
+def _series(builder, kind, levels):
+    """(builder, (level, kind)) for a beam, (builder, (kind, level)) for a solid, per level."""
+    return tuple((builder, (level, kind) if builder is beam_model else (kind, level))
+                 for level in levels)
+
+
+SLENDER_SMALL, STUBBY_SMALL, SLENDER_LARGE = (Cantilever(20.0, 0.0, 3e-4),
+                                              Cantilever(4.0, 0.3, 3e-4),
+                                              Cantilever(20.0, 0.0, 1.0))
+
+#: The cases and models of the default mode, each with its finest Hex2 last (the reference),
+#: all within the full sweep of :func:`~ancf_fem.studies.cantilever_solids.meshes`: the slender
+#: bar at nu = 0 (beam, solid and Timoshenko agree) and the stubby bar at nu = 0.3 (the
+#: clamped-face boundary layer; plain SVK's Poisson locking; Hex1's shear locking), each with
+#: mesh series of every model for the plot, and the
 #: slender bar under the large load (the Gauss rule's transverse-strain locking).
 SOLIDS_SUBSET = (
-    (Cantilever(20.0, 0.0, 3e-4),
-     ((beam_model, (16, "ecm-nodal")), (beam_model, (32, "ecm-nodal")),
-      (solid_model, ("hex2", (20, 1, 1))), (solid_model, ("hex2", (40, 2, 2))))),
-    (Cantilever(4.0, 0.3, 3e-4),
-     ((beam_model, (16, "ecm-nodal")), (beam_model, (32, "ecm-nodal")),
-      (beam_model, (16, "svk")), (beam_model, (32, "svk")),
-      (solid_model, ("hex1", (8, 2, 2))), (solid_model, ("hex1", (16, 4, 4))),
-      (solid_model, ("hex2", (8, 2, 2))), (solid_model, ("hex2", (16, 4, 4))))),
-    (Cantilever(20.0, 0.0, 1.0),
-     ((beam_model, (4, "ecm-gauss")), (beam_model, (8, "ecm-gauss")),
-      (beam_model, (4, "ecm-nodal")), (beam_model, (8, "ecm-nodal")),
-      (solid_model, ("hex2", (20, 1, 1))), (solid_model, ("hex2", (40, 2, 2))))),
+    (SLENDER_SMALL,
+     _series(beam_model, "svk", (4, 8, 16, 32, 64))
+     + _series(beam_model, "ecm-nodal", (4, 8, 16, 32, 64))
+     + _series(solid_model, "hex1", ((20, 1, 1), (40, 2, 2), (80, 4, 4)))
+     + _series(solid_model, "hexs2", ((20, 1, 1), (40, 2, 2)))
+     + _series(solid_model, "hex2", ((20, 1, 1), (40, 2, 2), (60, 3, 3)))),
+    (STUBBY_SMALL,
+     _series(beam_model, "svk", (4, 8, 16, 32, 64))
+     + _series(beam_model, "ecm-nodal", (4, 8, 16, 32, 64))
+     + _series(solid_model, "hex1", ((4, 1, 1), (8, 2, 2), (16, 4, 4)))
+     + _series(solid_model, "hexs2", ((4, 1, 1), (8, 2, 2), (16, 4, 4)))
+     + _series(solid_model, "hex2", ((4, 1, 1), (8, 2, 2), (16, 4, 4)))),
+    (SLENDER_LARGE,
+     _series(beam_model, "ecm-gauss", (4, 8)) + _series(beam_model, "ecm-nodal", (4, 8))
+     + _series(solid_model, "hex2", ((20, 1, 1), (40, 2, 2)))),
 )
 
-#: The cases of :data:`SOLIDS_SUBSET` on cheaper solids (the test-suite mode, ``--quick``): the
-#: stubby bar's bricks one level coarser (Hex2 8 x 2 x 2 the reference), the large load against
-#: Hex2 20 x 1 x 1 (3.4e-4 from the 60 x 3 x 3 of the full sweep).
+#: The cases of :data:`SOLIDS_SUBSET` on fewer and cheaper meshes (the test-suite mode,
+#: ``--quick``): the slender bar against Hex2 40 x 2 x 2, the stubby bar's bricks one level
+#: coarser (Hex2 8 x 2 x 2 the reference), the large load against Hex2 20 x 1 x 1 (3.4e-4 from
+#: the 60 x 3 x 3 of the full sweep).
 SOLIDS_QUICK = (
-    SOLIDS_SUBSET[0],
-    (SOLIDS_SUBSET[1][0],
-     SOLIDS_SUBSET[1][1][:4] + ((solid_model, ("hex1", (4, 1, 1))),
-                                (solid_model, ("hex1", (8, 2, 2))),
-                                (solid_model, ("hex2", (4, 1, 1))),
-                                (solid_model, ("hex2", (8, 2, 2))))),
-    (SOLIDS_SUBSET[2][0], SOLIDS_SUBSET[2][1][:5]),
+    (SLENDER_SMALL,
+     _series(beam_model, "ecm-nodal", (16, 32))
+     + _series(solid_model, "hex2", ((20, 1, 1), (40, 2, 2)))),
+    (STUBBY_SMALL,
+     _series(beam_model, "ecm-nodal", (16, 32)) + _series(beam_model, "svk", (16, 32))
+     + _series(solid_model, "hex1", ((4, 1, 1), (8, 2, 2)))
+     + _series(solid_model, "hex2", ((4, 1, 1), (8, 2, 2)))),
+    (SLENDER_LARGE,
+     _series(beam_model, "ecm-gauss", (4, 8)) + _series(beam_model, "ecm-nodal", (4, 8))
+     + _series(solid_model, "hex2", ((20, 1, 1),))),
 )
 
 SOLIDS_TEXT = """The same weak forms and the same Newton solver run on the 3243 beam and on
@@ -58,7 +79,8 @@ scikit-fem hexahedral solids (`ancf_fem.studies.cantilever_solids`): a square ba
 x = 0 under a uniform dead shear traction on its end face, k = P L^2 / (E I); the result is the
 face-averaged end deflection. Errors are relative: against the finest Hex2 of the case (the last
 row of each case) and, for the small load, against Timoshenko's beam with Cowper's shear factor.
-Times: median of {repeats} solve(s) (`solve_static`, with its support and stability checks). {scope}
+Times: median of {repeats} solve(s) (`solve_static`, with its support and stability checks; one
+solve where the first took over {once:g} s). {scope}
 
 {table}
 
@@ -124,7 +146,8 @@ def solids_section(mode: Mode, out: Path) -> Section:
           r["newton_iterations"], fixed(r["seconds"], 3)) for r in rows])
     scope = ("The whole sweep of `cantilever_solids.study` (`--full`)." if mode.full else
              "A subset of the study (`--full` runs every case, model and mesh).")
-    text = SOLIDS_TEXT.format(repeats=mode.repeats, scope=scope, table=table,
+    text = SOLIDS_TEXT.format(repeats=mode.repeats, once=TIME_ONCE_ABOVE, scope=scope,
+                              table=table,
                               **_solids_findings(rows))
     summary = []
     for name, case_rows in cases.items():
@@ -140,8 +163,14 @@ def solids_section(mode: Mode, out: Path) -> Section:
 
 
 def _solve_median(case, model, repeats):
-    """The first :func:`solve` of ``model``, with the median seconds of ``repeats`` solves."""
-    results = [solve(case, model) for _ in range(repeats)]
+    """The first :func:`solve` of ``model``, with the median seconds of ``repeats`` solves.
+
+    A first solve longer than :data:`TIME_ONCE_ABOVE` seconds is not repeated:
+    the scatter the median removes (a few milliseconds) is small against it.
+    """
+    results = [solve(case, model)]
+    if results[0].seconds <= TIME_ONCE_ABOVE:
+        results += [solve(case, model) for _ in range(repeats - 1)]
     return dataclasses.replace(results[0],
                                seconds=statistics.median(r.seconds for r in results))
 
