@@ -517,7 +517,8 @@ def test_bad_laws_are_named():
     from ancf_fem.model.assembly import StructuredAssembler
     beam = straight()
     with pytest.raises(ValueError, match="law: expected a law for 2D strains on this 2D basis"):
-        StructuredAssembler([(forms.st_venant_kirchhoff(1.0, 0.3), beam.basis, None)])
+        StructuredAssembler(beam.dofs, beam.mapping,
+                            [(forms.st_venant_kirchhoff(1.0, 0.3), beam.rules[0][1])])
 
 
 def test_vector_element_is_the_planar_body_element():

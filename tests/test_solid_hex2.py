@@ -46,10 +46,11 @@ def test_tangent_matches_central_differences(solid):
 
 
 def test_structured_fast_path_reproduces_forms_on_hex2(solid):
-    """The fast kernel only needs a vector basis: it also runs on Hex2."""
+    """The fast kernel only needs the Dofs, the mapping and a rule: it also runs on Hex2."""
     from ancf_fem.model.assembly import StructuredAssembler
     e = solid.project(lambda x: x) + 0.05 * np.random.default_rng(4).standard_normal(solid.N)
-    f, K = StructuredAssembler([(LAW, solid, None)]).internal_force_and_tangent(e)
+    assembler = StructuredAssembler(solid.dofs, solid.mapping, [(LAW, (solid.X, solid.W))])
+    f, K = assembler.internal_force_and_tangent(e)
     K_forms = asm(forms.tangent(LAW), solid, position=solid.interpolate(e))
     f_forms = internal_force(solid, e)
     assert np.abs(f - f_forms).max() < 1e-12 * np.abs(f_forms).max()

@@ -76,6 +76,11 @@ class ANCFBody:
         return len(self.nodal_vectors) * self.dim
 
     def _basis(self, quadrature, element=None, **kwargs):
+        """A scikit-fem basis on ``quadrature`` (X, W) with the body's mapping.
+
+        Of the vector ``element`` (sharing the body's Dofs) by default, or of
+        another element such as ``scalar_element`` (its own Dofs).
+        """
         element = element or self.element
         dofs = self.dofs if element is self.element else None
         return CellBasis(self.mesh, element, mapping=self.mapping,

@@ -1,14 +1,19 @@
-"""Structured fast path for the elastic force and tangent of vector bases.
+"""Structured fast path for the elastic force and tangent of vector elements.
 
-For a basis ``ElementVector(e, dim=d)`` (d = 3, or 2 for a planar body)
-the shape-function matrix is S = s (x) I_d, so the position gradient is
+For a vector element ``ElementVector(s, dim=d)`` (d = 3, or 2 for a planar
+body) the shape-function matrix is S = s (x) I_d, so the position gradient is
 F = sum_i x_i (x) grad s_i with the nodal d-vectors x_i. The kernel below
 evaluates the internal force int (F S) : grad v and the tangent
-int (grad du S + F dS) : grad v of :mod:`ancf_fem.forms.elasticity` for all
-elements at once with the scalar gradients only (the stock form loop calls
-the form once per pair of the d n vector functions). It reproduces the form assembly to round-off and keeps
-the sparsity pattern fixed. :class:`FormAssembler` sums the stock assembly of
-forms: the reference path of elements with their own kernel (the cables,
+int (grad du S + F dS) : grad v of :mod:`ancf_fem.forms.elasticity` with the
+gradients of the scalar functions s_i only, which it evaluates itself from
+the scalar element and the mapping (the stock form loop calls the form once
+per pair of the d n vector functions of a vector basis, which also holds all
+their values and gradients: about 100 kB per 3243 element at 5 x 3 x 3
+points against 9 kB here). Everything runs in chunks of :data:`CHUNK`
+elements, so time and temporary memory per element do not grow with the
+mesh. It reproduces the form assembly to round-off and keeps the sparsity
+pattern fixed. :class:`FormAssembler` sums the stock assembly of forms: the
+reference path of elements with their own kernel (the cables,
 :mod:`ancf_fem.model.cable_assembly`).
 """
 
@@ -21,11 +26,16 @@ from ..forms.strain import voigt_pairs
 from ..mapping import nodal_vectors
 
 
-#: Elements per chunk of the tangent assembly: the temporaries (about 170 kB per 3243 element
-#: with the default rule) stay bounded, so the cost per element does not grow with the mesh
-#: (measured: 150 us per element from 100 to 4000 elements with 128, 37 MB of temporaries at
-#: 4000; with 4096, 260 us and 680 MB).
+#: Elements per chunk of the assembly (and of the evaluation of the scalar gradients): the
+#: temporaries (about 170 kB per 3243 element with the default rule) stay bounded, so the cost
+#: per element does not grow with the mesh (measured: 150 us per element from 100 to 4000
+#: elements with 128, 37 MB of temporaries at 4000; with 4096, 260 us and 680 MB).
 CHUNK = 128
+
+
+def _chunks(n_elements):
+    """Slices of :data:`CHUNK` consecutive elements covering ``n_elements``."""
+    return (slice(start, min(start + CHUNK, n_elements)) for start in range(0, n_elements, CHUNK))
 
 
 def _symmetric_index(dim):
@@ -37,21 +47,36 @@ def _symmetric_index(dim):
 
 
 class _Term:
-    """One (law, basis) pair: scalar gradients, weights, Voigt matrix and its index pairs."""
+    """One elastic term: a law on its own rule, with the scalar gradients and weights at its points.
 
-    def __init__(self, law, basis, frame):
-        dim = basis.elem.dim
+    ``quadrature`` (X, W) is in the reference coordinates of the scalar
+    element s of ``dofs.element = ElementVector(s, d)``. G = grad s_i and
+    dx = |det DF| W are those of a scikit-fem basis of s on the rule,
+    evaluated with ``s.gbasis`` and ``mapping`` :data:`CHUNK` elements at a
+    time (the mapping's arrays for all elements are never held at once).
+    ``frame(X, tind)`` is the local frame (d, d, t, q) of a local law.
+    """
+
+    def __init__(self, law, quadrature, dofs, mapping, frame):
+        element, dim = dofs.element.elem, dofs.element.dim
+        n_local, n_elements = dofs.element_dofs.shape
+        n_scalar = n_local // dim
         if law.dim != dim:
             raise ValueError(f"law: expected a law for {dim}D strains on this {dim}D basis, got a "
                              f"{len(law.voigt)} x {len(law.voigt)} Voigt matrix ({law.dim}D)")
-        n_scalar = basis.Nbfun // dim
-        # Vector function d i is s_i e_1: its gradient row 0 is grad s_i.
-        G = np.stack([basis.basis[dim * i][0].grad[0] for i in range(n_scalar)])
-        if law.local:
-            # Material gradients in the local frame: Q^T grad s_i.
-            G = np.einsum('ai...,na...->ni...', frame, G)
-        self.G = np.ascontiguousarray(np.transpose(G, (2, 3, 1, 0)))  # (t, q, b, i)
-        self.dx = basis.dx[..., None, None]
+        X, W = quadrature
+        self.G = np.empty((n_elements, X.shape[-1], dim, n_scalar))  # (t, q, b, i)
+        dx = np.empty((n_elements, X.shape[-1]))
+        for chunk in _chunks(n_elements):
+            tind = np.arange(chunk.start, chunk.stop)
+            G = np.stack([element.gbasis(mapping, X, i, tind=tind)[0].grad
+                          for i in range(n_scalar)])  # (i, b, t, q)
+            if law.local:
+                # Material gradients in the local frame: Q^T grad s_i.
+                G = np.einsum('ai...,na...->ni...', frame(X, tind), G)
+            self.G[chunk] = np.transpose(G, (2, 3, 1, 0))
+            dx[chunk] = np.abs(mapping.detDF(X, tind=tind)) * W
+        self.dx = dx[..., None, None]
         self.law = law
         #: the Voigt matrix of a linear law (None for a nonlinear one)
         self.D = law.voigt if law.linear else None
@@ -77,13 +102,29 @@ class ElementScatter:
 
     def __init__(self, element_dofs, n_dofs):
         self.n_dofs = n_dofs
-        n_local = element_dofs.shape[0]
-        rows = np.repeat(element_dofs.T, n_local, axis=1).ravel()
-        cols = np.tile(element_dofs.T, (1, n_local)).ravel()
-        keys, self._position = np.unique(rows.astype(np.int64) * n_dofs + cols,
-                                         return_inverse=True)
-        self._indices = (keys % n_dofs).astype(np.int32)
-        self._indptr = np.searchsorted(keys // n_dofs, np.arange(n_dofs + 1)).astype(np.int32)
+        n_local, n_elements = element_dofs.shape
+        # (r, c) is stored iff an element holds both DOFs: the pattern of E^T E for the
+        # element-DOF incidence matrix E (n_elements, n_dofs).
+        incidence = csr_matrix((np.ones(element_dofs.size, dtype=np.int32), element_dofs.T.ravel(),
+                                np.arange(0, element_dofs.size + 1, n_local)),
+                               shape=(n_elements, n_dofs))
+        pattern = (incidence.T @ incidence).tocsr()
+        pattern.sort_indices()
+        self._indices = pattern.indices.astype(np.int32)
+        self._indptr = pattern.indptr.astype(np.int32)
+        # The stored entry of element pair (i, j) (row-major, as K.ravel()): the rank of
+        # its key r n_dofs + c among the sorted keys of the pattern, element chunk by chunk
+        # among the entries of the rows the chunk touches (no sort of all the pairs).
+        self._position = np.empty((n_elements, n_local, n_local), dtype=np.int32)
+        for chunk in _chunks(n_elements):
+            local = element_dofs[:, chunk].T.astype(np.int64)
+            first, last = local.min(), local.max() + 1
+            low, high = self._indptr[first], self._indptr[last]
+            rows = np.repeat(np.arange(first, last), np.diff(self._indptr[first:last + 1]))
+            keys = rows * n_dofs + self._indices[low:high]
+            self._position[chunk] = low + np.searchsorted(
+                keys, local[:, :, None] * n_dofs + local[:, None, :])
+        self._position = self._position.ravel()
         self._force_position = element_dofs.T.ravel()
 
     def vector(self, f):
@@ -103,16 +144,21 @@ class ElementScatter:
     def nnz(self):
         return len(self._indices)
 
-    def add(self, start, f, K, vector, data):
-        """Add the arrays f (c, n_local) and K (c, n_local, n_local) of elements start .. start + c - 1.
+    def add(self, start, f, vector, K=None, data=None):
+        """Add the element arrays f (c, n_local) (and K (c, n_local, n_local)) of a chunk.
 
-        Into the global ``vector`` (n_dofs,) and the stored values ``data``
-        (nnz,) of :meth:`csr`; the sums run over the range of positions the
+        The chunk holds the elements start .. start + c - 1; f goes into the
+        global ``vector`` (n_dofs,), K into the stored values ``data`` (nnz,)
+        of :meth:`csr`. The sums run over the range of positions the
         chunk touches only, so a chunked assembly costs the same per element
-        whatever the number of elements.
+        whatever the number of elements. The sums equal those of
+        :meth:`vector` and :meth:`matrix` bit for bit (both add the element
+        arrays in element order).
         """
         for positions, values, out in ((self._force_position, f, vector),
                                        (self._position, K, data)):
+            if values is None:
+                continue
             size = values.size
             chunk = positions[start * (size // len(values)):][:size]
             low, high = chunk.min(), chunk.max() + 1
@@ -120,31 +166,33 @@ class ElementScatter:
 
 
 class StructuredAssembler:
-    """Fast internal force and tangent for a sum of (law, basis) terms.
+    """Fast internal force and tangent for a sum of (law, rule) terms.
 
-    ``terms`` is a list of ``(law, basis, frame)``: each law
-    (:class:`~ancf_fem.forms.materials.LinearElasticLaw`) is integrated with its
-    own basis (e.g. full and centreline quadrature), ``frame`` the local frame
-    at that basis' points (used by local laws, may be None otherwise). All
-    bases share the same mesh and Dofs. ``inadmissible_note`` is appended to
-    the message of an inadmissible state (what the model knows about it).
-    The dimension d (3, or 2 for a planar body) is that of the vector basis,
-    ``basis.elem.dim``; the laws must be d-dimensional (6 x 6 or 3 x 3 Voigt
-    matrices).
+    ``dofs`` are the Dofs of the body's vector element ``ElementVector(s, d)``
+    (d = 3, or 2 for a planar body), ``mapping`` the mapping of the scalar
+    element s. ``terms`` is a list of ``(law, quadrature)``: each law
+    (:class:`~ancf_fem.forms.materials.LinearElasticLaw`) is integrated with
+    its own rule (X, W) (e.g. full and centreline quadrature) from the scalar
+    gradients grad s_i alone (:class:`_Term`): no vector basis is built.
+    ``frame(X, tind)`` gives the local frame at points of elements ``tind``
+    (used by local laws, may be None otherwise). The laws must be
+    d-dimensional (6 x 6 or 3 x 3 Voigt matrices). ``inadmissible_note`` is
+    appended to the message of an inadmissible state (what the model knows
+    about it).
     """
 
-    def __init__(self, terms, inadmissible_note=""):
+    def __init__(self, dofs, mapping, terms, frame=None, inadmissible_note=""):
         self.inadmissible_note = inadmissible_note
-        basis = terms[0][1]
-        self.n_dofs = basis.N
-        self.element_dofs = basis.element_dofs
-        self.dim = basis.elem.dim
-        self.n_scalar = basis.Nbfun // self.dim
-        self.terms = [_Term(*term) for term in terms]
+        self.n_dofs = dofs.N
+        self.element_dofs = dofs.element_dofs
+        self.n_elements = self.element_dofs.shape[1]
+        self.dim = dofs.element.dim
+        self.n_scalar = self.element_dofs.shape[0] // self.dim
+        self.terms = [_Term(law, quadrature, dofs, mapping, frame) for law, quadrature in terms]
         self.scatter = ElementScatter(self.element_dofs, self.n_dofs)
 
-    def _gradient(self, term, x, elements=slice(None)):
-        """F = sum_i x_i (x) grad s_i at every point: (t, q, d, d)."""
+    def _gradient(self, term, x, elements):
+        """F = sum_i x_i (x) grad s_i at the points of ``elements`` (x: theirs): (t, q, d, d)."""
         return np.swapaxes(x, 1, 2)[:, None] @ np.swapaxes(term.G[elements], 2, 3)
 
     @staticmethod
@@ -153,9 +201,9 @@ class StructuredAssembler:
         return 0.5 * (np.swapaxes(F, 2, 3) @ F - np.eye(F.shape[-1]))
 
     @staticmethod
-    def _mechanical(term, E):
-        """E_m = E - theta I (the thermal eigenstrain of the term, if any): (t, q, d, d)."""
-        return E if term.thermal is None else E - term.thermal * np.eye(E.shape[-1])
+    def _mechanical(term, E, elements):
+        """E_m = E - theta I in ``elements`` (the term's thermal eigenstrain): (t, q, d, d)."""
+        return E if term.thermal is None else E - term.thermal[elements] * np.eye(E.shape[-1])
 
     @staticmethod
     def _stress(term, E):
@@ -173,22 +221,23 @@ class StructuredAssembler:
         carries the factor 1/2 (DESIGN.md, Dynamics).
         """
         F = self._gradient(term, x, elements)
-        self._check_admissible(F)
-        E = self._mechanical(term, self._strain(F))
+        self._check_admissible(F, elements)
+        E = self._mechanical(term, self._strain(F), elements)
         if x_previous is None:
             return (F, F, *self._stress(term, E), 1.0)
         if not term.law.linear:
             raise ValueError(f"previous: the discrete gradient S_a = D (E_n + E)/2 is exact only "
                              f"for laws linear in E, got {type(term.law).__name__}")
         F_previous = self._gradient(term, x_previous, elements)
-        E_average = 0.5 * (E + self._mechanical(term, self._strain(F_previous)))
+        E_average = 0.5 * (E + self._mechanical(term, self._strain(F_previous), elements))
         return (0.5 * (F + F_previous), F, *self._stress(term, E_average), 0.5)
 
-    def _check_admissible(self, F):
-        """Raise InadmissibleStateError unless det F > 0 at every point.
+    def _check_admissible(self, F, elements):
+        """Raise InadmissibleStateError unless det F > 0 at every point of F (t, q, d, d).
 
         det = F_0 . F_1 x F_2 for the columns F_k in 3D, F_00 F_11 - F_01 F_10
-        in the plane.
+        in the plane; the message names the element by its index in the mesh
+        (F holds the selected ``elements``).
         """
         if F.shape[-1] == 2:
             det = F[..., 0, 0] * F[..., 1, 1] - F[..., 0, 1] * F[..., 1, 0]
@@ -196,12 +245,13 @@ class StructuredAssembler:
             det = np.einsum('...i,...i->...', F[..., 0], np.cross(F[..., 1], F[..., 2]))
         if not np.all(det > 0):
             t, q = np.unravel_index(np.argmin(np.where(np.isnan(det), -np.inf, det)), det.shape)
+            element = np.arange(self.n_elements)[elements][t]
             raise InadmissibleStateError(
-                f"e: not an admissible state: det F = {det[t, q]:.3g} <= 0 in element {t} at "
+                f"e: not an admissible state: det F = {det[t, q]:.3g} <= 0 in element {element} at "
                 f"quadrature point {q} (the material is inverted or collapsed)"
                 + self.inadmissible_note)
 
-    def _force(self, term, F, S, elements=slice(None)):
+    def _force(self, term, F, S, elements):
         """Element forces int (F S) : grad(s_i e_a) dV: (t, i, a)."""
         P = (F @ S) * term.dx[elements]
         return np.swapaxes(_flat(term.G[elements]), 1, 2) @ _flat(np.swapaxes(P, 2, 3))
@@ -210,25 +260,30 @@ class StructuredAssembler:
         return None if e is None else nodal_vectors(e, self.element_dofs, self.n_scalar)
 
     def internal_force(self, e):
-        """Global internal force vector for the coordinates ``e``."""
+        """Global internal force vector for the coordinates ``e`` (element chunk by chunk)."""
         x = self._nodal(e)
-        f = 0.0
-        for term in self.terms:
-            F, _, S, _, _ = self._state(term, x, None, slice(None))
-            f = f + self._force(term, F, S)
-        return self.scatter.vector(f)
+        f = np.zeros(self.n_dofs)
+        for elements in _chunks(self.n_elements):
+            f_e = 0.0
+            for term in self.terms:
+                F, _, S, _, _ = self._state(term, x[elements], None, elements)
+                f_e = f_e + self._force(term, F, S, elements)
+            self.scatter.add(elements.start, f_e, f)
+        return f
 
     def strain_energy(self, e):
         """Strain energy sum int W(E_m) dV of the terms (E_m : D : E_m / 2 for linear laws)."""
         x = self._nodal(e)
         energy = 0.0
-        for term in self.terms:
-            E = self._mechanical(term, self._strain(self._gradient(term, x)))
-            if term.law.linear:
-                density = 0.5 * np.einsum('...ij,...ij->...', self._stress(term, E)[0], E)
-            else:
-                density = term.law.energy_density(np.moveaxis(E, (2, 3), (0, 1)))
-            energy += np.sum(density * term.dx[..., 0, 0])
+        for elements in _chunks(self.n_elements):
+            for term in self.terms:
+                E = self._mechanical(
+                    term, self._strain(self._gradient(term, x[elements], elements)), elements)
+                if term.law.linear:
+                    density = 0.5 * np.einsum('...ij,...ij->...', self._stress(term, E)[0], E)
+                else:
+                    density = term.law.energy_density(np.moveaxis(E, (2, 3), (0, 1)))
+                energy += np.sum(density * term.dx[elements][..., 0, 0])
         return energy
 
     def strain_matrix(self, G, F):
@@ -274,11 +329,10 @@ class StructuredAssembler:
         """Global force and tangent, element chunk by element chunk (:data:`CHUNK`)."""
         x, x_previous = self._nodal(e), self._nodal(previous)
         f, data = np.zeros(self.n_dofs), np.zeros(self.scatter.nnz)
-        for start in range(0, len(x), CHUNK):
-            elements = slice(start, start + CHUNK)
+        for elements in _chunks(self.n_elements):
             f_e, K_e = self._element_tangents(
                 x[elements], None if x_previous is None else x_previous[elements], elements)
-            self.scatter.add(start, f_e, K_e, f, data)
+            self.scatter.add(elements.start, f_e, f, K_e, data)
         return f, self.scatter.csr(data)
 
     def internal_force_and_tangent(self, e):

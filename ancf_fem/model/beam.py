@@ -134,8 +134,7 @@ class Beam(ContinuumBeam):
             if torsion is not None:
                 corrections = forms.materials.torsion_correction(
                     E, nu, section.torsion_constant, section.second_moments, k2, k3)
-                extra = [(law, self._basis(tensor_rule(axial_gauss(n_axial),
-                                                       section.slope_rule(axis))))
+                extra = [(law, tensor_rule(axial_gauss(n_axial), section.slope_rule(axis)))
                          for law, axis in zip(corrections, (2, 3))]
         self._elasticity(elasticity, transverse, n_axial, n_section, ecm, extra)
 

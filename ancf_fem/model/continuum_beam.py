@@ -4,16 +4,18 @@ A fully parameterized beam carries the position and the gradients of the
 section field at its nodes, so its strain is the continuum Green-Lagrange
 strain of F = J J0^-1 (seed sec. 6.4), d x d with d = 3 (:class:`~ancf_fem.model.beam.Beam`)
 or d = 2 in plane stress (:class:`~ancf_fem.model.planar_beam.PlanarBeam`).
-This base builds the elastic terms, each a (law, basis, local frame) on
-its own rule, from the options every such beam offers: plain St.
+This base builds the elastic terms, each a law on its own rule (its
+``rules``), from the options every such beam offers: plain St.
 Venant-Kirchhoff on the full rule (``"svk"``), the locking-relieved split
 (``"ecm"``, the element's law given by the subclass) or the Neo-Hookean law
 on the full rule (``"neo-hookean"``: no locking remedy, a warning for nu > 0), the transverse strains
 on the full rule or at the element's nodes (``"nodal"``); then their fast
-assembler, the checks of the reference geometry and of the rule, the stock
-form assembly and the positions at local points.
+assembler (from the scalar element alone), the checks of the reference
+geometry and of the rule, the stock form assembly (on vector bases built when
+first used) and the positions at local points.
 """
 
+import functools
 import warnings
 
 import numpy as np
@@ -73,22 +75,24 @@ class ContinuumBeam(ANCFBody):
         self._check_reference_geometry(positive("geometry_tolerance", geometry_tolerance))
 
     def _elasticity(self, elasticity, transverse, n_axial, n_section, ecm, extra=()):
-        """Build ``basis``, ``terms`` [(law, basis, local frame)] and the fast ``assembler``.
+        """Build the elastic terms [(law, quadrature)] and their fast ``assembler``.
 
         ``ecm`` is the (full, centre) pair of the element's locking-relieved
-        law, used with ``elasticity="ecm"``, and ``extra`` more (law, basis)
-        terms of it (the torsion correction). With ``transverse="nodal"`` the
-        transverse rows of the full-section law (E22, E33, 2 E23 in 3D; E22 in
-        the plane) move to the element's nodal rule. A rule that leaves
-        zero-energy modes is refused.
+        law, used with ``elasticity="ecm"``, and ``extra`` more (law,
+        quadrature) terms of it (the torsion correction). With
+        ``transverse="nodal"`` the transverse rows of the full-section law
+        (E22, E33, 2 E23 in 3D; E22 in the plane) move to the element's nodal
+        rule. A rule that leaves zero-energy modes is refused. The assembler
+        works from the scalar element alone; the vector bases of :attr:`basis`
+        and :attr:`terms` are built when first used.
         """
-        self.basis = self._basis(beam_quadrature(self.section, n_axial, n_section))
+        full = beam_quadrature(self.section, n_axial, n_section)
         E, nu = self.material.E, self.material.nu
         if elasticity == "svk":
             laws = [(forms.st_venant_kirchhoff(E, nu, local=transverse == "nodal",
-                                               plane_stress=self.dim == 2), self.basis)]
+                                               plane_stress=self.dim == 2), full)]
         elif elasticity == "neo-hookean":
-            laws = [(forms.NeoHookean(E, nu, plane_stress=self.dim == 2), self.basis)]
+            laws = [(forms.NeoHookean(E, nu, plane_stress=self.dim == 2), full)]
             if nu > 0:
                 warnings.warn(
                     f"elasticity='neo-hookean' with nu = {nu:g}: the law has no locking remedy "
@@ -98,27 +102,48 @@ class ContinuumBeam(ANCFBody):
                     f"{_locking_factor(nu, self.dim):.3g}); use nu = 0 or elasticity='ecm'",
                     PoissonLockingWarning, stacklevel=3)
         else:
-            full, centre = ecm
-            laws = [(full, self.basis),
-                    (centre, self._basis(centreline_quadrature(self.section, n_axial))),
-                    *extra]
+            law, centre = ecm
+            laws = [(law, full), (centre, centreline_quadrature(self.section, n_axial)), *extra]
         if transverse == "nodal":
             rest, block = laws[0][0].split(TRANSVERSE if self.dim == 3 else TRANSVERSE_PLANAR)
-            laws[0] = (rest, self.basis)
-            laws.append((block, self._basis(nodal_quadrature(
-                self.section, self.scalar_element.nodal_rule, n_section))))
-        #: (law, basis, local frame at the basis points) of each elastic term
-        self.terms = [(law, basis, self.mapping.frame(basis.X)) for law, basis in laws]
+            laws[0] = (rest, full)
+            laws.append((block, nodal_quadrature(self.section, self.scalar_element.nodal_rule,
+                                                 n_section)))
+        #: (law, quadrature (X, W)) of each elastic term; the first is on the full rule
+        self.rules = laws
         #: terms that act with the strain of the section centre (the ECM centre term)
         self.centre_terms = (1,) if elasticity == "ecm" else ()
-        self._thermal_strains = [None] * len(self.terms)
+        self._thermal_strains = [None] * len(laws)
         self.temperature_change = 0.0
         limit = E / (3 * np.sqrt(3))  # min of the uniaxial SVK stress E l (l^2 - 1) / 2
-        self.assembler = StructuredAssembler(self.terms, inadmissible_note=(
+        self.assembler = StructuredAssembler(
+            self.dofs, self.mapping, laws, frame=self.mapping.frame, inadmissible_note=(
             "; a St. Venant-Kirchhoff type material carries at most E / (3 sqrt 3) = "
             f"{limit:.3g} Pa of uniaxial compression ({limit * self.section.area:.3g} N on this "
             "section): beyond it no admissible equilibrium exists"))
         self._check_rule(n_axial, n_section)
+
+    @functools.cached_property
+    def basis(self):
+        """The vector basis ``ElementVector`` of the full elastic rule (the first term's).
+
+        Built on first use (the fast path needs none): it holds the values
+        and gradients of all d n vector functions at every point, about 100
+        kB per 3243 element at 5 x 3 x 3 points.
+        """
+        return self._basis(self.rules[0][1])
+
+    @functools.cached_property
+    def terms(self):
+        """(law, vector basis, local frame at the basis points) of each elastic term.
+
+        The stock form assembly of :attr:`rules` (:meth:`assemble_forms`, the
+        reference path of the fast assembler); built on first use, the first
+        basis is :attr:`basis`.
+        """
+        bases = [self.basis] + [self._basis(quadrature) for _, quadrature in self.rules[1:]]
+        return [(law, basis, self.mapping.frame(basis.X))
+                for (law, _), basis in zip(self.rules, bases)]
 
     def set_temperature_change(self, change):
         """Heat the body by dT from the reference state: the thermal strain alpha_T dT of every term.
@@ -132,8 +157,8 @@ class ContinuumBeam(ANCFBody):
         """
         alpha = self.material.thermal_expansion
         self.temperature_change = change
-        for k, ((_, basis, _), term) in enumerate(zip(self.terms, self.assembler.terms)):
-            theta = alpha * temperature_at(change, basis)
+        for k, ((_, quadrature), term) in enumerate(zip(self.rules, self.assembler.terms)):
+            theta = alpha * temperature_at(change, self._basis(quadrature, self.scalar_element))
             self._thermal_strains[k] = theta
             term.thermal = theta[..., None, None]
 

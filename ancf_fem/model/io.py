@@ -217,12 +217,12 @@ def _solid_mesh(solid, e):
     (VTK's 27-node hexahedron starts with the 20 nodes of its 20-node one).
     """
     e = vector("e", e, solid.n_dofs)
-    scalar = getattr(solid.basis.elem, "elem", solid.basis.elem)
+    scalar = solid.element.elem
     if type(scalar) not in _SOLID_CELLS:
-        element = f"{type(solid.basis.elem).__name__}({type(scalar).__name__}())"
+        element = f"{type(solid.element).__name__}({type(scalar).__name__}())"
         raise TypeError(f"body: expected a SolidBody of ElementVector(ElementHex1()), "
                         f"ElementVector(ElementHexS2()) or ElementVector(ElementHex2()), got a "
                         f"SolidBody of {element}")
     cell_type, n_nodes = _SOLID_CELLS[type(scalar)]
-    cells = solid.basis.element_dofs[0::3][HEX_MAPPING[:n_nodes]] // 3
+    cells = solid.dofs.element_dofs[0::3][HEX_MAPPING[:n_nodes]] // 3
     return e.reshape(-1, 3), [(cell_type, cells.T)]

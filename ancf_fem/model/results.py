@@ -76,7 +76,7 @@ def _beam_point(body, e, s, section_point):
     theta = {name: alpha * temperature_at(body.temperature_change, b)
              for name, b in (("point", basis), ("centre", centre))}
     S = 0.0
-    for k, (law, _, _) in enumerate(body.terms):
+    for k, (law, _) in enumerate(body.rules):
         where = "centre" if k in body.centre_terms else "point"
         E = mechanical_strain(gradients[where], theta[where])
         S = S + law.stress(E, frames[where])
@@ -87,7 +87,7 @@ def _solid_point(body, e, X):
     X = np.asarray(X, dtype=float).reshape(3, 1)
     element = body.mesh.element_finder()(*X)
     local = body.mesh.mapping().invF(X[:, :, None], tind=element)[:, 0]
-    basis = CellBasis(body.mesh, body.basis.elem, quadrature=(local, np.ones(1)), elements=element)
+    basis = CellBasis(body.mesh, body.element, quadrature=(local, np.ones(1)), elements=element)
     F = basis.interpolate(np.asarray(e, dtype=float)).grad
     theta = body.material.thermal_expansion * temperature_at(body.temperature_change, basis)
     return _squeeze(_results(F, body.law.stress(mechanical_strain(F, theta))))

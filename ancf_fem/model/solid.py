@@ -3,12 +3,17 @@
 The coordinates of ``ElementVector(ElementHex2())`` (or any vector Lagrange
 element) on a 3D mesh are absolute nodal positions, like the position
 coordinates of ANCF elements; the elastic forms of :mod:`ancf_fem.forms` and
-the structured fast path assemble on it unchanged.
+the structured fast path assemble on it unchanged (the fast path from the
+scalar element alone).
 """
+
+import functools
 
 import numpy as np
 import scipy.sparse as sp
 from skfem import Basis, ElementHex2, ElementVector, MeshHex, asm
+from skfem.assembly import Dofs
+from skfem.quadrature import get_quadrature
 
 from .. import forms
 from ..validation import instance, positive_int, vector3
@@ -28,7 +33,8 @@ class SolidBody:
     (:class:`~ancf_fem.forms.materials.NeoHookean`). ``intorder`` is the
     quadrature order of scikit-fem's default rule (4 is exact for the Hex2
     mass matrix on parallelepipeds). The reference coordinates are the nodal
-    positions of the mesh.
+    positions of the mesh. The vector basis :attr:`basis` is built on first
+    use (mass, gravity, the stock forms); the fast path needs none.
     """
 
     def __init__(self, mesh, material, element=None, intorder=4, law="svk"):
@@ -37,16 +43,39 @@ class SolidBody:
         if law not in LAWS:
             raise ValueError(f"law: expected one of {LAWS}, got {law!r}")
         self.mesh = mesh
-        self.basis = Basis(mesh, element or ElementVector(ElementHex2()),
-                           intorder=positive_int("intorder", intorder))
-        self._e0 = self.basis.project(lambda x: x)  # exact: X is in the Lagrange space
+        self.element = instance("element", element or ElementVector(ElementHex2()),
+                                ElementVector, "a vector element such as "
+                                "ElementVector(ElementHex2())")
+        #: the rule (X, W) of scikit-fem's Gauss rule of order ``intorder``
+        self.quadrature = get_quadrature(mesh.refdom, positive_int("intorder", intorder))
+        self.dofs = Dofs(mesh, self.element)
+        self._e0 = self._nodal_positions()
         self._e0.flags.writeable = False
         self.law = (forms.st_venant_kirchhoff(material.E, material.nu) if law == "svk"
                     else forms.NeoHookean(material.E, material.nu))
-        self.assembler = StructuredAssembler([(self.law, self.basis, None)])
+        self.assembler = StructuredAssembler(self.dofs, mesh.mapping(),
+                                             [(self.law, self.quadrature)])
         self.thermal_strain = None
         self.temperature_change = 0.0
         self._mass = None
+
+    @functools.cached_property
+    def basis(self):
+        """The vector basis of ``element`` on :attr:`quadrature`, built on first use."""
+        return Basis(self.mesh, self.element, quadrature=self.quadrature, dofs=self.dofs)
+
+    def _nodal_positions(self):
+        """e0: the reference position of each DOF's node, component by component.
+
+        Local vector function j of ``ElementVector(s, d)`` is component j % d
+        of the scalar function j // d, whose node is at the scalar element's
+        ``doflocs``. Exact (the L2 projection of X -> X on the Lagrange space
+        gives the same to round-off, but needs the vector basis).
+        """
+        X = self.mesh.mapping().F(self.element.elem.doflocs.T)  # (d, t, n_scalar)
+        e0 = np.empty(self.dofs.N)
+        e0[self.dofs.element_dofs] = np.moveaxis(X, 0, -1).reshape(X.shape[1], -1).T
+        return e0
 
     def set_temperature_change(self, change):
         """Heat the solid by dT: the law takes E - alpha_T dT I (:func:`ancf_fem.forms.mechanical_strain`).
@@ -56,12 +85,13 @@ class SolidBody:
         (the keyword of the forms).
         """
         self.temperature_change = change
-        self.thermal_strain = self.material.thermal_expansion * temperature_at(change, self.basis)
+        scalar = Basis(self.mesh, self.element.elem, quadrature=self.quadrature)
+        self.thermal_strain = self.material.thermal_expansion * temperature_at(change, scalar)
         self.assembler.terms[0].thermal = self.thermal_strain[..., None, None]
 
     @property
     def n_dofs(self):
-        return self.basis.N
+        return self.dofs.N
 
     @property
     def e0(self):
@@ -101,5 +131,5 @@ class SolidBody:
         node = int(node)
         if not 0 <= node < n:
             raise ValueError(f"node: expected a vertex index in [0, {n - 1}], got {node}")
-        dofs = self.basis.nodal_dofs[:, node]
+        dofs = self.dofs.nodal_dofs[:, node]
         return sp.csr_matrix((np.ones(3), (np.arange(3), dofs)), shape=(3, self.n_dofs))

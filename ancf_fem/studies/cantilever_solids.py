@@ -235,10 +235,10 @@ def solid_model(case, element, divisions):
     scalar, intorder = SOLID_ELEMENTS[element]
     solid = SolidBody(mesh, case.material, element=ElementVector(scalar()), intorder=intorder)
     tolerance = 1e-9 * L
-    end = FacetBasis(mesh, solid.basis.elem, intorder=intorder,
+    end = FacetBasis(mesh, solid.element, intorder=intorder,
                      facets=mesh.facets_satisfying(lambda x: abs(x[0] - L) < tolerance))
     face = np.array([asm(forms.traction(unit), end) for unit in np.eye(3)]) / case.section.area
-    fixed = solid.basis.get_dofs(lambda x: abs(x[0]) < tolerance).all()
+    fixed = solid.dofs.get_facet_dofs(mesh.facets_satisfying(lambda x: abs(x[0]) < tolerance)).all()
     return Model(element, f"{nx}x{ny}x{nz}", solid, free_coordinates(solid, fixed), face)
 
 
