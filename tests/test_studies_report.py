@@ -107,6 +107,20 @@ def write_comparison(folder, rows, quick):
                                report.SummaryRow("b", "error 0.002", "0.25 s"))
 
 
+def test_a_hook_shows_the_columns_it_names(tmp_path, monkeypatch):
+    hook = _hook_module(tmp_path, monkeypatch, "probe_columns", '''
+COMPARISON_COLUMNS = ("model", "error")
+def comparison(quick):
+    return [{"model": "a", "error": 1e-2, "seconds": 0.5, "note": "long"}]
+''')
+    section = hook.section(report.MODES["default"], tmp_path)
+    assert "| model | error |\n" in section.text and "| a | 0.01 |\n" in section.text
+    assert "note" not in section.text
+    # The CSV keeps every key.
+    header = (tmp_path / "probe" / "probe.csv").read_text().splitlines()[0]
+    assert header == "model,error,seconds,note"
+
+
 def test_a_hook_with_studies_and_no_writer(tmp_path, monkeypatch):
     hook = _hook_module(tmp_path, monkeypatch, "probe_studies",
                         "def comparison(quick):\n    return STUDIES\n")

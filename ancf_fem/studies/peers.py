@@ -147,7 +147,7 @@ from .scenes import pendulum
 from .scenes.cantilever import target_key, time_to_error
 from .scenes.exudyn_peer import PEER_ELEMENT, PEER_VARIANTS, load_exudyn, peer_skipped_row
 
-__all__ = ["FULL", "QUICK", "REFERENCE_REFINEMENT", "RHO_INF", "TARGETS",
+__all__ = ["FULL", "PEER_COMPARISON_COLUMNS", "QUICK", "REFERENCE_REFINEMENT", "RHO_INF", "TARGETS",
            "build_exudyn_pendulum", "exudyn_pendulum", "main", "model_difference",
            "our_pendulum", "peer_comparison", "pendulum_rows", "profile_ours", "skipped_row",
            "time_to_error_rows"]
@@ -468,6 +468,11 @@ def pendulum_rows(n_elements, t_end, steps, repeats=3, targets=TARGETS) -> list[
     differences = [model_difference(ours[0], rows[0]) for rows in peers.values()]
     everything = [*ours, *(row for rows in peers.values() for row in rows)]
     return [*everything, *differences, *time_to_error_rows(everything, targets)]
+
+
+#: The columns of the report's table of :func:`peer_comparison` (peers.csv keeps every key).
+PEER_COMPARISON_COLUMNS = ("kind", "model", "h", "n_steps", "error", "seconds",
+                           "newton_iterations", "jacobians", "target", "ratio_ours")
 
 
 def peer_comparison(quick=False) -> list[dict]:

@@ -57,7 +57,9 @@ level: the study's name as ``model``, ``error``, ``order``, ``t_total_s`` as
 ``write_<function>(folder, results, quick=<bool>)``, the report calls it with
 the subfolder ``<slug>/`` of the report and lists the files it returns (a
 list of paths or a {name: path} dict; PNGs are shown in report.md);
-otherwise it writes the rows to ``<slug>/<slug>.csv``. The summary has one
+otherwise it writes the rows to ``<slug>/<slug>.csv``. report.md's table shows
+every key of the rows, or only the keys of the module's tuple
+``<FUNCTION>_COLUMNS`` (upper case) if it has one (the CSV keeps them all). The summary has one
 line per distinct ``model``, from its last row (the finest level), with
 ``error`` as the headline and ``seconds`` as the cost, when every row has
 these keys. The hooks:
@@ -65,7 +67,7 @@ these keys. The hooks:
 - 4. modal comparison: ``ancf_fem.studies.free_beam_modes.compare``;
 - 5. pendulum and spin-up: ``ancf_fem.studies.dynamics.work_precision`` and
   ``write_work_precision``;
-- 6. peers: ``ancf_fem.studies.peers.peer_comparison`` and ``write_peer_comparison``.
+- 6. peers: ``ancf_fem.studies.peers.peer_comparison`` and ``PEER_COMPARISON_COLUMNS``.
 
 The pendulum and the spin-up share one section: ``work_precision`` returns
 the studies of both in one call.

@@ -54,7 +54,8 @@ class Hook:
             written = writer(folder, results, quick=quick)
             files = [Path(path) for path in
                      (written.values() if isinstance(written, Mapping) else written)]
-        table = markdown_table(columns, [[cell(row.get(key)) for key in columns] for row in rows])
+        shown = getattr(module, f"{self.function.upper()}_COLUMNS", columns)
+        table = markdown_table(shown, [[cell(row.get(key)) for key in shown] for row in rows])
         text = f"From `{call}(quick={quick})`" + (
             "" if writer is None else f" and `{self.module}.write_{self.function}`") + \
             f".\n\n{table}\n"
