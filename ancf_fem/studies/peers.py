@@ -236,13 +236,18 @@ def _run_ours(n_elements, h, t_end, n_steps):
     """(build seconds, solve seconds, tip or None, result, reduced system) of one run."""
     start = time.perf_counter()
     body, reduced = pendulum.build(n_elements, "2222")
-    q0, v0 = reduced.initial_state()
     built = time.perf_counter()
-    result = integrate(reduced, q0, v0, t_end, h, scheme=Scheme.generalized_alpha(RHO_INF),
-                       store_every=n_steps + 1, progress=False)  # first and last state only
+    result = _integrate_ours(reduced, h, t_end, n_steps)
     solved = time.perf_counter()
     tip = pendulum.tip_positions(body, reduced, result)[-1, :2] if result.success else None
     return built - start, solved - built, tip, result, reduced
+
+
+def _integrate_ours(reduced, h, t_end, n_steps):
+    """Our generalized-alpha run of ``reduced`` from its initial state, storing the last state."""
+    return integrate(reduced, *reduced.initial_state(), t_end, h,
+                     scheme=Scheme.generalized_alpha(RHO_INF), store_every=n_steps + 1,
+                     progress=False)  # first and last state only
 
 
 def _our_reference(n_elements, t_end):
@@ -496,9 +501,10 @@ def profile_ours(n_elements, t_end, h) -> dict:
     """
     t_end, (h,), (n_steps,) = _check_series(t_end, (h,))
     _run_ours(n_elements, h, t_end, n_steps)  # warm up
+    _, reduced = pendulum.build(n_elements, "2222")
     profile = cProfile.Profile()
-    profile.enable()
-    _, _, _, result, _ = _run_ours(n_elements, h, t_end, n_steps)
+    profile.enable()  # the integration only: the shares are of its time
+    result = _integrate_ours(reduced, h, t_end, n_steps)
     profile.disable()
     stats = pstats.Stats(profile).stats
     total = _cumulative(stats, "solvers/implicit.py", "integrate")
