@@ -19,6 +19,7 @@ measured spread with a margin; first or third order fall outside), the
 energy orders of generalized-alpha within [1.9, 2.1].
 """
 
+import csv
 import math
 
 import numpy as np
@@ -118,3 +119,26 @@ def test_invalid_models_and_cases_are_refused():
         DynamicsCase(Model("pendulum", "2222", 4, 0.1, (1e-2, 5e-3)), "energy-conserving")
     with pytest.raises(ValueError, match="integrator"):
         DynamicsCase(Model("pendulum", "3243", 4, 0.1, (1e-2, 5e-3)), "DOP853")
+
+
+def test_a_failed_run_is_recorded_and_the_study_goes_on(monkeypatch, tmp_path):
+    from ancf_fem.studies import dynamics
+    chosen = [case for case in cases(quick=True) if case.model.element == "2222"][:2]
+    real_run_study = dynamics.run_study
+
+    def run_study(case, reference, **options):
+        if case is chosen[0]:
+            raise RuntimeError("pendulum with h = 0.01: the step from t = 0.05 failed")
+        return real_run_study(case, reference, **options)
+    monkeypatch.setattr(dynamics, "cases", lambda quick: chosen)
+    monkeypatch.setattr(dynamics, "run_study", run_study)
+    studies = work_precision(quick=True)
+    failed = [study for study in studies if study.reference.startswith(dynamics.FAILED)]
+    assert [study.name for study in failed] == [chosen[0].name] and failed[0].rows == ()
+    assert any(study.name == chosen[1].name and study.rows for study in studies)
+    written = write_work_precision(tmp_path, studies)
+    assert f"{file_stem(chosen[0].name)}.csv" not in written
+    with written["failed.csv"].open(newline="") as file:
+        rows = list(csv.reader(file))
+    assert rows == [["study", "message"],
+                    [chosen[0].name, "pendulum with h = 0.01: the step from t = 0.05 failed"]]

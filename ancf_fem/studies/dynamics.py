@@ -100,12 +100,14 @@ from ..validation import positive_int
 from .harness import Reference, Sample, Study, observed_orders, run_study, write_csv
 from .scenes import pendulum, spin_up
 
-__all__ = ["ENERGY_REFERENCE", "FULL", "QUICK", "DynamicsCase", "Model", "cases", "file_stem",
+__all__ = ["ENERGY_REFERENCE", "FAILED", "FULL", "QUICK", "DynamicsCase", "Model", "cases", "file_stem",
            "integrators", "is_energy_study", "plot_work_precision", "reference", "skipped",
            "work_precision", "write_work_precision"]
 
 #: The reference label of the energy-error studies: the error is |E(t) - E(0)| at its largest.
 ENERGY_REFERENCE = "E(0)"
+#: The start of the ``reference`` of a study whose runs failed (:func:`work_precision`).
+FAILED = "failed: "
 #: DOP853's relative tolerance in the pendulums' reference runs (the demo's).
 REFERENCE_RTOL = 1e-12
 #: The spin-up's reference: generalized-alpha (rho_inf = SPIN_UP_REFERENCE_RHO_INF) at the
@@ -342,11 +344,21 @@ def work_precision(quick: bool = True, repeats: int | None = None,
                    progress: bool = False) -> list[Study]:
     """The tip-error study of every case of :func:`cases` and the energy-error study of the
     conservative ones (module docstring); ``repeats`` timed runs per level (default 1 quick,
-    3 full), serial."""
+    3 full), serial.
+
+    A case with a run that does not reach t_end (the scene's RuntimeError, with the
+    integrator's message) gives a Study without rows whose ``reference`` is
+    ``FAILED + message``, and the other cases go on; :func:`write_work_precision`
+    lists it in ``failed.csv``.
+    """
     repeats = (1 if quick else 3) if repeats is None else positive_int("repeats", repeats, 0)
     studies = []
     for case in cases(quick):
-        tips = run_study(case, reference(case.model), repeats=repeats, progress=progress)
+        try:
+            tips = run_study(case, reference(case.model), repeats=repeats, progress=progress)
+        except RuntimeError as failure:  # a run (or the reference) did not reach t_end
+            studies.append(Study(case.name, case.measure, f"{FAILED}{failure}", math.nan, ()))
+            continue
         studies.append(tips)
         if case.model.conservative:
             studies.append(_energy_study(case, tips))
@@ -428,16 +440,25 @@ def plot_work_precision(studies, path, title: str) -> Path:
 
 def write_work_precision(folder, studies=None, *, quick: bool = True, repeats: int | None = None,
                          progress: bool = False) -> dict[str, Path]:
-    """Write the CSVs of ``studies`` (default: :func:`work_precision` run now), ``skipped.csv``
-    and the two PNGs into ``folder`` (created); {file name: path} of what was written."""
+    """Write the CSVs of ``studies`` (default: :func:`work_precision` run now), ``skipped.csv``,
+    ``failed.csv`` (the failed studies, if any) and the two PNGs into ``folder`` (created);
+    {file name: path} of what was written."""
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     if studies is None:
         studies = work_precision(quick, repeats, progress)
-    studies = list(studies)
+    failed = [study for study in studies if study.reference.startswith(FAILED)]
+    studies = [study for study in studies if study not in failed]
     written = {}
     for study in studies:
         path = write_csv(study, folder / f"{file_stem(study.name)}.csv")
+        written[path.name] = path
+    if failed:
+        path = folder / "failed.csv"
+        with path.open("w", newline="") as file:
+            writer = csv.writer(file)
+            writer.writerow(["study", "message"])
+            writer.writerows([study.name, study.reference[len(FAILED):]] for study in failed)
         written[path.name] = path
     rows = skipped(quick)
     path = folder / "skipped.csv"
