@@ -514,11 +514,12 @@ def test_bad_laws_are_named():
         forms.st_venant_kirchhoff(1.0, 0.3, plane_stress=True).stress(np.zeros((3, 3, 1)))
     with pytest.raises(ValueError, match="dim: expected 2 or 3"):
         voigt_pairs(4)
-    from ancf_fem.model.assembly import StructuredAssembler
+    from ancf_fem.model.continuum_assembly import ContinuumAssembler
     beam = straight()
-    with pytest.raises(ValueError, match="law: expected a law for 2D strains on this 2D basis"):
-        StructuredAssembler(beam.dofs, beam.mapping,
-                            [(forms.st_venant_kirchhoff(1.0, 0.3), beam.rules[0][1])])
+    with pytest.raises(ValueError, match="law: expected a law for 2D strains on this 2D body"):
+        ContinuumAssembler(beam.dofs.element_dofs, beam.n_dofs, beam.mapping.nodal,
+                           beam.mapping.lengths, [(forms.st_venant_kirchhoff(1.0, 0.3),
+                                                   beam.rules[0][1], beam.scalar_element)])
 
 
 def test_vector_element_is_the_planar_body_element():

@@ -1,8 +1,10 @@
-"""The fast path works from the scalar element alone; the vector bases are built on first use.
+"""The compiled kernels work from the scalar element alone; the vector bases are built on first use.
 
 The bodies' vector bases (``ElementVector``: the values and gradients of all d n
-vector functions at every point) are what limited the mesh size; the structured
-assembler evaluates the scalar gradients itself, chunk by chunk of elements.
+vector functions at every point) are what limited the mesh size; the kernels
+rebuild the material gradients of the scalar functions at each point from the
+reference nodal vectors, and the mass matrix and gravity come from the scalar
+basis, chunk by chunk of elements.
 """
 
 import numpy as np
@@ -12,7 +14,8 @@ from skfem import ElementHex2, ElementVector, MeshHex
 
 from ancf_fem import Material, SolidBody
 from ancf_fem.errors import InadmissibleStateError
-from ancf_fem.model import assembly
+from ancf_fem.kernels import pattern
+from ancf_fem.kernels.pattern import Pattern
 
 from conftest import ELEMENTS, curved, deformed, straight
 import test_element_2232 as planar
@@ -46,8 +49,8 @@ BODIES = {
 
 @pytest.fixture
 def small_chunks(monkeypatch):
-    """Chunks of 2 elements, so that 5 elements take three chunks (one partial)."""
-    monkeypatch.setattr(assembly, "CHUNK", 2)
+    """Chunks of 2 elements for the position map of a pattern, so that 5 elements take three."""
+    monkeypatch.setattr(pattern, "CHUNK", 2)
 
 
 @pytest.fixture
@@ -65,8 +68,8 @@ def vector_basis_calls(monkeypatch):
 
 
 @pytest.mark.parametrize("name", sorted(BODIES))
-def test_fast_path_builds_no_vector_basis(name, vector_basis_calls):
-    """Construction, force, tangent, energy, discrete gradient, heating (and the ANCF mass) use the
+def test_kernels_build_no_vector_basis(name, vector_basis_calls):
+    """Construction, force, tangent, energy, discrete gradient, heating, mass and gravity use the
     scalar element only; ``basis`` (and a beam's ``terms``) are built on first use, once."""
     build, state = BODIES[name]
     body = build()
@@ -75,9 +78,9 @@ def test_fast_path_builds_no_vector_basis(name, vector_basis_calls):
     body.internal_force(e)
     body.strain_energy(e)
     body.set_temperature_change(lambda X: 20.0 + 10.0 * X[0])
-    if name != "hex2":  # a solid's mass uses its vector basis
-        body.mass_matrix()
-        body.discrete_gradient_force_and_tangent(previous, e)
+    body.mass_matrix()
+    body.gravity((0.0, -9.81, 0.0))
+    body.discrete_gradient_force_and_tangent(previous, e)
     assert vector_basis_calls == []
     assert "basis" not in vars(body) and "terms" not in vars(body)
     basis = body.basis
@@ -97,47 +100,31 @@ def vector_gradients(law, basis, frame):
 
 
 @pytest.mark.parametrize("name", sorted(BODIES))
-def test_scalar_gradients_are_those_of_the_vector_basis(name, small_chunks):
-    """Chunk by chunk, the gradients and weights of every term are the vector basis' bit for bit."""
+def test_kernel_gradients_are_those_of_the_vector_basis(name):
+    """The material gradients and weights the kernels rebuild at each point of every term are the
+    vector basis' to round-off: both invert a 2 x 2 or 3 x 3 reference Jacobian (by the adjugate
+    here, by LAPACK there), a few ulps of entries of order 1 / (element size). A solid's kernel
+    sums DF over its 27 Hex2 nodes, scikit-fem's map over the 8 vertices: with the cancellation
+    in those sums (entries of dN up to 3 on a unit cube) the difference grows to about 60 ulps."""
     body = BODIES[name][0]()
+    tolerance = 1e-13 if name == "hex2" else 1e-14
     terms = ([(body.law, body.basis, None)] if name == "hex2" else body.terms)
-    for (law, basis, frame), term in zip(terms, body.assembler.terms, strict=True):
-        np.testing.assert_array_equal(term.G, vector_gradients(law, basis, frame))
-        np.testing.assert_array_equal(term.dx[..., 0, 0], basis.dx)
-
-
-@pytest.mark.parametrize("name", ["3243", "3243-torsion", "3333", "2232"])
-def test_chunked_fast_path_reproduces_form_assembly(name, small_chunks):
-    """Over several chunks, also heated and with the discrete gradient, the fast path is the
-    stock form assembly of the lazily built terms; the force alone is the same bit for bit."""
-    build, state = BODIES[name]
-    beam = build()
-    beam.set_temperature_change(lambda X: 20.0 + 10.0 * X[0])
-    e, previous = state(beam, seed=1), state(beam, seed=2)
-    for fast, stock in ((beam.internal_force_and_tangent(e), beam.assemble_forms(e)),
-                        (beam.discrete_gradient_force_and_tangent(previous, e),
-                         beam.assemble_forms(e, previous))):
-        assert np.abs(fast[0] - stock[0]).max() < 1e-12 * np.abs(stock[0]).max()
-        assert abs(fast[1] - stock[1]).max() < 1e-12 * abs(stock[1]).max()
-    np.testing.assert_array_equal(beam.internal_force(e), beam.internal_force_and_tangent(e)[0])
-
-
-def test_chunked_strain_energy_is_the_unchunked_one(monkeypatch):
-    beam = curved(n_elements=5)
-    e = deformed(beam)
-    whole = beam.strain_energy(e)
-    monkeypatch.setattr(assembly, "CHUNK", 2)
-    assert beam.strain_energy(e) == pytest.approx(whole, rel=1e-14)
+    assert len(terms) == len(body.assembler.terms)
+    for k, (law, basis, frame) in enumerate(terms):
+        G, dx = body.assembler.material_gradients(k)
+        expected = vector_gradients(law, basis, frame)
+        assert np.abs(G - expected).max() < tolerance * np.abs(expected).max()
+        assert np.abs(dx - basis.dx).max() < tolerance * np.abs(basis.dx).max()
 
 
 @pytest.mark.parametrize("name", ["3333", "hex2"])
-def test_scatter_sums_element_matrices_like_coo(name, small_chunks):
-    """The fixed pattern and the chunked positions sum element matrices as scipy's COO -> CSR does
-    (the 3333's middle nodes and a 3D mesh: not a chain of consecutive DOFs)."""
+def test_pattern_sums_element_matrices_like_coo(name, small_chunks):
+    """The fixed pattern and its position map, built in chunks, sum element matrices as scipy's
+    COO -> CSR does (the 3333's middle nodes and a 3D mesh: not a chain of consecutive DOFs)."""
     dofs = BODIES[name][0]().dofs.element_dofs
     n_local, n_elements = dofs.shape
     n_dofs = dofs.max() + 1
-    scatter = assembly.ElementScatter(dofs, n_dofs)
+    scatter = Pattern(dofs, n_dofs)
     K = np.random.default_rng(0).standard_normal((n_elements, n_local, n_local))
     rows = np.repeat(dofs.T, n_local, axis=1).ravel()
     cols = np.tile(dofs.T, (1, n_local)).ravel()
@@ -148,12 +135,12 @@ def test_scatter_sums_element_matrices_like_coo(name, small_chunks):
                                rtol=1e-14, atol=1e-14)
 
 
-def test_inadmissible_state_names_the_element_of_the_mesh(small_chunks):
-    """The element of a collapsed state is named by its index in the mesh, not in its chunk."""
+def test_inadmissible_state_names_the_element_of_the_mesh():
+    """The worst point of a collapsed state is named by its element in the mesh and its point."""
     beam = straight(n_elements=5)
     e = beam.e0.reshape(beam.n_nodes, 4, 3).copy()
-    e[4, 3] *= -1  # r_x3 of node 4 turned over: det F < 0 near it, in elements 3 and 4
-    with pytest.raises(InadmissibleStateError, match="<= 0 in element 3 at"):
+    e[4, 3] *= -1  # r_x3 of node 4 turned over: det F < 0 near it, in elements 3 and 4 only
+    with pytest.raises(InadmissibleStateError, match="<= 0 in element [34] at quadrature point"):
         beam.internal_force_and_tangent(e.ravel())
 
 

@@ -45,11 +45,17 @@ def test_tangent_matches_central_differences(solid):
         np.testing.assert_allclose(column, K[:, j], atol=1e-7 * np.abs(K).max())
 
 
-def test_structured_fast_path_reproduces_forms_on_hex2(solid):
-    """The fast kernel only needs the Dofs, the mapping and a rule: it also runs on Hex2."""
-    from ancf_fem.model.assembly import StructuredAssembler
-    e = solid.project(lambda x: x) + 0.05 * np.random.default_rng(4).standard_normal(solid.N)
-    assembler = StructuredAssembler(solid.dofs, solid.mapping, [(LAW, (solid.X, solid.W))])
+def test_compiled_kernel_reproduces_forms_on_hex2(solid):
+    """The kernels only need the element DOFs, the reference nodal positions and a rule: they
+    also run on a bare Hex2 basis."""
+    from ancf_fem.mapping import nodal_vectors
+    from ancf_fem.model.continuum_assembly import ContinuumAssembler
+    e0 = solid.project(lambda x: x)
+    e = e0 + 0.05 * np.random.default_rng(4).standard_normal(solid.N)
+    n_elements = solid.mesh.t.shape[1]
+    assembler = ContinuumAssembler(solid.element_dofs, solid.N,
+                                   nodal_vectors(e0, solid.element_dofs, 27), np.ones(n_elements),
+                                   [(LAW, (solid.X, solid.W), solid.elem.elem)])
     f, K = assembler.internal_force_and_tangent(e)
     K_forms = asm(forms.tangent(LAW), solid, position=solid.interpolate(e))
     f_forms = internal_force(solid, e)

@@ -286,7 +286,7 @@ def test_clamped_reference_tangent_is_positive_definite(name):
     n_section >= 2, integrates the slope energies exactly): the element keeps its six
     rigid-body modes and gains no negative one."""
     beam = BEAMS[name]
-    element = inertia(beam.assembler.element_tangents(beam.e0, elements=[0])[1][0])
+    element = inertia(beam.assembler.element_tangent(beam.e0, 0))
     assert (element.negative, element.zero) == (0, 6)
     K = beam.internal_force_and_tangent(beam.e0)[1].toarray()
     free = free_coordinates(beam, clamp(beam, 0))

@@ -45,6 +45,8 @@ class ElementBeamANCF3243(ElementBeamANCF):
     minimum_rule = (3, 2)
     #: The axial points where the interpolation of the section gradients is exact, with weights.
     nodal_rule = (np.array([0.0, 1.0]), np.array([0.5, 0.5]))
+    #: Power p_i of the element length l in s_i: s_i = l^p_i s_i(l = 1) (the slope functions s2, s6).
+    length_powers = (0, 1, 0, 0, 0, 1, 0, 0)
 
     def shape_function(self, i, X, lengths):
         """Value of s_{i+1} and its derivatives with respect to (xi, x2, x3).

@@ -55,6 +55,8 @@ class ElementBeamANCF3333(ElementBeamANCF):
     minimum_rule = (2, 2)
     #: The three nodes with the Lobatto (Simpson) weights: exact for cubics in xi.
     nodal_rule = (np.array([0.0, 0.5, 1.0]), np.array([1.0, 4.0, 1.0]) / 6)
+    #: Power p_i of the element length l in s_i: none of the Lagrange functions carries l.
+    length_powers = (0,) * 9
 
     def shape_function(self, i, X, lengths):
         """Value of s_{i+1} and its derivatives with respect to (xi, x2, x3).

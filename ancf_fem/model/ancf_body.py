@@ -20,6 +20,7 @@ from skfem.assembly import Dofs
 
 from .. import forms
 from ..validation import float_array, real, vector, vector3
+from .chunked_assembly import assemble_in_chunks, uniform_field, vector_matrix
 from .constraints import node_index
 
 
@@ -105,31 +106,43 @@ class ANCFBody:
     def mass_matrix(self):
         """Constant mass matrix int rho S^T S, kron(M_scalar, I_dim) on the scalar basis (exact rule)."""
         if self._mass is None:
-            scalar = self._basis(self._mass_quadrature(), self.scalar_element)
-            M = asm(forms.mass(self.mass_density), scalar)
-            self._mass = sp.csr_matrix(sp.kron(M, sp.identity(self.dim)))
+            M = assemble_in_chunks(forms.mass(self.mass_density), self._scalar_basis_of(
+                self._mass_quadrature()), self.mesh.t.shape[1])
+            self._mass = vector_matrix(M, self.dim)
         return self._mass
+
+    def _scalar_basis_of(self, quadrature):
+        """A function of element indices returning the scalar basis of those elements on ``quadrature``."""
+        return lambda elements: self._basis(quadrature, self.scalar_element, elements=elements)
+
+    def _uniform(self, vector):
+        """Coordinates of the uniform field ``vector``: it on every position, 0 on the gradients."""
+        return uniform_field(vector, self.n_dofs // self.node_size, self.node_size)
 
     def gravity(self, g):
         """Generalized gravity force int rho S^T g for the acceleration ``g`` (3 components).
 
-        A planar body lies in the x-y plane: g must have no z component.
+        Computed as M u_g with the coordinates u_g of the uniform field g
+        (S u_g = g everywhere), exact with the mass rule. A planar body lies in
+        the x-y plane: g must have no z component.
         """
         g = vector3("g", g)
         if self.dim == 2 and g[2] != 0:
             raise ValueError(f"g: expected no z component for a planar body (it lies in the x-y "
                              f"plane), got {tuple(g)}")
-        return asm(forms.gravity(self.mass_density, g[:self.dim]),
-                   self._basis(self._mass_quadrature()))
+        return self.mass_matrix() @ self._uniform(g[:self.dim])
 
     def line_load(self, q):
         """Generalized force int q . S dx of a dead force ``q`` per unit length along the centreline.
 
         ``dx`` is the reference arc length (the mesh coordinate); a beam
-        carries the load at the section centre.
+        carries the load at the section centre. Computed as the centreline's
+        unit mass matrix applied to the uniform field q.
         """
-        return asm(forms.distributed_force(self._vector("q", q)),
-                   self._basis(self._line_quadrature()))
+        q = self._vector("q", q)
+        M = assemble_in_chunks(forms.mass(1.0), self._scalar_basis_of(self._line_quadrature()),
+                               self.mesh.t.shape[1])
+        return vector_matrix(M, self.dim) @ self._uniform(q)
 
     # The elastic terms ----------------------------------------------------------------------
 

@@ -20,7 +20,6 @@ import warnings
 
 import numpy as np
 import scipy.sparse as sp
-from skfem import asm
 
 from .. import forms
 from ..errors import PoissonLockingWarning
@@ -31,7 +30,8 @@ from ..quadrature import (axial_gauss, beam_quadrature, centreline_quadrature, m
 from ..stability import inertia
 from ..validation import positive
 from .ancf_body import ANCFBody
-from .assembly import StructuredAssembler
+from .assembly import assemble_elastic_forms
+from .continuum_assembly import ContinuumAssembler
 from .constraints import node_index
 from .thermal import temperature_at
 
@@ -83,8 +83,9 @@ class ContinuumBeam(ANCFBody):
         ``transverse="nodal"`` the transverse rows of the full-section law
         (E22, E33, 2 E23 in 3D; E22 in the plane) move to the element's nodal
         rule. A rule that leaves zero-energy modes is refused. The assembler
-        works from the scalar element alone; the vector bases of :attr:`basis`
-        and :attr:`terms` are built when first used.
+        (:class:`~ancf_fem.model.continuum_assembly.ContinuumAssembler`, the
+        compiled kernels) works from the scalar element alone; the vector
+        bases of :attr:`basis` and :attr:`terms` are built when first used.
         """
         full = beam_quadrature(self.section, n_axial, n_section)
         E, nu = self.material.E, self.material.nu
@@ -116,11 +117,13 @@ class ContinuumBeam(ANCFBody):
         self._thermal_strains = [None] * len(laws)
         self.temperature_change = 0.0
         limit = E / (3 * np.sqrt(3))  # min of the uniaxial SVK stress E l (l^2 - 1) / 2
-        self.assembler = StructuredAssembler(
-            self.dofs, self.mapping, laws, frame=self.mapping.frame, inadmissible_note=(
-            "; a St. Venant-Kirchhoff type material carries at most E / (3 sqrt 3) = "
-            f"{limit:.3g} Pa of uniaxial compression ({limit * self.section.area:.3g} N on this "
-            "section): beyond it no admissible equilibrium exists"))
+        self.assembler = ContinuumAssembler(
+            self.dofs.element_dofs, self.dofs.N, self.mapping.nodal, self.mapping.lengths,
+            [(law, quadrature, self.scalar_element) for law, quadrature in laws],
+            inadmissible_note=(
+                "; a St. Venant-Kirchhoff type material carries at most E / (3 sqrt 3) = "
+                f"{limit:.3g} Pa of uniaxial compression ({limit * self.section.area:.3g} N on "
+                "this section): beyond it no admissible equilibrium exists"))
         self._check_rule(n_axial, n_section)
 
     @functools.cached_property
@@ -157,10 +160,10 @@ class ContinuumBeam(ANCFBody):
         """
         alpha = self.material.thermal_expansion
         self.temperature_change = change
-        for k, ((_, quadrature), term) in enumerate(zip(self.rules, self.assembler.terms)):
+        for k, (_, quadrature) in enumerate(self.rules):
             theta = alpha * temperature_at(change, self._basis(quadrature, self.scalar_element))
             self._thermal_strains[k] = theta
-            term.thermal = theta[..., None, None]
+            self.assembler.set_thermal_strain(k, theta)
 
     def _check_reference_geometry(self, tolerance):
         """e0 against the mesh: unit nodal gradients, centreline arc length = element length.
@@ -197,7 +200,7 @@ class ContinuumBeam(ANCFBody):
         motions (6 in 3D, 3 in the plane).
         """
         rigid = self.dim * (self.dim + 1) // 2
-        K = self.assembler.element_tangents(self._e0, elements=[0])[1][0]
+        K = self.assembler.element_tangent(self._e0, 0)
         extra = inertia(K).zero - rigid
         if extra > 0:
             minimum = self.scalar_element.minimum_rule
@@ -226,6 +229,17 @@ class ContinuumBeam(ANCFBody):
             return np.vstack([[xi], np.zeros((self.dim - 1, 1))])
         return np.vstack([[xi], np.reshape(self.section.section_point(section_point), (-1, 1))])
 
+    def form_terms(self):
+        """(law, vector basis, fixed keywords: frame and thermal strain) of each elastic term.
+
+        The stock form assembly of the terms
+        (:func:`~ancf_fem.model.assembly.assemble_elastic_forms`), the
+        reference of the compiled kernels; the bases are built on first use.
+        """
+        return [(law, basis, {"frame": frame,
+                              **({} if theta is None else {"thermal_strain": theta})})
+                for (law, basis, frame), theta in zip(self.terms, self._thermal_strains)]
+
     def assemble_forms(self, e, previous=None):
         """Internal force and tangent of ``terms`` by scikit-fem's stock assembly (reference path).
 
@@ -233,20 +247,8 @@ class ContinuumBeam(ANCFBody):
         tangent, as :meth:`discrete_gradient_force_and_tangent`.
         """
         e = self._coordinates(e)
-        force, tangent = forms.internal_force, forms.tangent
-        if previous is not None:
-            previous = self._coordinates(previous, "previous")
-            force, tangent = forms.discrete_gradient_force, forms.discrete_gradient_tangent
-        f, K = 0.0, 0.0
-        for (law, basis, frame), theta in zip(self.terms, self._thermal_strains):
-            keywords = {"position": basis.interpolate(e), "frame": frame}
-            if theta is not None:
-                keywords["thermal_strain"] = theta
-            if previous is not None:
-                keywords["previous"] = basis.interpolate(previous)
-            f = f + asm(force(law), basis, **keywords)
-            K = K + asm(tangent(law), basis, **keywords)
-        return f, K
+        previous = None if previous is None else self._coordinates(previous, "previous")
+        return assemble_elastic_forms(self.form_terms(), e, previous)
 
     def positions(self, e, X):
         """Positions at local points ``X`` (rows as the element's) in every element: (d, n_elements, n_points)."""

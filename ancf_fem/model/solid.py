@@ -3,21 +3,24 @@
 The coordinates of ``ElementVector(ElementHex2())`` (or any vector Lagrange
 element) on a 3D mesh are absolute nodal positions, like the position
 coordinates of ANCF elements; the elastic forms of :mod:`ancf_fem.forms` and
-the structured fast path assemble on it unchanged (the fast path from the
-scalar element alone).
+the compiled continuum kernels (:mod:`ancf_fem.model.continuum_assembly`)
+assemble on it unchanged (the kernels from the scalar element alone).
 """
 
 import functools
 
 import numpy as np
 import scipy.sparse as sp
-from skfem import Basis, ElementHex2, ElementVector, MeshHex, asm
+from skfem import Basis, ElementHex2, ElementVector, MeshHex
 from skfem.assembly import Dofs
 from skfem.quadrature import get_quadrature
 
 from .. import forms
+from ..mapping import nodal_vectors
 from ..validation import instance, positive_int, vector3
-from .assembly import StructuredAssembler
+from .assembly import assemble_elastic_forms
+from .chunked_assembly import assemble_in_chunks, uniform_field, vector_matrix
+from .continuum_assembly import ContinuumAssembler
 from .material import Material
 from .thermal import temperature_at
 
@@ -34,7 +37,7 @@ class SolidBody:
     quadrature order of scikit-fem's default rule (4 is exact for the Hex2
     mass matrix on parallelepipeds). The reference coordinates are the nodal
     positions of the mesh. The vector basis :attr:`basis` is built on first
-    use (mass, gravity, the stock forms); the fast path needs none.
+    use (the stock forms); the kernels, the mass matrix and gravity need none.
     """
 
     def __init__(self, mesh, material, element=None, intorder=4, law="svk"):
@@ -53,8 +56,11 @@ class SolidBody:
         self._e0.flags.writeable = False
         self.law = (forms.st_venant_kirchhoff(material.E, material.nu) if law == "svk"
                     else forms.NeoHookean(material.E, material.nu))
-        self.assembler = StructuredAssembler(self.dofs, mesh.mapping(),
-                                             [(self.law, self.quadrature)])
+        n_elements, n_scalar = mesh.t.shape[1], self.element.elem.doflocs.shape[0]
+        self.assembler = ContinuumAssembler(
+            self.dofs.element_dofs, self.dofs.N,
+            nodal_vectors(self._e0, self.dofs.element_dofs, n_scalar), np.ones(n_elements),
+            [(self.law, self.quadrature, self.element.elem)])
         self.thermal_strain = None
         self.temperature_change = 0.0
         self._mass = None
@@ -87,7 +93,7 @@ class SolidBody:
         self.temperature_change = change
         scalar = Basis(self.mesh, self.element.elem, quadrature=self.quadrature)
         self.thermal_strain = self.material.thermal_expansion * temperature_at(change, scalar)
-        self.assembler.terms[0].thermal = self.thermal_strain[..., None, None]
+        self.assembler.set_thermal_strain(0, self.thermal_strain)
 
     @property
     def n_dofs(self):
@@ -99,30 +105,51 @@ class SolidBody:
         return self._e0
 
     def mass_matrix(self):
-        """Constant mass matrix int rho u . v dV (CSR)."""
+        """Constant mass matrix int rho u . v dV (CSR): kron(M_scalar, I_3) on the scalar basis."""
         if self._mass is None:
-            self._mass = sp.csr_matrix(asm(forms.mass(self.material.rho), self.basis))
+            M = assemble_in_chunks(forms.mass(self.material.rho), lambda elements: Basis(
+                self.mesh, self.element.elem, quadrature=self.quadrature, elements=elements),
+                self.mesh.t.shape[1])
+            self._mass = vector_matrix(M, 3)
         return self._mass
 
     def gravity(self, g):
-        """Generalized gravity force int rho g . v dV."""
-        return asm(forms.gravity(self.material.rho, vector3("g", g)), self.basis)
+        """Generalized gravity force int rho g . v dV: M applied to the uniform field g."""
+        return self.mass_matrix() @ uniform_field(vector3("g", g), self.n_dofs // 3, 3)
+
+    def form_terms(self):
+        """[(law, vector basis, fixed keywords: the thermal strain)]: the stock form assembly.
+
+        The reference of the compiled kernels
+        (:func:`~ancf_fem.model.assembly.assemble_elastic_forms`); builds
+        :attr:`basis` on first use.
+        """
+        keywords = {} if self.thermal_strain is None else {"thermal_strain": self.thermal_strain}
+        return [(self.law, self.basis, keywords)]
+
+    def assemble_forms(self, e, previous=None):
+        """Internal force and tangent by scikit-fem's stock assembly of the forms (reference path).
+
+        With ``previous`` (e_n): the discrete gradient and its tangent.
+        """
+        previous = None if previous is None else np.asarray(previous, dtype=float)
+        return assemble_elastic_forms(self.form_terms(), np.asarray(e, dtype=float), previous)
 
     def internal_force(self, e):
-        """Internal force (structured fast path)."""
+        """Internal force (compiled kernels)."""
         return self.assembler.internal_force(np.asarray(e, dtype=float))
 
     def internal_force_and_tangent(self, e):
-        """Internal force and tangent (structured fast path)."""
+        """Internal force and tangent (compiled kernels)."""
         return self.assembler.internal_force_and_tangent(np.asarray(e, dtype=float))
 
     def discrete_gradient_force_and_tangent(self, previous, e):
-        """Energy-conserving force f(e_n, e) and its tangent d f / d e (structured fast path)."""
+        """Energy-conserving force f(e_n, e) and its tangent d f / d e (compiled kernels)."""
         return self.assembler.discrete_gradient_force_and_tangent(
             np.asarray(previous, dtype=float), np.asarray(e, dtype=float))
 
     def strain_energy(self, e):
-        """Elastic strain energy (fast path; :func:`forms.strain_energy` is the reference)."""
+        """Elastic strain energy (compiled kernels; :func:`forms.strain_energy` is the reference)."""
         return self.assembler.strain_energy(np.asarray(e, dtype=float))
 
     def point_rows(self, node):

@@ -40,6 +40,7 @@ from scipy.linalg import LinAlgError, cholesky, solve_triangular
 from tqdm import tqdm
 
 from ..errors import InadmissibleStateError
+from ..threads import with_blas_thread_policy
 from ..validation import instance, number_in, positive, positive_int, real, vector
 from .dynamics_result import DynamicsResult
 from .problem import DynamicProblem
@@ -253,6 +254,7 @@ def _check_problem(problem) -> int:
     return n
 
 
+@with_blas_thread_policy
 def integrate_explicit(problem: DynamicProblem, q0, v0, t_end: float, *,
                        method: str = "DOP853", rtol: float = 1e-8, atol=None,
                        t0: float | None = None, max_step: float | None = None,

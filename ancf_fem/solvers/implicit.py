@@ -25,6 +25,7 @@ from scipy.sparse.linalg import LinearOperator, onenormest, splu
 from tqdm import tqdm
 
 from ..errors import InadmissibleStateError
+from ..threads import with_blas_thread_policy
 from ..validation import instance, number_in, positive, positive_int, real, vector
 from .dynamics_result import Checkpoint, DynamicsResult
 from .energy_conserving import EnergyConserving, EnergyConservingStep
@@ -154,6 +155,7 @@ class _Recorder:
                               **outcome)
 
 
+@with_blas_thread_policy
 def integrate(problem: DynamicProblem, q0, v0, t_end: float, h: float, *,
               t0: float | None = None, scheme: Scheme | EnergyConserving | None = None,
               adaptive: bool = False, newton: str = "full",

@@ -87,6 +87,7 @@ import scipy.sparse as sp
 from scipy.linalg import LinAlgError, eigh
 from scipy.sparse.linalg import eigsh
 
+from ..threads import with_blas_thread_policy
 from ..validation import number_in, positive_int, real
 
 __all__ = ["DENSE_LIMIT", "SHIFT_FRACTION", "ZERO_TOL", "ModalResult", "modal_analysis"]
@@ -154,6 +155,7 @@ class ModalResult:
         return int(np.count_nonzero(self.angular_frequencies < 0))
 
 
+@with_blas_thread_policy
 def modal_analysis(problem, q, n_modes, t=0.0, *, shift=None, method="auto", zero_tol=ZERO_TOL):
     """The ``n_modes`` lowest modes of K phi = omega^2 M phi about the state ``q``.
 

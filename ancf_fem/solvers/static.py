@@ -22,6 +22,7 @@ import scipy.sparse as sp
 from ..errors import (ConvergenceError, InadmissibleStateError, UnconstrainedModesError,
                      UnstableEquilibriumError)
 from ..stability import Inertia, inertia, zero_modes
+from ..threads import with_blas_thread_policy
 from ..validation import number_in, positive_int, vector
 from .sparse_lu import OrderedLU
 from .timing import Stopwatch
@@ -288,6 +289,7 @@ def _growth(iterations: int, desired_iterations: int, max_growth: float) -> floa
     return min(max(desired_iterations / iterations, 1.0), max_growth)
 
 
+@with_blas_thread_policy
 def solve_static(assemble: Assemble, e_start, free, f_ext, *,
                  state_load: Assemble | None = None, initial_step: float = 1.0, min_step: float = 1e-4,
                  max_step: float = 1.0, max_iterations: int = 25,

@@ -507,7 +507,7 @@ def profile_ours(n_elements, t_end, h) -> dict:
     result = _integrate_ours(reduced, h, t_end, n_steps)
     profile.disable()
     stats = pstats.Stats(profile).stats
-    total = _cumulative(stats, "solvers/implicit.py", "integrate")
+    total = max(v[3] for v in stats.values())  # the outermost call: integrate under the thread policy
     phases = {
         "reduced force and tangent: T^T f, T^T K T (ReducedSystem.forces)":
             _cumulative(stats, "model/reduced_system.py", "forces"),

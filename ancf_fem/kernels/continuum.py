@@ -1,0 +1,475 @@
+"""Compiled continuum kernels: internal force, tangent, energy, discrete gradient and damping.
+
+One kernel serves every body whose position field is r = sum_i s_i x_i with
+scalar functions s_i and nodal d-vectors x_i (d = 3, or 2 in the plane): the
+fully parameterized beams 3243, 3333, 2232 and the Lagrange solids. It
+integrates the forms of :mod:`ancf_fem.forms.elasticity` and
+:mod:`ancf_fem.forms.damping` element by element, point by point:
+
+    F = sum_i x_i (x) g_i,  E = (F^T F - I)/2 - theta I,  S = law(E),
+    f_ia = sum_q dx (F S g_i)_a,
+    K_(ia)(jb) = sum_q dx [B_ia . D B_jb + delta_ab g_i . S g_j],
+
+with g_i = grad_X s_i and B[v, (i, a)] = dE_v/dx_ia the strain matrix
+(dE = sym(F^T (e_a (x) g_i)), engineering shear). The material gradients are
+not stored: at each point the kernel rebuilds the reference Jacobian
+DF = sum_i x0_i (x) ds_i/dxi from the reference nodal vectors x0 and the local
+derivatives of the reference functions, and g_i = DF^-T ds_i/dxi (rotated
+into the beam frame Q, Gram-Schmidt of the columns of DF, for a local law:
+Q^T g_i), dx = |det DF| w. The local derivatives are those of the element of
+unit length times l^p_i (the Hermite slope functions carry the element length
+l, ``powers`` p_i = 1; Lagrange functions p_i = 0), so one table per rule
+serves every element: memory per element is its nodal vectors, not its points.
+
+Element vectors and matrices go straight into a global vector and into the
+CSR values of a fixed pattern (:class:`~ancf_fem.kernels.pattern.Pattern`):
+``f[dofs[t, i]] += f_e[i]`` and ``data[positions[t, i, j]] += K_e[i, j]``, so
+several terms (and bodies) add into one array. A point with det F <= 0 (or
+NaN), or outside the law's domain, is skipped and reported in ``info`` =
+(smallest det F, element, point): the caller raises.
+"""
+
+import numpy as np
+from numba import njit
+
+from .dense import determinant, invert
+from .laws import LINEAR, energy_density, stress_and_moduli, voigt_pair
+
+#: Modes of :func:`internal_forces`: the force, the force and its tangent, the discrete gradient.
+FORCE, FORCE_AND_TANGENT, DISCRETE_GRADIENT = 0, 1, 2
+
+
+@njit(cache=True)
+def material_gradients(x0, t, dN, q, scale, local, G, DF, inverse, M, Q):
+    """g_i = grad_X s_i (into G (d, n)) at point q of element t; returns |det DF|.
+
+    ``x0`` (t, n, d) reference nodal vectors, ``dN`` (q, d, n) local
+    derivatives of the unit-length functions, ``scale`` (n,) l^p_i of element
+    t. With ``local`` the gradients are in the frame Q of the reference:
+    Q^T g_i. DF, inverse, M, Q (d, d) are scratch space: the point loops
+    neither allocate nor take views (each view costs reference counting).
+    """
+    dim, n = G.shape
+    for a in range(dim):
+        for b in range(dim):
+            total = 0.0
+            for i in range(n):
+                total += x0[t, i, a] * scale[i] * dN[q, b, i]
+            DF[a, b] = total
+    det = invert(DF, inverse)
+    # g_i = M ds_i/dxi with M = DF^-T, or Q^T DF^-T
+    if local:
+        _frame(DF, Q)
+        for a in range(dim):
+            for c in range(dim):
+                total = 0.0
+                for b in range(dim):
+                    total += Q[b, a] * inverse[c, b]
+                M[a, c] = total
+    else:
+        for a in range(dim):
+            for c in range(dim):
+                M[a, c] = inverse[c, a]
+    for i in range(n):
+        for a in range(dim):
+            total = 0.0
+            for c in range(dim):
+                total += M[a, c] * dN[q, c, i]
+            G[a, i] = total * scale[i]
+    return abs(det)
+
+
+@njit(cache=True)
+def _frame(DF, Q):
+    """Q = [t, n2, n3]: t along DF e_1, n2 the part of DF e_2 normal to t, n3 = t x n2 (3D)."""
+    dim = DF.shape[0]
+    norm = 0.0
+    for a in range(dim):
+        norm += DF[a, 0] ** 2
+    norm = np.sqrt(norm)
+    projection = 0.0
+    for a in range(dim):
+        Q[a, 0] = DF[a, 0] / norm
+        projection += DF[a, 1] * Q[a, 0]
+    norm = 0.0
+    for a in range(dim):
+        Q[a, 1] = DF[a, 1] - projection * Q[a, 0]
+        norm += Q[a, 1] ** 2
+    norm = np.sqrt(norm)
+    for a in range(dim):
+        Q[a, 1] /= norm
+    if dim == 3:
+        Q[0, 2] = Q[1, 0] * Q[2, 1] - Q[2, 0] * Q[1, 1]
+        Q[1, 2] = Q[2, 0] * Q[0, 1] - Q[0, 0] * Q[2, 1]
+        Q[2, 2] = Q[0, 0] * Q[1, 1] - Q[1, 0] * Q[0, 1]
+
+
+@njit(cache=True)
+def _gather(e, dofs, t, x):
+    """Nodal vectors x (n, d) of element t: x[i, a] = e[dofs[t, i d + a]]."""
+    n, dim = x.shape
+    for i in range(n):
+        for a in range(dim):
+            x[i, a] = e[dofs[t, i * dim + a]]
+
+
+@njit(cache=True)
+def _gradient(x, G, F):
+    """F = sum_i x_i (x) g_i (d, d)."""
+    n, dim = x.shape
+    for a in range(dim):
+        for b in range(dim):
+            total = 0.0
+            for i in range(n):
+                total += x[i, a] * G[b, i]
+            F[a, b] = total
+
+
+@njit(cache=True)
+def _strain(F, theta, E):
+    """E = (F^T F - I)/2 - theta I."""
+    dim = F.shape[0]
+    for p in range(dim):
+        for r in range(dim):
+            total = 0.0
+            for a in range(dim):
+                total += F[a, p] * F[a, r]
+            E[p, r] = 0.5 * total - ((0.5 + theta) if p == r else 0.0)
+
+
+@njit(cache=True)
+def _tensor(S_voigt, S):
+    """The symmetric tensor S (d, d) of the Voigt vector S_voigt."""
+    dim = S.shape[0]
+    for v in range(S_voigt.shape[0]):
+        p, r = voigt_pair(dim, v)
+        S[p, r] = S[r, p] = S_voigt[v]
+
+
+@njit(cache=True)
+def _strain_matrix(G, F, B):
+    """B[v, (i, a)] = dE_v/dx_ia = F_ap g_ri + F_ar g_pi (p != r) for the Voigt pair v = (p, r)."""
+    dim, n = G.shape
+    for v in range(B.shape[0]):
+        p, r = voigt_pair(dim, v)
+        for i in range(n):
+            for a in range(dim):
+                value = F[a, p] * G[r, i]
+                if p != r:
+                    value += F[a, r] * G[p, i]
+                B[v, i * dim + a] = value
+
+
+@njit(cache=True)
+def _add_force(F, S, G, weight, f_e, P):
+    """f_e[(i, a)] += weight (F S g_i)_a (P (d, d) scratch)."""
+    dim, n = G.shape
+    for a in range(dim):
+        for b in range(dim):
+            total = 0.0
+            for c in range(dim):
+                total += F[a, c] * S[c, b]
+            P[a, b] = weight * total
+    for i in range(n):
+        for a in range(dim):
+            total = 0.0
+            for b in range(dim):
+                total += P[a, b] * G[b, i]
+            f_e[i * dim + a] += total
+
+
+@njit(cache=True)
+def _add_material(B_left, DB, rows, K_e):
+    """K_e += B_left^T DB over the Voigt ``rows`` where DB is not zero.
+
+    Outer products row by row of B_left and DB: the innermost loop runs along
+    a row of K_e and vectorizes (measured 2-3 times faster than exploiting
+    the symmetry with rows of varying length).
+    """
+    n = K_e.shape[0]
+    for k in range(rows.shape[0]):
+        v = rows[k]
+        B_v, DB_v = B_left[v], DB[v]
+        for row in range(n):
+            b = B_v[row]
+            K_row = K_e[row]
+            for column in range(n):
+                K_row[column] += b * DB_v[column]
+
+
+@njit(cache=True)
+def _times_moduli(D, B, rows, weight, DB):
+    """DB[v] = weight sum_w D[v, w] B[w] for the Voigt ``rows`` v (the other rows of D are zero)."""
+    n_voigt, n_local = B.shape
+    for k in range(rows.shape[0]):
+        v = rows[k]
+        for column in range(n_local):
+            DB[v, column] = 0.0
+        for w in range(n_voigt):
+            d = D[v, w]
+            if d != 0.0:
+                for column in range(n_local):
+                    DB[v, column] += weight * d * B[w, column]
+
+
+@njit(cache=True)
+def _nonzero_rows(D):
+    """The rows of D with a nonzero entry (all rows of a law whose moduli change per point)."""
+    count = 0
+    rows = np.empty(D.shape[0], dtype=np.int64)
+    for v in range(D.shape[0]):
+        for w in range(D.shape[1]):
+            if D[v, w] != 0.0:
+                rows[count] = v
+                count += 1
+                break
+    return rows[:count]
+
+
+@njit(cache=True)
+def _add_geometric(G, S, weight, K_e, SG, H):
+    """K_e[(i, a), (j, a)] += weight g_i . S g_j (SG (d, n) and H (n, n) scratch)."""
+    dim, n = G.shape
+    for p in range(dim):
+        for j in range(n):
+            total = 0.0
+            for r in range(dim):
+                total += S[p, r] * G[r, j]
+            SG[p, j] = weight * total
+    H[:, :] = 0.0
+    for p in range(dim):
+        G_p, SG_p = G[p], SG[p]
+        for i in range(n):
+            g = G_p[i]
+            H_i = H[i]
+            for j in range(n):
+                H_i[j] += g * SG_p[j]
+    for i in range(n):
+        for j in range(n):
+            for a in range(dim):
+                K_e[i * dim + a, j * dim + a] += H[i, j]
+
+
+@njit(cache=True)
+def _scale(lengths, powers, t, scale):
+    """l_t^p_i of element t for every function i."""
+    for i in range(scale.shape[0]):
+        scale[i] = lengths[t] ** powers[i]
+
+
+@njit(cache=True)
+def _report(info, det, t, q):
+    """Keep the worst inadmissible point in ``info`` (NaN before any negative value)."""
+    worse = np.isnan(det) or (not np.isnan(info[0]) and det < info[0])
+    if info[1] < 0 or worse:
+        info[0], info[1], info[2] = det, t, q
+
+
+@njit(cache=True)
+def _scatter(dofs, positions, t, f_e, K_e, f, data, tangent):
+    """f[dofs[t, i]] += f_e[i] and, if ``tangent``, data[positions[t, i, j]] += K_e[i, j]."""
+    n = f_e.shape[0]
+    for i in range(n):
+        f[dofs[t, i]] += f_e[i]
+    if tangent:
+        for i in range(n):
+            for j in range(n):
+                data[positions[t, i, j]] += K_e[i, j]
+
+
+@njit(cache=True)
+def internal_forces(mode, e, e_previous, dofs, positions, dN, W, powers, lengths, x0, local,
+                    theta, kind, params, f, data, info):
+    """Internal force (and tangent) of one elastic term of a body, added into ``f`` and ``data``.
+
+    ``mode``: :data:`FORCE`, :data:`FORCE_AND_TANGENT`, or :data:`DISCRETE_GRADIENT`
+    (f(e_n, e) = int (F_m S_a) : grad v with F_m = (F_n + F)/2, S_a = D (E_n + E)/2
+    of the linear law and its derivative in e, which carries the factor 1/2: Simo and
+    Tarnow 1992; ``e_previous`` = e_n, unused otherwise). ``e`` (n_dofs,), ``dofs``
+    (t, n_local), ``positions`` (t, n_local, n_local), ``dN`` (q, d, n) the local
+    derivatives of the unit-length functions at the rule's points, ``W`` (q,) its
+    weights, ``powers`` (n,), ``lengths`` (t,), ``x0`` (t, n, d), ``local`` the law
+    acts in the beam frame, ``theta`` (t, q) the thermal strain or an empty (0, 0)
+    array, the law (``kind``, ``params``) of :mod:`ancf_fem.kernels.laws`. ``info``
+    (3,) returns (det F, element, point) of the worst inadmissible point (element -1
+    if none).
+    """
+    n_elements, n_points = dofs.shape[0], W.shape[0]
+    dim, n = dN.shape[1], dN.shape[2]
+    n_local, n_voigt = n * dim, 3 if dim == 2 else 6
+    tangent = mode != FORCE
+    factor = 0.5 if mode == DISCRETE_GRADIENT else 1.0
+    thermal = theta.shape[0] > 0
+    x, x_previous, scale = np.empty((n, dim)), np.empty((n, dim)), np.empty(n)
+    G = np.empty((dim, n))
+    F, F_previous, F_left = np.empty((dim, dim)), np.empty((dim, dim)), np.empty((dim, dim))
+    E, E_previous, S = np.empty((dim, dim)), np.empty((dim, dim)), np.zeros((dim, dim))
+    S_voigt, D = np.empty(n_voigt), np.empty((n_voigt, n_voigt))
+    B, B_left, DB = np.empty((n_voigt, n_local)), np.empty((n_voigt, n_local)), np.empty(
+        (n_voigt, n_local))
+    f_e, K_e = np.empty(n_local), np.empty((n_local, n_local))
+    DF, inverse, M, Q = np.empty((dim, dim)), np.empty((dim, dim)), np.empty((dim, dim)), np.empty(
+        (dim, dim))
+    SG, H = np.empty((dim, n)), np.empty((n, n))
+    linear = kind == LINEAR
+    if linear:  # constant moduli: D once, and only its nonzero rows in the products
+        stress_and_moduli(kind, params, np.zeros((dim, dim)), S_voigt, D, True)
+        rows = _nonzero_rows(D)
+    else:
+        rows = np.arange(n_voigt)
+    info[0], info[1], info[2] = np.inf, -1.0, -1.0
+    for t in range(n_elements):
+        _gather(e, dofs, t, x)
+        if mode == DISCRETE_GRADIENT:
+            _gather(e_previous, dofs, t, x_previous)
+        _scale(lengths, powers, t, scale)
+        f_e[:] = 0.0
+        if tangent:
+            K_e[:, :] = 0.0
+        for q in range(n_points):
+            dx = material_gradients(x0, t, dN, q, scale, local, G, DF, inverse, M, Q) * W[q]
+            _gradient(x, G, F)
+            det = determinant(F)
+            if not det > 0:
+                _report(info, det, t, q)
+                continue
+            theta_q = theta[t, q] if thermal else 0.0
+            _strain(F, theta_q, E)
+            if mode == DISCRETE_GRADIENT:
+                _gradient(x_previous, G, F_previous)
+                _strain(F_previous, theta_q, E_previous)
+                for a in range(dim):
+                    for b in range(dim):
+                        E[a, b] = 0.5 * (E[a, b] + E_previous[a, b])
+                        F_left[a, b] = 0.5 * (F[a, b] + F_previous[a, b])
+            else:
+                F_left[:, :] = F
+            if not stress_and_moduli(kind, params, E, S_voigt, D, tangent and not linear):
+                _report(info, det, t, q)
+                continue
+            _tensor(S_voigt, S)
+            _add_force(F_left, S, G, dx, f_e, M)
+            if not tangent:
+                continue
+            _strain_matrix(G, F, B)
+            if mode == DISCRETE_GRADIENT:
+                _strain_matrix(G, F_left, B_left)
+            _times_moduli(D, B, rows, factor * dx, DB)
+            _add_material(B_left if mode == DISCRETE_GRADIENT else B, DB, rows, K_e)
+            _add_geometric(G, S, factor * dx, K_e, SG, H)
+        _scatter(dofs, positions, t, f_e, K_e, f, data, tangent)
+
+
+@njit(cache=True)
+def strain_energy(e, dofs, dN, W, powers, lengths, x0, local, theta, kind, params, info):
+    """sum_q W(E_m) dx of one elastic term (arguments as :func:`internal_forces`)."""
+    n_elements, n_points = dofs.shape[0], W.shape[0]
+    dim, n = dN.shape[1], dN.shape[2]
+    thermal = theta.shape[0] > 0
+    x, scale, G = np.empty((n, dim)), np.empty(n), np.empty((dim, n))
+    F, E = np.empty((dim, dim)), np.empty((dim, dim))
+    DF, inverse, M, Q = np.empty((dim, dim)), np.empty((dim, dim)), np.empty((dim, dim)), np.empty(
+        (dim, dim))
+    info[0], info[1], info[2] = np.inf, -1.0, -1.0
+    energy = 0.0
+    for t in range(n_elements):
+        _gather(e, dofs, t, x)
+        _scale(lengths, powers, t, scale)
+        for q in range(n_points):
+            dx = material_gradients(x0, t, dN, q, scale, local, G, DF, inverse, M, Q) * W[q]
+            _gradient(x, G, F)
+            det = determinant(F)
+            if not det > 0:
+                _report(info, det, t, q)
+                continue
+            _strain(F, theta[t, q] if thermal else 0.0, E)
+            energy += energy_density(kind, params, E) * dx
+    return energy
+
+
+@njit(cache=True)
+def damping_forces(tangent, alpha, e, edot, dofs, positions, dN, W, powers, lengths, x0, local,
+                   voigt, f, data_K, data_C):
+    """Kelvin-Voigt force S_d = alpha D dE/dt of one term and its Jacobians, added in place.
+
+    With dE/dt = B(F) x' (engineering shear) per point:
+    f_d = sum dx B^T S_d, C = d f_d/d x' = sum alpha dx B^T D B (symmetric) and
+    K_d = d f_d/d x = sum alpha dx (D B)^T B(dF/dt) + (g S_d g^T) (x) I_d, the last two
+    from the F inside dE/dt and in F S_d (forms/damping.py). ``voigt`` is the law's
+    Voigt matrix D (n_v, n_v); with ``tangent`` False only f is written.
+    """
+    n_elements, n_points = dofs.shape[0], W.shape[0]
+    dim, n = dN.shape[1], dN.shape[2]
+    n_local, n_voigt = n * dim, voigt.shape[0]
+    x, xdot, scale = np.empty((n, dim)), np.empty((n, dim)), np.empty(n)
+    x_local = np.empty(n_local)
+    G, F, F_dot = np.empty((dim, n)), np.empty((dim, dim)), np.empty((dim, dim))
+    S, S_d, E_dot = np.zeros((dim, dim)), np.empty(n_voigt), np.empty(n_voigt)
+    B, B_dot, DB = (np.empty((n_voigt, n_local)), np.empty((n_voigt, n_local)),
+                    np.empty((n_voigt, n_local)))
+    f_e, K_e, C_e = np.empty(n_local), np.empty((n_local, n_local)), np.empty((n_local, n_local))
+    DF, inverse, M, Q = np.empty((dim, dim)), np.empty((dim, dim)), np.empty((dim, dim)), np.empty(
+        (dim, dim))
+    SG, H = np.empty((dim, n)), np.empty((n, n))
+    rows = _nonzero_rows(voigt)
+    for t in range(n_elements):
+        _gather(e, dofs, t, x)
+        _gather(edot, dofs, t, xdot)
+        for i in range(n):
+            for a in range(dim):
+                x_local[i * dim + a] = xdot[i, a]
+        _scale(lengths, powers, t, scale)
+        f_e[:] = 0.0
+        if tangent:
+            K_e[:, :] = 0.0
+            C_e[:, :] = 0.0
+        for q in range(n_points):
+            weight = alpha * material_gradients(x0, t, dN, q, scale, local, G, DF, inverse, M, Q) * W[q]
+            _gradient(x, G, F)
+            _strain_matrix(G, F, B)
+            for w in range(n_voigt):  # dE/dt = B x'
+                rate = 0.0
+                for column in range(n_local):
+                    rate += B[w, column] * x_local[column]
+                E_dot[w] = rate
+            for v in range(n_voigt):  # S_d = alpha dx D dE/dt
+                total = 0.0
+                for w in range(n_voigt):
+                    total += voigt[v, w] * E_dot[w]
+                S_d[v] = weight * total
+            for column in range(n_local):
+                total = 0.0
+                for v in range(n_voigt):
+                    total += B[v, column] * S_d[v]
+                f_e[column] += total
+            if not tangent:
+                continue
+            _times_moduli(voigt, B, rows, weight, DB)
+            _add_material(B, DB, rows, C_e)
+            _gradient(xdot, G, F_dot)
+            _strain_matrix(G, F_dot, B_dot)
+            for row in range(n_local):  # K_d += (D B)^T B(dF/dt)
+                for k in range(rows.shape[0]):
+                    v = rows[k]
+                    b = DB[v, row]
+                    for column in range(n_local):
+                        K_e[row, column] += b * B_dot[v, column]
+            _tensor(S_d, S)
+            _add_geometric(G, S, 1.0, K_e, SG, H)
+        _scatter(dofs, positions, t, f_e, K_e, f, data_K, tangent)
+        if tangent:
+            for i in range(n_local):
+                for j in range(n_local):
+                    data_C[positions[t, i, j]] += C_e[i, j]
+
+
+@njit(cache=True)
+def material_gradient_table(dN, W, powers, lengths, x0, local, G, dx):
+    """g_i and dx = |det DF| w at every point of every element: G (t, q, d, n), dx (t, q)."""
+    scale, dim = np.empty(dN.shape[2]), dN.shape[1]
+    DF, inverse, M, Q = np.empty((dim, dim)), np.empty((dim, dim)), np.empty((dim, dim)), np.empty(
+        (dim, dim))
+    for t in range(G.shape[0]):
+        _scale(lengths, powers, t, scale)
+        for q in range(G.shape[1]):
+            dx[t, q] = material_gradients(x0, t, dN, q, scale, local, G[t, q], DF, inverse, M, Q) * W[q]

@@ -1,0 +1,232 @@
+"""The elastic terms of a continuum body (beam or Lagrange solid) and the compiled kernels they call.
+
+A body's elastic energy is a sum of terms, each a law on its own quadrature
+rule (the full and centre parts of the locking-relieved split, the nodal
+transverse block, the torsion correction). :class:`ContinuumAssembler` holds
+what the kernels of :mod:`ancf_fem.kernels.continuum` need, built once: the
+local derivatives of the reference functions at each rule's points (one
+table per rule, shared by all elements), the reference nodal vectors and
+element lengths, the compiled form of each law and the fixed CSR pattern.
+It evaluates the internal force, tangent, strain energy, the discrete
+gradient of the energy-conserving scheme and the Kelvin-Voigt damping of
+the terms by calling the kernels; the stock scikit-fem assembly of the
+forms (:mod:`ancf_fem.forms`) is their definition and reference
+(tests/test_kernels_continuum.py).
+"""
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import InadmissibleStateError
+from ..forms.materials import LinearElasticLaw, NeoHookean, lame_parameters
+from ..kernels import continuum
+from ..kernels.laws import LINEAR, NEO_HOOKEAN, NEO_HOOKEAN_PLANE_STRESS
+from ..kernels.pattern import Pattern
+
+#: An empty thermal-strain table: the kernels' "no thermal strain".
+_NO_THERMAL = np.zeros((0, 0))
+
+
+def compiled_law(law):
+    """(kind, params) of a law of :mod:`ancf_fem.forms.materials` for :mod:`ancf_fem.kernels.laws`."""
+    if isinstance(law, LinearElasticLaw):
+        return LINEAR, np.ascontiguousarray(law.voigt, dtype=float).ravel()
+    if isinstance(law, NeoHookean):
+        kind = NEO_HOOKEAN_PLANE_STRESS if law.plane_stress else NEO_HOOKEAN
+        return kind, np.array(lame_parameters(law.E, law.nu), dtype=float)
+    raise TypeError(f"law: expected a LinearElasticLaw or a NeoHookean law, got "
+                    f"{type(law).__name__}")
+
+
+def reference_derivatives(element, X):
+    """Local derivatives of the scalar functions of unit length at the points X: ((q, d, n), powers (n,)).
+
+    An ANCF beam element (``shape_function(i, X, lengths)``) is evaluated at
+    l = 1 with its ``length_powers`` (s_i = l^p_i s_i(l = 1)); a scikit-fem
+    Lagrange element through ``lbasis`` (no length, p_i = 0).
+    """
+    if hasattr(element, "shape_function"):
+        n = element.n_shape_functions
+        dN = np.stack([element.shape_function(i, X, np.ones(1))[1][:, 0] for i in range(n)], -1)
+        powers = np.asarray(element.length_powers, dtype=float)
+    else:
+        n = element.doflocs.shape[0]
+        dN = np.stack([element.lbasis(X, i)[1] for i in range(n)], -1)
+        powers = np.zeros(n)
+    return np.ascontiguousarray(np.transpose(dN, (1, 0, 2)), dtype=float), powers
+
+
+@dataclass
+class ElasticTerm:
+    """One law on one rule: the law, its compiled form and the rule's tables."""
+
+    law: object
+    kind: int
+    params: np.ndarray
+    derivatives: np.ndarray  # (q, d, n)
+    weights: np.ndarray  # (q,)
+    powers: np.ndarray  # (n,)
+    #: theta = alpha_T dT at the points (t, q), or the empty table
+    thermal: np.ndarray = field(default_factory=lambda: _NO_THERMAL)
+
+
+class ContinuumAssembler:
+    """Force, tangent, energy, discrete gradient and damping of the elastic terms of a body.
+
+    Parameters
+    ----------
+    element_dofs
+        (n_local, n_elements) global DOFs of each element, local order
+        i d + a (component a of scalar function i), as scikit-fem's Dofs of
+        ``ElementVector(s, d)``.
+    n_dofs
+        Number of global DOFs.
+    x0
+        Reference nodal vectors (n_elements, n, d).
+    lengths
+        Element lengths l (n_elements,) (ones for a Lagrange solid).
+    terms
+        ``(law, (X, W), element)`` per term: a law of
+        :mod:`ancf_fem.forms.materials` (d-dimensional), its rule in the
+        element's local coordinates and the scalar element s.
+    inadmissible_note
+        Appended to the message of an inadmissible state (what the model knows).
+    """
+
+    def __init__(self, element_dofs, n_dofs, x0, lengths, terms, inadmissible_note=""):
+        self.pattern = Pattern(element_dofs, n_dofs)
+        self.n_dofs = int(n_dofs)
+        self.element_dofs = element_dofs
+        self.x0 = np.ascontiguousarray(x0, dtype=float)
+        self.n_elements, self.n_scalar, self.dim = self.x0.shape
+        self.lengths = np.ascontiguousarray(lengths, dtype=float)
+        self.inadmissible_note = inadmissible_note
+        self.terms = []
+        for law, (X, W), element in terms:
+            if law.dim != self.dim:
+                raise ValueError(f"law: expected a law for {self.dim}D strains on this "
+                                 f"{self.dim}D body, got one for {law.dim}D strains")
+            derivatives, powers = reference_derivatives(element, X)
+            self.terms.append(ElasticTerm(law, *compiled_law(law), derivatives,
+                                          np.ascontiguousarray(W, dtype=float), powers))
+
+    @property
+    def linear(self):
+        """Every term's law is linear in E (S = D E)."""
+        return all(term.law.linear for term in self.terms)
+
+    def set_thermal_strain(self, index, theta):
+        """theta = alpha_T dT (n_elements, n_points) at the points of term ``index`` (None: none)."""
+        term = self.terms[index]
+        if theta is None:
+            term.thermal = _NO_THERMAL
+            return
+        theta = np.ascontiguousarray(np.broadcast_to(theta, (self.n_elements, len(term.weights))),
+                                     dtype=float)
+        term.thermal = theta
+
+    def _geometry(self, term):
+        return (term.derivatives, term.weights, term.powers, self.lengths, self.x0,
+                term.law.local)
+
+    def _check(self, info):
+        """Raise InadmissibleStateError for the point a kernel reported in ``info``."""
+        if info[1] >= 0:
+            raise InadmissibleStateError(
+                f"e: not an admissible state: det F = {info[0]:.3g} <= 0 in element "
+                f"{int(info[1])} at quadrature point {int(info[2])} (the material is inverted or "
+                "collapsed)" + self.inadmissible_note)
+
+    def _forces(self, mode, e, previous=None):
+        f = np.zeros(self.n_dofs)
+        data = self.pattern.zeros() if mode != continuum.FORCE else np.zeros(0)
+        info = np.empty(3)
+        previous = e if previous is None else previous
+        for term in self.terms:
+            continuum.internal_forces(mode, e, previous, self.pattern.dofs, self.pattern.positions,
+                                      *self._geometry(term), term.thermal, term.kind, term.params,
+                                      f, data, info)
+            self._check(info)
+        return f, data
+
+    def internal_force(self, e):
+        """Global internal force vector of the coordinates ``e``."""
+        return self._forces(continuum.FORCE, e)[0]
+
+    def internal_force_and_tangent(self, e):
+        """Internal force and tangent K = d f / d e (CSR, fixed pattern)."""
+        f, data = self._forces(continuum.FORCE_AND_TANGENT, e)
+        return f, self.pattern.csr(data)
+
+    def discrete_gradient_force_and_tangent(self, previous, e):
+        """Discrete gradient f(e_n, e) = int (F_m S_a) : grad v dV and its tangent d f / d e.
+
+        F_m = F((e_n + e)/2), S_a = D (E(e_n) + E(e))/2: for the quadratic
+        strain energy of S = D E, U(e) - U(e_n) = f(e_n, e) . (e - e_n)
+        exactly (Simo and Tarnow 1992). The tangent is not symmetric.
+        """
+        for term in self.terms:
+            if not term.law.linear:
+                raise ValueError(f"previous: the discrete gradient S_a = D (E_n + E)/2 is exact "
+                                 f"only for laws linear in E, got {type(term.law).__name__}")
+        f, data = self._forces(continuum.DISCRETE_GRADIENT, e, previous)
+        return f, self.pattern.csr(data)
+
+    def strain_energy(self, e):
+        """Strain energy sum int W(E_m) dV of the terms."""
+        energy, info = 0.0, np.empty(3)
+        for term in self.terms:
+            energy += continuum.strain_energy(e, self.pattern.dofs, *self._geometry(term),
+                                              term.thermal, term.kind, term.params, info)
+            self._check(info)
+        return energy
+
+    def element_tangent(self, e, element):
+        """The tangent (n_local, n_local) of one element alone, at the coordinates ``e``."""
+        n_local = self.n_scalar * self.dim
+        one = slice(element, element + 1)
+        dofs = np.arange(n_local, dtype=self.pattern.dofs.dtype)[None]
+        positions = np.arange(n_local**2, dtype=dofs.dtype).reshape(1, n_local, n_local)
+        e_local = np.asarray(e, dtype=float)[self.pattern.dofs[element]]
+        f, data, info = np.zeros(n_local), np.zeros(n_local**2), np.empty(3)
+        for term in self.terms:
+            thermal = term.thermal[one] if term.thermal.size else term.thermal
+            continuum.internal_forces(continuum.FORCE_AND_TANGENT, e_local, e_local, dofs,
+                                      positions, term.derivatives, term.weights, term.powers,
+                                      self.lengths[one], self.x0[one], term.law.local, thermal,
+                                      term.kind, term.params, f, data, info)
+            self._check(info)
+        return data.reshape(n_local, n_local)
+
+    def material_gradients(self, index):
+        """(G (t, q, d, n), dx (t, q)): the material gradients g_i and weights of term ``index``.
+
+        In the beam frame for a local law. The kernels recompute them at each
+        point; this table is for checks against a scikit-fem basis.
+        """
+        term = self.terms[index]
+        G = np.empty((self.n_elements, len(term.weights), self.dim, self.n_scalar))
+        dx = np.empty(G.shape[:2])
+        continuum.material_gradient_table(*self._geometry(term), G, dx)
+        return G, dx
+
+    def _damping(self, tangent, alpha, e, edot):
+        f = np.zeros(self.n_dofs)
+        size = self.pattern.nnz if tangent else 0
+        data_K, data_C = np.zeros(size), np.zeros(size)
+        for term in self.terms:
+            continuum.damping_forces(tangent, alpha, e, edot, self.pattern.dofs,
+                                     self.pattern.positions, *self._geometry(term),
+                                     np.ascontiguousarray(term.law.voigt, dtype=float), f, data_K,
+                                     data_C)
+        return f, data_K, data_C
+
+    def damping_force(self, e, edot, alpha):
+        """Kelvin-Voigt force f_d of S_d = alpha D dE/dt on every term (linear laws)."""
+        return self._damping(False, alpha, e, edot)[0]
+
+    def damping_forces(self, e, edot, alpha):
+        """(f_d, K_d = d f_d / d e, C = d f_d / d e'), CSR with the pattern of the tangent."""
+        f, data_K, data_C = self._damping(True, alpha, e, edot)
+        return f, self.pattern.csr(data_K), self.pattern.csr(data_C)
