@@ -40,21 +40,22 @@ FORCE, FORCE_AND_TANGENT, DISCRETE_GRADIENT = 0, 1, 2
 
 
 @njit(cache=True)
-def material_gradients(x0, t, dN, q, scale, local, G, DF, inverse, M, Q):
-    """g_i = grad_X s_i (into G (d, n)) at point q of element t; returns |det DF|.
+def material_gradients(x0, dN, q, scale, local, G, DF, inverse, M, Q):
+    """g_i = grad_X s_i (into G (d, n)) at point q of one element; returns |det DF|.
 
-    ``x0`` (t, n, d) reference nodal vectors, ``dN`` (q, d, n) local
-    derivatives of the unit-length functions, ``scale`` (n,) l^p_i of element
-    t. With ``local`` the gradients are in the frame Q of the reference:
-    Q^T g_i. DF, inverse, M, Q (d, d) are scratch space: the point loops
-    neither allocate nor take views (each view costs reference counting).
+    ``x0`` (n, d) the element's reference nodal vectors times l^p_i
+    (:func:`_scaled_reference`), ``dN`` (q, d, n) local derivatives of the
+    unit-length functions, ``scale`` (n,) l^p_i. With ``local`` the
+    gradients are in the frame Q of the reference: Q^T g_i. DF, inverse, M,
+    Q (d, d) are scratch space: the point loops neither allocate nor take
+    views (each view costs reference counting).
     """
     dim, n = G.shape
     for a in range(dim):
         for b in range(dim):
             total = 0.0
             for i in range(n):
-                total += x0[t, i, a] * scale[i] * dN[q, b, i]
+                total += x0[i, a] * dN[q, b, i]
             DF[a, b] = total
     det = invert(DF, inverse)
     # g_i = M ds_i/dxi with M = DF^-T, or Q^T DF^-T
@@ -182,14 +183,26 @@ def _add_force(F, S, G, weight, f_e, P):
 def _add_material(B_left, DB, rows, K_e):
     """K_e += B_left^T DB over the Voigt ``rows`` where DB is not zero.
 
-    Outer products row by row of B_left and DB: the innermost loop runs along
-    a row of K_e and vectorizes (measured 2-3 times faster than exploiting
-    the symmetry with rows of varying length).
+    Outer products of rows of B_left and DB, three Voigt rows at a time: the
+    innermost loop runs along a row of K_e (it vectorizes), and each pass
+    over K_e does three multiply-adds per load and store (measured about
+    twice as fast as one row per pass, and faster than exploiting the
+    symmetry with rows of varying length).
     """
     n = K_e.shape[0]
-    for k in range(rows.shape[0]):
-        v = rows[k]
-        B_v, DB_v = B_left[v], DB[v]
+    count = rows.shape[0]
+    k = 0
+    while k + 3 <= count:
+        B_0, B_1, B_2 = B_left[rows[k]], B_left[rows[k + 1]], B_left[rows[k + 2]]
+        D_0, D_1, D_2 = DB[rows[k]], DB[rows[k + 1]], DB[rows[k + 2]]
+        for row in range(n):
+            b_0, b_1, b_2 = B_0[row], B_1[row], B_2[row]
+            K_row = K_e[row]
+            for column in range(n):
+                K_row[column] += b_0 * D_0[column] + b_1 * D_1[column] + b_2 * D_2[column]
+        k += 3
+    for j in range(k, count):
+        B_v, DB_v = B_left[rows[j]], DB[rows[j]]
         for row in range(n):
             b = B_v[row]
             K_row = K_e[row]
@@ -227,8 +240,8 @@ def _nonzero_rows(D):
 
 
 @njit(cache=True)
-def _add_geometric(G, S, weight, K_e, SG, H):
-    """K_e[(i, a), (j, a)] += weight g_i . S g_j (SG (d, n) and H (n, n) scratch)."""
+def _add_geometric(G, S, weight, H, SG):
+    """H += weight G^T S G (n, n): g_i . S g_j at one point (SG (d, n) scratch)."""
     dim, n = G.shape
     for p in range(dim):
         for j in range(n):
@@ -236,7 +249,6 @@ def _add_geometric(G, S, weight, K_e, SG, H):
             for r in range(dim):
                 total += S[p, r] * G[r, j]
             SG[p, j] = weight * total
-    H[:, :] = 0.0
     for p in range(dim):
         G_p, SG_p = G[p], SG[p]
         for i in range(n):
@@ -244,6 +256,12 @@ def _add_geometric(G, S, weight, K_e, SG, H):
             H_i = H[i]
             for j in range(n):
                 H_i[j] += g * SG_p[j]
+
+
+@njit(cache=True)
+def _add_blocks(H, K_e, dim):
+    """K_e[(i, a), (j, a)] += H[i, j]: the geometric stiffness H (x) I_d."""
+    n = H.shape[0]
     for i in range(n):
         for j in range(n):
             for a in range(dim):
@@ -251,10 +269,12 @@ def _add_geometric(G, S, weight, K_e, SG, H):
 
 
 @njit(cache=True)
-def _scale(lengths, powers, t, scale):
-    """l_t^p_i of element t for every function i."""
+def _scaled_reference(x0, lengths, powers, t, scale, x0_scaled):
+    """scale_i = l_t^p_i of element t and its reference nodal vectors times them, x0_scaled (n, d)."""
     for i in range(scale.shape[0]):
         scale[i] = lengths[t] ** powers[i]
+        for a in range(x0_scaled.shape[1]):
+            x0_scaled[i, a] = x0[t, i, a] * scale[i]
 
 
 @njit(cache=True)
@@ -301,6 +321,7 @@ def internal_forces(mode, e, e_previous, dofs, positions, dN, W, powers, lengths
     factor = 0.5 if mode == DISCRETE_GRADIENT else 1.0
     thermal = theta.shape[0] > 0
     x, x_previous, scale = np.empty((n, dim)), np.empty((n, dim)), np.empty(n)
+    x0_scaled, strain = np.empty((n, dim)), np.empty(n_voigt)
     G = np.empty((dim, n))
     F, F_previous, F_left = np.empty((dim, dim)), np.empty((dim, dim)), np.empty((dim, dim))
     E, E_previous, S = np.empty((dim, dim)), np.empty((dim, dim)), np.zeros((dim, dim))
@@ -313,7 +334,7 @@ def internal_forces(mode, e, e_previous, dofs, positions, dN, W, powers, lengths
     SG, H = np.empty((dim, n)), np.empty((n, n))
     linear = kind == LINEAR
     if linear:  # constant moduli: D once, and only its nonzero rows in the products
-        stress_and_moduli(kind, params, np.zeros((dim, dim)), S_voigt, D, True)
+        stress_and_moduli(kind, params, np.zeros((dim, dim)), S_voigt, D, True, strain)
         rows = _nonzero_rows(D)
     else:
         rows = np.arange(n_voigt)
@@ -322,12 +343,13 @@ def internal_forces(mode, e, e_previous, dofs, positions, dN, W, powers, lengths
         _gather(e, dofs, t, x)
         if mode == DISCRETE_GRADIENT:
             _gather(e_previous, dofs, t, x_previous)
-        _scale(lengths, powers, t, scale)
+        _scaled_reference(x0, lengths, powers, t, scale, x0_scaled)
         f_e[:] = 0.0
         if tangent:
             K_e[:, :] = 0.0
+            H[:, :] = 0.0
         for q in range(n_points):
-            dx = material_gradients(x0, t, dN, q, scale, local, G, DF, inverse, M, Q) * W[q]
+            dx = material_gradients(x0_scaled, dN, q, scale, local, G, DF, inverse, M, Q) * W[q]
             _gradient(x, G, F)
             det = determinant(F)
             if not det > 0:
@@ -344,7 +366,7 @@ def internal_forces(mode, e, e_previous, dofs, positions, dN, W, powers, lengths
                         F_left[a, b] = 0.5 * (F[a, b] + F_previous[a, b])
             else:
                 F_left[:, :] = F
-            if not stress_and_moduli(kind, params, E, S_voigt, D, tangent and not linear):
+            if not stress_and_moduli(kind, params, E, S_voigt, D, tangent and not linear, strain):
                 _report(info, det, t, q)
                 continue
             _tensor(S_voigt, S)
@@ -356,7 +378,9 @@ def internal_forces(mode, e, e_previous, dofs, positions, dN, W, powers, lengths
                 _strain_matrix(G, F_left, B_left)
             _times_moduli(D, B, rows, factor * dx, DB)
             _add_material(B_left if mode == DISCRETE_GRADIENT else B, DB, rows, K_e)
-            _add_geometric(G, S, factor * dx, K_e, SG, H)
+            _add_geometric(G, S, factor * dx, H, SG)
+        if tangent:
+            _add_blocks(H, K_e, dim)
         _scatter(dofs, positions, t, f_e, K_e, f, data, tangent)
 
 
@@ -367,6 +391,7 @@ def strain_energy(e, dofs, dN, W, powers, lengths, x0, local, theta, kind, param
     dim, n = dN.shape[1], dN.shape[2]
     thermal = theta.shape[0] > 0
     x, scale, G = np.empty((n, dim)), np.empty(n), np.empty((dim, n))
+    x0_scaled = np.empty((n, dim))
     F, E = np.empty((dim, dim)), np.empty((dim, dim))
     DF, inverse, M, Q = np.empty((dim, dim)), np.empty((dim, dim)), np.empty((dim, dim)), np.empty(
         (dim, dim))
@@ -374,9 +399,9 @@ def strain_energy(e, dofs, dN, W, powers, lengths, x0, local, theta, kind, param
     energy = 0.0
     for t in range(n_elements):
         _gather(e, dofs, t, x)
-        _scale(lengths, powers, t, scale)
+        _scaled_reference(x0, lengths, powers, t, scale, x0_scaled)
         for q in range(n_points):
-            dx = material_gradients(x0, t, dN, q, scale, local, G, DF, inverse, M, Q) * W[q]
+            dx = material_gradients(x0_scaled, dN, q, scale, local, G, DF, inverse, M, Q) * W[q]
             _gradient(x, G, F)
             det = determinant(F)
             if not det > 0:
@@ -402,6 +427,7 @@ def damping_forces(tangent, alpha, e, edot, dofs, positions, dN, W, powers, leng
     dim, n = dN.shape[1], dN.shape[2]
     n_local, n_voigt = n * dim, voigt.shape[0]
     x, xdot, scale = np.empty((n, dim)), np.empty((n, dim)), np.empty(n)
+    x0_scaled = np.empty((n, dim))
     x_local = np.empty(n_local)
     G, F, F_dot = np.empty((dim, n)), np.empty((dim, dim)), np.empty((dim, dim))
     S, S_d, E_dot = np.zeros((dim, dim)), np.empty(n_voigt), np.empty(n_voigt)
@@ -418,13 +444,15 @@ def damping_forces(tangent, alpha, e, edot, dofs, positions, dN, W, powers, leng
         for i in range(n):
             for a in range(dim):
                 x_local[i * dim + a] = xdot[i, a]
-        _scale(lengths, powers, t, scale)
+        _scaled_reference(x0, lengths, powers, t, scale, x0_scaled)
         f_e[:] = 0.0
         if tangent:
             K_e[:, :] = 0.0
             C_e[:, :] = 0.0
+            H[:, :] = 0.0
         for q in range(n_points):
-            weight = alpha * material_gradients(x0, t, dN, q, scale, local, G, DF, inverse, M, Q) * W[q]
+            weight = alpha * W[q] * material_gradients(x0_scaled, dN, q, scale, local, G, DF,
+                                                       inverse, M, Q)
             _gradient(x, G, F)
             _strain_matrix(G, F, B)
             for w in range(n_voigt):  # dE/dt = B x'
@@ -455,7 +483,9 @@ def damping_forces(tangent, alpha, e, edot, dofs, positions, dN, W, powers, leng
                     for column in range(n_local):
                         K_e[row, column] += b * B_dot[v, column]
             _tensor(S_d, S)
-            _add_geometric(G, S, 1.0, K_e, SG, H)
+            _add_geometric(G, S, 1.0, H, SG)
+        if tangent:
+            _add_blocks(H, K_e, dim)
         _scatter(dofs, positions, t, f_e, K_e, f, data_K, tangent)
         if tangent:
             for i in range(n_local):
@@ -467,9 +497,11 @@ def damping_forces(tangent, alpha, e, edot, dofs, positions, dN, W, powers, leng
 def material_gradient_table(dN, W, powers, lengths, x0, local, G, dx):
     """g_i and dx = |det DF| w at every point of every element: G (t, q, d, n), dx (t, q)."""
     scale, dim = np.empty(dN.shape[2]), dN.shape[1]
+    x0_scaled = np.empty((dN.shape[2], dim))
     DF, inverse, M, Q = np.empty((dim, dim)), np.empty((dim, dim)), np.empty((dim, dim)), np.empty(
         (dim, dim))
     for t in range(G.shape[0]):
-        _scale(lengths, powers, t, scale)
+        _scaled_reference(x0, lengths, powers, t, scale, x0_scaled)
         for q in range(G.shape[1]):
-            dx[t, q] = material_gradients(x0, t, dN, q, scale, local, G[t, q], DF, inverse, M, Q) * W[q]
+            dx[t, q] = W[q] * material_gradients(x0_scaled, dN, q, scale, local, G[t, q], DF,
+                                                 inverse, M, Q)

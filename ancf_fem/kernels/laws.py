@@ -78,19 +78,22 @@ def _neo_hookean_state(kind, params, E, C_inv):
 
 
 @njit(cache=True)
-def stress_and_moduli(kind, params, E, S, D, moduli):
+def stress_and_moduli(kind, params, E, S, D, moduli, strain):
     """S (n,) and, if ``moduli``, D = dS/dE (n, n) of the mechanical strain E (d, d).
 
-    Returns False for a strain outside the law's domain (det(I + 2 E) <= 0).
+    ``strain`` (n,) is scratch space. Returns False for a strain outside the
+    law's domain (det(I + 2 E) <= 0).
     """
     dim = E.shape[0]
     n = S.shape[0]
-    if kind == LINEAR:
+    if kind == LINEAR:  # S = D strain with the engineering Voigt strains
+        for w in range(n):
+            p, r = voigt_pair(dim, w)
+            strain[w] = E[p, r] * (1.0 if p == r else 2.0)
         for v in range(n):
             total = 0.0
             for w in range(n):
-                p, r = voigt_pair(dim, w)
-                total += params[v * n + w] * E[p, r] * (1.0 if p == r else 2.0)
+                total += params[v * n + w] * strain[w]
             S[v] = total
         if moduli:
             for v in range(n):
@@ -126,7 +129,7 @@ def energy_density(kind, params, E):
     if kind == LINEAR:
         n = 3 if dim == 2 else 6
         S = np.empty(n)
-        stress_and_moduli(kind, params, E, S, np.empty((0, 0)), False)
+        stress_and_moduli(kind, params, E, S, np.empty((0, 0)), False, np.empty(n))
         total = 0.0
         for v in range(n):
             p, r = voigt_pair(dim, v)
