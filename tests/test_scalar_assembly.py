@@ -14,7 +14,6 @@ from skfem import ElementHex2, ElementVector, MeshHex
 
 from ancf_fem import Material, SolidBody
 from ancf_fem.errors import InadmissibleStateError
-from ancf_fem.kernels import pattern
 from ancf_fem.kernels.pattern import Pattern
 
 from conftest import ELEMENTS, curved, deformed, straight
@@ -45,12 +44,6 @@ BODIES = {
     "2232": (lambda: planar.curved(n_elements=5, material=HEATED), planar.deformed),
     "hex2": (solid, solid_state),
 }
-
-
-@pytest.fixture
-def small_chunks(monkeypatch):
-    """Chunks of 2 elements for the position map of a pattern, so that 5 elements take three."""
-    monkeypatch.setattr(pattern, "CHUNK", 2)
 
 
 @pytest.fixture
@@ -118,9 +111,9 @@ def test_kernel_gradients_are_those_of_the_vector_basis(name):
 
 
 @pytest.mark.parametrize("name", ["3333", "hex2"])
-def test_pattern_sums_element_matrices_like_coo(name, small_chunks):
-    """The fixed pattern and its position map, built in chunks, sum element matrices as scipy's
-    COO -> CSR does (the 3333's middle nodes and a 3D mesh: not a chain of consecutive DOFs)."""
+def test_pattern_sums_element_matrices_like_coo(name):
+    """The fixed pattern and its position map sum element matrices as scipy's COO -> CSR does
+    (the 3333's middle nodes and a 3D mesh: not a chain of consecutive DOFs)."""
     dofs = BODIES[name][0]().dofs.element_dofs
     n_local, n_elements = dofs.shape
     n_dofs = dofs.max() + 1

@@ -1,6 +1,6 @@
 """Fixed CSR sparsity patterns of element matrices and the index maps the kernels write through.
 
-Built once per body with numpy (no compiled code): the pattern of a set of
+Built once per body: the pattern of a set of
 elements holds (r, c) iff an element holds both DOFs, and every later matrix
 of the same elements is written into its ``data`` array in place, so the
 pattern never changes between calls (scikit-fem's COO -> CSR conversion can
@@ -8,10 +8,60 @@ drop entries that happen to be zero).
 """
 
 import numpy as np
+from numba import njit
 from scipy.sparse import csr_matrix
 
-#: Elements per chunk when the position map is built (bounds its temporaries).
-CHUNK = 4096
+
+@njit(cache=True)
+def _elements_of_dofs(dofs, n_dofs):
+    """CSR lists (pointer, elements) of the elements that hold each DOF."""
+    pointer = np.zeros(n_dofs + 1, dtype=np.int64)
+    for t in range(dofs.shape[0]):
+        for i in range(dofs.shape[1]):
+            pointer[dofs[t, i] + 1] += 1
+    pointer = np.cumsum(pointer)
+    elements, filled = np.empty(pointer[-1], dtype=np.int64), pointer[:-1].copy()
+    for t in range(dofs.shape[0]):
+        for i in range(dofs.shape[1]):
+            elements[filled[dofs[t, i]]] = t
+            filled[dofs[t, i]] += 1
+    return pointer, elements
+
+
+@njit(cache=True)
+def _build(dofs, n_dofs, indptr, indices, positions):
+    """Fill the sorted column indices of every row and the position of every element entry.
+
+    Row r holds the DOFs of every element that holds r (a marker per column
+    avoids duplicates). With ``indices`` empty only ``indptr`` is filled (the
+    first pass, which sizes the pattern).
+    """
+    pointer, elements = _elements_of_dofs(dofs, n_dofs)
+    marker = np.full(n_dofs, -1, dtype=np.int64)
+    fill = indices.shape[0] > 0
+    indptr[0] = 0
+    for r in range(n_dofs):
+        size = 0
+        for k in range(pointer[r], pointer[r + 1]):
+            t = elements[k]
+            for j in range(dofs.shape[1]):
+                c = dofs[t, j]
+                if marker[c] != r:
+                    marker[c] = r
+                    if fill:
+                        indices[indptr[r] + size] = c
+                    size += 1
+        if fill:
+            indices[indptr[r]:indptr[r] + size].sort()
+        else:
+            indptr[r + 1] = indptr[r] + size
+    if not fill:
+        return
+    for t in range(dofs.shape[0]):
+        for i in range(dofs.shape[1]):
+            row = indices[indptr[dofs[t, i]]:indptr[dofs[t, i] + 1]]
+            for j in range(dofs.shape[1]):
+                positions[t, i, j] = indptr[dofs[t, i]] + np.searchsorted(row, dofs[t, j])
 
 
 class Pattern:
@@ -20,35 +70,28 @@ class Pattern:
     ``dofs`` (n_elements, n_local) and ``positions`` (n_elements, n_local,
     n_local) are the maps of the kernels: local DOF i of element t is global
     ``dofs[t, i]``, and the element matrix entry (i, j) is stored at
-    ``data[positions[t, i, j]]``. Both are int32 while the pattern has fewer
-    than 2^31 entries, int64 otherwise.
+    ``data[positions[t, i, j]]``. Indices and maps are int32 while the
+    pattern can have fewer than 2^31 entries (n_elements n_local^2 does not
+    reach it), int64 otherwise. Built by a compiled
+    two-pass count and fill, so that memory holds the pattern and its maps
+    only (a sparse product E^T E of the element-DOF incidence E needed twice
+    as much at 1e5 3243 elements).
     """
 
     def __init__(self, element_dofs, n_dofs):
         element_dofs = np.asarray(element_dofs)
         n_local, n_elements = element_dofs.shape
         self.n_dofs = int(n_dofs)
-        # The pattern of E^T E for the element-DOF incidence matrix E (n_elements, n_dofs).
-        incidence = csr_matrix((np.ones(element_dofs.size, dtype=np.int32), element_dofs.T.ravel(),
-                                np.arange(0, element_dofs.size + 1, n_local)),
-                               shape=(n_elements, self.n_dofs))
-        pattern = (incidence.T @ incidence).tocsr()
-        pattern.sort_indices()
-        index_type = np.int32 if pattern.nnz < 2**31 else np.int64
-        self.indices = pattern.indices.astype(index_type)
-        self.indptr = pattern.indptr.astype(index_type)
-        self.dofs = np.ascontiguousarray(element_dofs.T, dtype=index_type)
-        # Entry (i, j) of element t: the rank of the key r n_dofs + c among the sorted keys
-        # of the rows its chunk touches (no sort of all the pairs at once).
+        dofs = np.ascontiguousarray(element_dofs.T, dtype=np.int64)
+        indptr = np.empty(self.n_dofs + 1, dtype=np.int64)
+        index_type = np.int32 if dofs.size**2 // n_elements < 2**31 else np.int64  # nnz bound
+        _build(dofs, self.n_dofs, indptr, np.empty(0, dtype=index_type),
+               np.empty((0, 0, 0), dtype=index_type))
+        self.indices = np.empty(indptr[-1], dtype=index_type)
         self.positions = np.empty((n_elements, n_local, n_local), dtype=index_type)
-        for start in range(0, n_elements, CHUNK):
-            local = self.dofs[start:start + CHUNK].astype(np.int64)
-            first, last = local.min(), local.max() + 1
-            low, high = self.indptr[first], self.indptr[last]
-            rows = np.repeat(np.arange(first, last), np.diff(self.indptr[first:last + 1]))
-            keys = rows * self.n_dofs + self.indices[low:high]
-            self.positions[start:start + CHUNK] = low + np.searchsorted(
-                keys, local[:, :, None] * self.n_dofs + local[:, None, :])
+        _build(dofs, self.n_dofs, indptr, self.indices, self.positions)
+        self.indptr = indptr.astype(index_type)
+        self.dofs = dofs.astype(index_type)
 
     @property
     def nnz(self):

@@ -13,6 +13,8 @@ fully parameterized beams of :mod:`ancf_fem.model.continuum_beam`
 :class:`~ancf_fem.model.planar_beam.PlanarBeam` for the planar 2232).
 """
 
+import functools
+
 import numpy as np
 import scipy.sparse as sp
 from skfem import CellBasis, asm
@@ -20,7 +22,7 @@ from skfem.assembly import Dofs
 
 from .. import forms
 from ..validation import float_array, real, vector, vector3
-from .chunked_assembly import assemble_in_chunks, uniform_field, vector_matrix
+from .chunked_assembly import assemble_in_chunks, uniform_load, unit_field, vector_matrix
 from .constraints import node_index
 
 
@@ -106,43 +108,47 @@ class ANCFBody:
     def mass_matrix(self):
         """Constant mass matrix int rho S^T S, kron(M_scalar, I_dim) on the scalar basis (exact rule)."""
         if self._mass is None:
-            M = assemble_in_chunks(forms.mass(self.mass_density), self._scalar_basis_of(
-                self._mass_quadrature()), self.mesh.t.shape[1])
-            self._mass = vector_matrix(M, self.dim)
+            self._mass = vector_matrix(self._scalar_mass, self.dim)
         return self._mass
+
+    @functools.cached_property
+    def _scalar_mass(self):
+        """The scalar mass matrix int rho s_i s_j of the mass rule (chunk by chunk of elements)."""
+        return assemble_in_chunks(forms.mass(self.mass_density), self._scalar_basis_of(
+            self._mass_quadrature()), self.mesh.t.shape[1])
 
     def _scalar_basis_of(self, quadrature):
         """A function of element indices returning the scalar basis of those elements on ``quadrature``."""
         return lambda elements: self._basis(quadrature, self.scalar_element, elements=elements)
 
-    def _uniform(self, vector):
-        """Coordinates of the uniform field ``vector``: it on every position, 0 on the gradients."""
-        return uniform_field(vector, self.n_dofs // self.node_size, self.node_size)
+    def _unit_field(self):
+        """Scalar coordinates of the constant field 1 (1 on the position functions)."""
+        return unit_field(self.n_dofs // self.node_size, len(self.nodal_vectors))
 
     def gravity(self, g):
         """Generalized gravity force int rho S^T g for the acceleration ``g`` (3 components).
 
-        Computed as M u_g with the coordinates u_g of the uniform field g
-        (S u_g = g everywhere), exact with the mass rule. A planar body lies in
-        the x-y plane: g must have no z component.
+        Computed as (M_s c) (x) g with the scalar mass matrix and the scalar
+        coordinates c of the constant field (exact with the mass rule). A
+        planar body lies in the x-y plane: g must have no z component.
         """
         g = vector3("g", g)
         if self.dim == 2 and g[2] != 0:
             raise ValueError(f"g: expected no z component for a planar body (it lies in the x-y "
                              f"plane), got {tuple(g)}")
-        return self.mass_matrix() @ self._uniform(g[:self.dim])
+        return uniform_load(self._scalar_mass, self._unit_field(), g[:self.dim])
 
     def line_load(self, q):
         """Generalized force int q . S dx of a dead force ``q`` per unit length along the centreline.
 
         ``dx`` is the reference arc length (the mesh coordinate); a beam
-        carries the load at the section centre. Computed as the centreline's
-        unit mass matrix applied to the uniform field q.
+        carries the load at the section centre. Computed as (M_l c) (x) q with
+        the centreline's unit-density scalar mass matrix M_l.
         """
         q = self._vector("q", q)
         M = assemble_in_chunks(forms.mass(1.0), self._scalar_basis_of(self._line_quadrature()),
                                self.mesh.t.shape[1])
-        return vector_matrix(M, self.dim) @ self._uniform(q)
+        return uniform_load(M, self._unit_field(), q)
 
     # The elastic terms ----------------------------------------------------------------------
 

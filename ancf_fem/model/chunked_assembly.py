@@ -4,10 +4,11 @@ The constant matrices and loads of a body with ``ElementVector(s, d)`` need
 only the scalar element s: its shape-function matrix is S = s (x) I_d, so
 int rho S^T S = kron(M_s, I_d) for the scalar mass matrix M_s (global vector
 DOF d k + a is component a of scalar DOF k), and a constant force density g
-has the generalized force M_s (x) I_d applied to the coordinates of the
-uniform field g (exact: S of those coordinates is g everywhere). The scalar
-basis is built :data:`CHUNK` elements at a time, so the memory of a
-1e5-element mesh stays that of one chunk.
+has the generalized force int rho S^T g = (M_s c) (x) g with the scalar
+coordinates c of the constant field 1 (sum_k c_k s_k = 1: exact with the
+mass rule, without the vector mass matrix). The scalar basis is built
+:data:`CHUNK` elements at a time, so the memory of a 1e5-element mesh stays
+that of one chunk.
 """
 
 import numpy as np
@@ -31,14 +32,18 @@ def vector_matrix(scalar_matrix, dim):
     return sp.csr_matrix(sp.kron(scalar_matrix, sp.identity(dim)))
 
 
-def uniform_field(vector, n_points, point_size):
-    """Coordinates of the uniform field ``vector`` (d,): it on each point's position, 0 on its gradients.
+def unit_field(n_points, point_size):
+    """Scalar coordinates c of the constant field 1: 1 on each point's value, 0 on its gradients.
 
-    The coordinates are ``n_points`` blocks of ``point_size`` values, the
-    position first (ANCF nodes and middle nodes; a Lagrange node is its
-    position alone).
+    The scalar coordinates are ``n_points`` blocks of ``point_size`` values,
+    the value first (ANCF nodes and middle nodes: position and gradient
+    functions; a Lagrange node is its value alone).
     """
-    vector = np.asarray(vector, dtype=float)
     field = np.zeros((n_points, point_size))
-    field[:, :len(vector)] = vector
+    field[:, 0] = 1.0
     return field.ravel()
+
+
+def uniform_load(scalar_matrix, unit, vector):
+    """Generalized force (M_s c) (x) v of the constant density ``vector`` v: int w S^T v."""
+    return np.outer(scalar_matrix @ unit, np.asarray(vector, dtype=float)).ravel()

@@ -19,7 +19,7 @@ from .. import forms
 from ..mapping import nodal_vectors
 from ..validation import instance, positive_int, vector3
 from .assembly import assemble_elastic_forms
-from .chunked_assembly import assemble_in_chunks, uniform_field, vector_matrix
+from .chunked_assembly import assemble_in_chunks, uniform_load, vector_matrix
 from .continuum_assembly import ContinuumAssembler
 from .material import Material
 from .thermal import temperature_at
@@ -107,15 +107,19 @@ class SolidBody:
     def mass_matrix(self):
         """Constant mass matrix int rho u . v dV (CSR): kron(M_scalar, I_3) on the scalar basis."""
         if self._mass is None:
-            M = assemble_in_chunks(forms.mass(self.material.rho), lambda elements: Basis(
-                self.mesh, self.element.elem, quadrature=self.quadrature, elements=elements),
-                self.mesh.t.shape[1])
-            self._mass = vector_matrix(M, 3)
+            self._mass = vector_matrix(self._scalar_mass, 3)
         return self._mass
 
+    @functools.cached_property
+    def _scalar_mass(self):
+        """The scalar mass matrix int rho s_i s_j (chunk by chunk of elements)."""
+        return assemble_in_chunks(forms.mass(self.material.rho), lambda elements: Basis(
+            self.mesh, self.element.elem, quadrature=self.quadrature, elements=elements),
+            self.mesh.t.shape[1])
+
     def gravity(self, g):
-        """Generalized gravity force int rho g . v dV: M applied to the uniform field g."""
-        return self.mass_matrix() @ uniform_field(vector3("g", g), self.n_dofs // 3, 3)
+        """Generalized gravity force int rho g . v dV = (M_s 1) (x) g (Lagrange functions sum to 1)."""
+        return uniform_load(self._scalar_mass, np.ones(self.n_dofs // 3), vector3("g", g))
 
     def form_terms(self):
         """[(law, vector basis, fixed keywords: the thermal strain)]: the stock form assembly.
