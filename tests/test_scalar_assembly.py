@@ -112,12 +112,12 @@ def test_kernel_gradients_are_those_of_the_vector_basis(name):
 
 @pytest.mark.parametrize("name", ["3333", "hex2"])
 def test_pattern_sums_element_matrices_like_coo(name):
-    """The fixed pattern and its position map sum element matrices as scipy's COO -> CSR does
+    """The fixed pattern and its block offsets sum element matrices as scipy's COO -> CSR does
     (the 3333's middle nodes and a 3D mesh: not a chain of consecutive DOFs)."""
     dofs = BODIES[name][0]().dofs.element_dofs
     n_local, n_elements = dofs.shape
     n_dofs = dofs.max() + 1
-    scatter = Pattern(dofs, n_dofs)
+    scatter = Pattern(dofs, n_dofs, 3)
     K = np.random.default_rng(0).standard_normal((n_elements, n_local, n_local))
     rows = np.repeat(dofs.T, n_local, axis=1).ravel()
     cols = np.tile(dofs.T, (1, n_local)).ravel()
@@ -126,6 +126,15 @@ def test_pattern_sums_element_matrices_like_coo(name):
     f = K[:, 0]
     np.testing.assert_allclose(scatter.vector(f), np.bincount(dofs.T.ravel(), f.ravel()),
                                rtol=1e-14, atol=1e-14)
+
+
+def test_pattern_refuses_components_on_scattered_dofs():
+    """The block offsets need the d components of a scalar DOF on consecutive global DOFs."""
+    dofs = np.arange(6)[:, None]
+    with pytest.raises(ValueError, match="^element_dofs: expected a multiple of dim = 4"):
+        Pattern(dofs, 6, 4)
+    with pytest.raises(ValueError, match="^element_dofs: expected the components of each scalar"):
+        Pattern(dofs[[0, 2, 1, 3, 4, 5]], 6, 3)
 
 
 def test_inadmissible_state_names_the_element_of_the_mesh():

@@ -23,8 +23,8 @@ serves every element: memory per element is its nodal vectors, not its points.
 
 Element vectors and matrices go straight into a global vector and into the
 CSR values of a fixed pattern (:class:`~ancf_fem.kernels.pattern.Pattern`):
-``f[dofs[t, i]] += f_e[i]`` and ``data[positions[t, i, j]] += K_e[i, j]``, so
-several terms (and bodies) add into one array. A point with det F <= 0 (or
+``f[dofs[t, i]] += f_e[i]`` and each element block into its rows through
+``indptr`` and ``offsets``, so several terms (and bodies) add into one array. A point with det F <= 0 (or
 NaN), or outside the law's domain, is skipped and reported in ``info`` =
 (smallest det F, element, point): the caller raises.
 """
@@ -286,19 +286,29 @@ def _report(info, det, t, q):
 
 
 @njit(cache=True)
-def _scatter(dofs, positions, t, f_e, K_e, f, data, tangent):
-    """f[dofs[t, i]] += f_e[i] and, if ``tangent``, data[positions[t, i, j]] += K_e[i, j]."""
-    n = f_e.shape[0]
-    for i in range(n):
+def _scatter_vector(dofs, t, f_e, f):
+    """f[dofs[t, i]] += f_e[i]."""
+    for i in range(f_e.shape[0]):
         f[dofs[t, i]] += f_e[i]
-    if tangent:
-        for i in range(n):
-            for j in range(n):
-                data[positions[t, i, j]] += K_e[i, j]
 
 
 @njit(cache=True)
-def internal_forces(mode, e, e_previous, dofs, positions, dN, W, powers, lengths, x0, local,
+def _scatter_matrix(dofs, indptr, offsets, t, K_e, data):
+    """data[indptr[dofs[t, i d + a]] + offsets[t, i, j] + b] += K_e[i d + a, j d + b] (pattern.py)."""
+    n = offsets.shape[1]
+    dim = K_e.shape[0] // n
+    for i in range(n):
+        for a in range(dim):
+            row = i * dim + a
+            start = indptr[dofs[t, row]]
+            for j in range(n):
+                base = start + offsets[t, i, j]
+                for b in range(dim):
+                    data[base + b] += K_e[row, j * dim + b]
+
+
+@njit(cache=True)
+def internal_forces(mode, e, e_previous, dofs, indptr, offsets, dN, W, powers, lengths, x0, local,
                     theta, kind, params, f, data, info):
     """Internal force (and tangent) of one elastic term of a body, added into ``f`` and ``data``.
 
@@ -306,7 +316,8 @@ def internal_forces(mode, e, e_previous, dofs, positions, dN, W, powers, lengths
     (f(e_n, e) = int (F_m S_a) : grad v with F_m = (F_n + F)/2, S_a = D (E_n + E)/2
     of the linear law and its derivative in e, which carries the factor 1/2: Simo and
     Tarnow 1992; ``e_previous`` = e_n, unused otherwise). ``e`` (n_dofs,), ``dofs``
-    (t, n_local), ``positions`` (t, n_local, n_local), ``dN`` (q, d, n) the local
+    (t, n_local), ``indptr`` and ``offsets`` (t, n, n) of the pattern
+    (:class:`~ancf_fem.kernels.pattern.Pattern`), ``dN`` (q, d, n) the local
     derivatives of the unit-length functions at the rule's points, ``W`` (q,) its
     weights, ``powers`` (n,), ``lengths`` (t,), ``x0`` (t, n, d), ``local`` the law
     acts in the beam frame, ``theta`` (t, q) the thermal strain or an empty (0, 0)
@@ -379,9 +390,10 @@ def internal_forces(mode, e, e_previous, dofs, positions, dN, W, powers, lengths
             _times_moduli(D, B, rows, factor * dx, DB)
             _add_material(B_left if mode == DISCRETE_GRADIENT else B, DB, rows, K_e)
             _add_geometric(G, S, factor * dx, H, SG)
+        _scatter_vector(dofs, t, f_e, f)
         if tangent:
             _add_blocks(H, K_e, dim)
-        _scatter(dofs, positions, t, f_e, K_e, f, data, tangent)
+            _scatter_matrix(dofs, indptr, offsets, t, K_e, data)
 
 
 @njit(cache=True)
@@ -413,7 +425,7 @@ def strain_energy(e, dofs, dN, W, powers, lengths, x0, local, theta, kind, param
 
 
 @njit(cache=True)
-def damping_forces(tangent, alpha, e, edot, dofs, positions, dN, W, powers, lengths, x0, local,
+def damping_forces(tangent, alpha, e, edot, dofs, indptr, offsets, dN, W, powers, lengths, x0, local,
                    voigt, f, data_K, data_C):
     """Kelvin-Voigt force S_d = alpha D dE/dt of one term and its Jacobians, added in place.
 
@@ -484,13 +496,11 @@ def damping_forces(tangent, alpha, e, edot, dofs, positions, dN, W, powers, leng
                         K_e[row, column] += b * B_dot[v, column]
             _tensor(S_d, S)
             _add_geometric(G, S, 1.0, H, SG)
+        _scatter_vector(dofs, t, f_e, f)
         if tangent:
             _add_blocks(H, K_e, dim)
-        _scatter(dofs, positions, t, f_e, K_e, f, data_K, tangent)
-        if tangent:
-            for i in range(n_local):
-                for j in range(n_local):
-                    data_C[positions[t, i, j]] += C_e[i, j]
+            _scatter_matrix(dofs, indptr, offsets, t, K_e, data_K)
+            _scatter_matrix(dofs, indptr, offsets, t, C_e, data_C)
 
 
 @njit(cache=True)

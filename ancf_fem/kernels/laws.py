@@ -22,7 +22,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .dense import invert
+from .dense import determinant, invert
 
 LINEAR = 0
 NEO_HOOKEAN = 1
@@ -65,7 +65,9 @@ def _neo_hookean_state(kind, params, E, C_inv):
     """
     dim = E.shape[0]
     C = 2 * E + np.eye(dim)
-    det = invert(C, C_inv)
+    det = determinant(C)
+    if det > 0:
+        invert(C, C_inv)
     trace = 0.0
     for k in range(dim):
         trace += C[k, k]

@@ -7,6 +7,8 @@ pattern never changes between calls (scikit-fem's COO -> CSR conversion can
 drop entries that happen to be zero).
 """
 
+import functools
+
 import numpy as np
 from numba import njit
 from scipy.sparse import csr_matrix
@@ -29,11 +31,13 @@ def _elements_of_dofs(dofs, n_dofs):
 
 
 @njit(cache=True)
-def _build(dofs, n_dofs, indptr, indices, positions):
-    """Fill the sorted column indices of every row and the position of every element entry.
+def _build(dofs, dim, n_dofs, indptr, indices, offsets):
+    """Fill the sorted column indices of every row and the offset of every element block.
 
     Row r holds the DOFs of every element that holds r (a marker per column
-    avoids duplicates). With ``indices`` empty only ``indptr`` is filled (the
+    avoids duplicates). ``offsets[t, i, j]`` is where the d columns of scalar
+    function j start in the rows of scalar function i of element t, relative
+    to the row's start. With ``indices`` empty only ``indptr`` is filled (the
     first pass, which sizes the pattern).
     """
     pointer, elements = _elements_of_dofs(dofs, n_dofs)
@@ -58,40 +62,66 @@ def _build(dofs, n_dofs, indptr, indices, positions):
     if not fill:
         return
     for t in range(dofs.shape[0]):
-        for i in range(dofs.shape[1]):
-            row = indices[indptr[dofs[t, i]]:indptr[dofs[t, i] + 1]]
-            for j in range(dofs.shape[1]):
-                positions[t, i, j] = indptr[dofs[t, i]] + np.searchsorted(row, dofs[t, j])
+        for i in range(offsets.shape[1]):
+            row = dofs[t, i * dim]
+            columns = indices[indptr[row]:indptr[row + 1]]
+            for j in range(offsets.shape[2]):
+                offsets[t, i, j] = np.searchsorted(columns, dofs[t, j * dim])
 
 
 class Pattern:
-    """CSR pattern of the elements ``element_dofs`` (n_local, n_elements) on ``n_dofs`` DOFs.
+    """CSR pattern of the elements ``element_dofs`` (n_local, n_elements) of a ``dim``-vector element.
 
-    ``dofs`` (n_elements, n_local) and ``positions`` (n_elements, n_local,
-    n_local) are the maps of the kernels: local DOF i of element t is global
-    ``dofs[t, i]``, and the element matrix entry (i, j) is stored at
-    ``data[positions[t, i, j]]``. Indices and maps are int32 while the
-    pattern can have fewer than 2^31 entries (n_elements n_local^2 does not
-    reach it), int64 otherwise. Built by a compiled
-    two-pass count and fill, so that memory holds the pattern and its maps
-    only (a sparse product E^T E of the element-DOF incidence E needed twice
-    as much at 1e5 3243 elements).
+    The local DOF i d + a of an element is component a of its scalar
+    function i, and the global DOFs of the d components of one scalar DOF
+    are consecutive (``ElementVector(s, d)`` on scikit-fem's Dofs). Then the
+    d rows of a scalar DOF hold the same columns, and an element's block of
+    scalar functions (i, j) lies in each of those rows as d consecutive
+    entries: entry (i d + a, j d + b) of element t is stored at
+    ``indptr[dofs[t, i d + a]] + offsets[t, i, j] + b``. So the kernels need
+    ``dofs`` (n_elements, n_local) and ``offsets`` (n_elements, n, n), d^2
+    times less than a map of every entry (26 MB instead of 230 MB for 1e5
+    3243 elements). Indices and maps are int32 while the pattern can have
+    fewer than 2^31 entries (n_elements n_local^2 does not reach it), int64
+    otherwise. Built by a compiled two-pass count and fill, so that memory
+    holds the pattern and its maps only.
     """
 
-    def __init__(self, element_dofs, n_dofs):
+    def __init__(self, element_dofs, n_dofs, dim=1):
         element_dofs = np.asarray(element_dofs)
         n_local, n_elements = element_dofs.shape
-        self.n_dofs = int(n_dofs)
+        self.n_dofs, self.dim = int(n_dofs), int(dim)
+        if n_local % self.dim:
+            raise ValueError(f"element_dofs: expected a multiple of dim = {self.dim} local DOFs, "
+                             f"got {n_local}")
+        blocks = element_dofs.reshape(n_local // self.dim, self.dim, n_elements)
+        if np.any(blocks - blocks[:, :1] != np.arange(self.dim)[:, None]):
+            raise ValueError("element_dofs: expected the components of each scalar DOF on "
+                             "consecutive global DOFs (d k, ..., d k + d - 1), as ElementVector "
+                             "numbers them")
         dofs = np.ascontiguousarray(element_dofs.T, dtype=np.int64)
         indptr = np.empty(self.n_dofs + 1, dtype=np.int64)
         index_type = np.int32 if dofs.size**2 // n_elements < 2**31 else np.int64  # nnz bound
-        _build(dofs, self.n_dofs, indptr, np.empty(0, dtype=index_type),
+        n = n_local // self.dim
+        _build(dofs, self.dim, self.n_dofs, indptr, np.empty(0, dtype=index_type),
                np.empty((0, 0, 0), dtype=index_type))
         self.indices = np.empty(indptr[-1], dtype=index_type)
-        self.positions = np.empty((n_elements, n_local, n_local), dtype=index_type)
-        _build(dofs, self.n_dofs, indptr, self.indices, self.positions)
+        self.offsets = np.empty((n_elements, n, n), dtype=index_type)
+        _build(dofs, self.dim, self.n_dofs, indptr, self.indices, self.offsets)
         self.indptr = indptr.astype(index_type)
         self.dofs = dofs.astype(index_type)
+
+    @functools.cached_property
+    def positions(self):
+        """Where each element matrix entry (i, j) is stored: (n_elements, n_local, n_local).
+
+        The full map, d^2 times larger than ``offsets``; for checks and
+        :meth:`matrix`, not for the kernels.
+        """
+        d = self.dim
+        blocks = np.repeat(np.repeat(self.offsets, d, axis=1), d, axis=2).astype(np.int64)
+        components = np.tile(np.arange(d), self.offsets.shape[2])
+        return self.indptr[self.dofs][:, :, None] + blocks + components
 
     @property
     def nnz(self):

@@ -95,11 +95,11 @@ class ContinuumAssembler:
     """
 
     def __init__(self, element_dofs, n_dofs, x0, lengths, terms, inadmissible_note=""):
-        self.pattern = Pattern(element_dofs, n_dofs)
-        self.n_dofs = int(n_dofs)
-        self.element_dofs = element_dofs
         self.x0 = np.ascontiguousarray(x0, dtype=float)
         self.n_elements, self.n_scalar, self.dim = self.x0.shape
+        self.pattern = Pattern(element_dofs, n_dofs, self.dim)
+        self.n_dofs = int(n_dofs)
+        self.element_dofs = element_dofs
         self.lengths = np.ascontiguousarray(lengths, dtype=float)
         self.inadmissible_note = inadmissible_note
         self.terms = []
@@ -144,7 +144,7 @@ class ContinuumAssembler:
         info = np.empty(3)
         previous = e if previous is None else previous
         for term in self.terms:
-            continuum.internal_forces(mode, e, previous, self.pattern.dofs, self.pattern.positions,
+            continuum.internal_forces(mode, e, previous, *self._maps,
                                       *self._geometry(term), term.thermal, term.kind, term.params,
                                       f, data, info)
             self._check(info)
@@ -182,22 +182,26 @@ class ContinuumAssembler:
             self._check(info)
         return energy
 
+    @property
+    def _maps(self):
+        """The pattern's (dofs, indptr, offsets): where the kernels write."""
+        return self.pattern.dofs, self.pattern.indptr, self.pattern.offsets
+
     def element_tangent(self, e, element):
         """The tangent (n_local, n_local) of one element alone, at the coordinates ``e``."""
         n_local = self.n_scalar * self.dim
         one = slice(element, element + 1)
-        dofs = np.arange(n_local, dtype=self.pattern.dofs.dtype)[None]
-        positions = np.arange(n_local**2, dtype=dofs.dtype).reshape(1, n_local, n_local)
+        local = Pattern(np.arange(n_local)[:, None], n_local, self.dim)  # one dense element
         e_local = np.asarray(e, dtype=float)[self.pattern.dofs[element]]
-        f, data, info = np.zeros(n_local), np.zeros(n_local**2), np.empty(3)
+        f, data, info = np.zeros(n_local), local.zeros(), np.empty(3)
         for term in self.terms:
             thermal = term.thermal[one] if term.thermal.size else term.thermal
-            continuum.internal_forces(continuum.FORCE_AND_TANGENT, e_local, e_local, dofs,
-                                      positions, term.derivatives, term.weights, term.powers,
-                                      self.lengths[one], self.x0[one], term.law.local, thermal,
-                                      term.kind, term.params, f, data, info)
+            continuum.internal_forces(continuum.FORCE_AND_TANGENT, e_local, e_local, local.dofs,
+                                      local.indptr, local.offsets, term.derivatives, term.weights,
+                                      term.powers, self.lengths[one], self.x0[one], term.law.local,
+                                      thermal, term.kind, term.params, f, data, info)
             self._check(info)
-        return data.reshape(n_local, n_local)
+        return local.csr(data).toarray()
 
     def material_gradients(self, index):
         """(G (t, q, d, n), dx (t, q)): the material gradients g_i and weights of term ``index``.
@@ -216,8 +220,7 @@ class ContinuumAssembler:
         size = self.pattern.nnz if tangent else 0
         data_K, data_C = np.zeros(size), np.zeros(size)
         for term in self.terms:
-            continuum.damping_forces(tangent, alpha, e, edot, self.pattern.dofs,
-                                     self.pattern.positions, *self._geometry(term),
+            continuum.damping_forces(tangent, alpha, e, edot, *self._maps, *self._geometry(term),
                                      np.ascontiguousarray(term.law.voigt, dtype=float), f, data_K,
                                      data_C)
         return f, data_K, data_C
