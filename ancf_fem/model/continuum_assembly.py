@@ -57,6 +57,16 @@ def reference_derivatives(element, X):
     return np.ascontiguousarray(np.transpose(dN, (1, 0, 2)), dtype=float), powers
 
 
+def elastic_terms(terms):
+    """:class:`ElasticTerm` of each ``(law, (X, W), element)``: the law compiled, the rule's tables."""
+    built = []
+    for law, (X, W), element in terms:
+        derivatives, powers = reference_derivatives(element, X)
+        built.append(ElasticTerm(law, *compiled_law(law), derivatives,
+                                 np.ascontiguousarray(W, dtype=float), powers))
+    return built
+
+
 @dataclass
 class ElasticTerm:
     """One law on one rule: the law, its compiled form and the rule's tables."""
@@ -89,7 +99,8 @@ class ContinuumAssembler:
     terms
         ``(law, (X, W), element)`` per term: a law of
         :mod:`ancf_fem.forms.materials` (d-dimensional), its rule in the
-        element's local coordinates and the scalar element s.
+        element's local coordinates and the scalar element s; or the
+        :class:`ElasticTerm` list of :func:`elastic_terms`.
     inadmissible_note
         Appended to the message of an inadmissible state (what the model knows).
     """
@@ -102,14 +113,53 @@ class ContinuumAssembler:
         self.element_dofs = element_dofs
         self.lengths = np.ascontiguousarray(lengths, dtype=float)
         self.inadmissible_note = inadmissible_note
-        self.terms = []
-        for law, (X, W), element in terms:
-            if law.dim != self.dim:
+        self.terms = [term if isinstance(term, ElasticTerm) else elastic_terms([term])[0]
+                      for term in terms]
+        for term in self.terms:
+            if term.law.dim != self.dim:
                 raise ValueError(f"law: expected a law for {self.dim}D strains on this "
-                                 f"{self.dim}D body, got one for {law.dim}D strains")
-            derivatives, powers = reference_derivatives(element, X)
-            self.terms.append(ElasticTerm(law, *compiled_law(law), derivatives,
-                                          np.ascontiguousarray(W, dtype=float), powers))
+                                 f"{self.dim}D body, got one for {term.law.dim}D strains")
+        #: incremented by every change of a thermal strain (for the batches of a system)
+        self.version = 0
+        #: (first element, body number) of the bodies of a batch (:meth:`batched`), or None
+        self.members = None
+
+    def signature(self):
+        """What bodies must share to be evaluated in one call: dimension, functions, terms."""
+        return (self.dim, self.n_scalar, self.inadmissible_note, tuple(
+            (term.kind, term.law.local, term.params.tobytes(), term.derivatives.tobytes(),
+             term.weights.tobytes(), term.powers.tobytes()) for term in self.terms))
+
+    @classmethod
+    def batched(cls, assemblers, offsets, n_dofs, numbers):
+        """One assembler for the bodies of ``assemblers`` (equal :meth:`signature`) in a system.
+
+        Their elements are numbered one after another, their DOFs shifted by
+        their ``offsets`` in the system's ``n_dofs`` coordinates; ``numbers``
+        are the bodies' numbers in the system (for the messages). The thermal
+        strains are those of the bodies when called (:meth:`refresh_thermal`).
+        """
+        first = assemblers[0]
+        batch = cls(np.hstack([a.element_dofs + offset for a, offset in zip(assemblers, offsets)]),
+                    n_dofs, np.concatenate([a.x0 for a in assemblers]),
+                    np.concatenate([a.lengths for a in assemblers]),
+                    [ElasticTerm(t.law, t.kind, t.params, t.derivatives, t.weights, t.powers)
+                     for t in first.terms], first.inadmissible_note)
+        starts = np.cumsum([0] + [a.n_elements for a in assemblers[:-1]])
+        batch.members = list(zip(starts, numbers))
+        batch.refresh_thermal(assemblers)
+        return batch
+
+    def refresh_thermal(self, assemblers):
+        """Take the thermal strains of the batch's bodies ``assemblers`` (zero where one has none)."""
+        for k, term in enumerate(self.terms):
+            parts = [a.terms[k].thermal for a in assemblers]
+            if all(part.size == 0 for part in parts):
+                term.thermal = _NO_THERMAL
+                continue
+            term.thermal = np.concatenate([
+                part if part.size else np.zeros((a.n_elements, len(term.weights)))
+                for part, a in zip(parts, assemblers)])
 
     @property
     def linear(self):
@@ -119,6 +169,7 @@ class ContinuumAssembler:
     def set_thermal_strain(self, index, theta):
         """theta = alpha_T dT (n_elements, n_points) at the points of term ``index`` (None: none)."""
         term = self.terms[index]
+        self.version += 1
         if theta is None:
             term.thermal = _NO_THERMAL
             return
@@ -130,24 +181,43 @@ class ContinuumAssembler:
         return (term.derivatives, term.weights, term.powers, self.lengths, self.x0,
                 term.law.local)
 
+    def _element_name(self, t):
+        """``element t``, or ``element t of body k`` in a batch of several bodies."""
+        if self.members is None or len(self.members) == 1:
+            return f"element {t}"
+        start, number = next((start, number) for start, number in reversed(self.members)
+                             if start <= t)
+        return f"element {t - start} of body {number}"
+
     def _check(self, info):
         """Raise InadmissibleStateError for the point a kernel reported in ``info``."""
         if info[1] >= 0:
             raise InadmissibleStateError(
-                f"e: not an admissible state: det F = {info[0]:.3g} <= 0 in element "
-                f"{int(info[1])} at quadrature point {int(info[2])} (the material is inverted or "
-                "collapsed)" + self.inadmissible_note)
+                f"e: not an admissible state: det F = {info[0]:.3g} <= 0 in "
+                f"{self._element_name(int(info[1]))} at quadrature point {int(info[2])} (the "
+                "material is inverted or collapsed)" + self.inadmissible_note)
+
+    def add_forces(self, mode, e, previous, f, data, indptr):
+        """Add the force (and tangent) of ``mode`` into ``f`` and ``data`` (the values of a pattern
+        with the row starts ``indptr`` whose rows of these elements are those of :attr:`pattern`)."""
+        if mode == continuum.DISCRETE_GRADIENT:
+            for term in self.terms:
+                if not term.law.linear:
+                    raise ValueError(f"previous: the discrete gradient S_a = D (E_n + E)/2 is "
+                                     f"exact only for laws linear in E, got "
+                                     f"{type(term.law).__name__}")
+        info = np.empty(3)
+        for term in self.terms:
+            continuum.internal_forces(mode, e, e if previous is None else previous,
+                                      self.pattern.dofs, indptr, self.pattern.offsets,
+                                      *self._geometry(term), term.thermal, term.kind, term.params,
+                                      f, data, info)
+            self._check(info)
 
     def _forces(self, mode, e, previous=None):
         f = np.zeros(self.n_dofs)
         data = self.pattern.zeros() if mode != continuum.FORCE else np.zeros(0)
-        info = np.empty(3)
-        previous = e if previous is None else previous
-        for term in self.terms:
-            continuum.internal_forces(mode, e, previous, *self._maps,
-                                      *self._geometry(term), term.thermal, term.kind, term.params,
-                                      f, data, info)
-            self._check(info)
+        self.add_forces(mode, e, previous, f, data, self.pattern.indptr)
         return f, data
 
     def internal_force(self, e):
@@ -166,10 +236,6 @@ class ContinuumAssembler:
         strain energy of S = D E, U(e) - U(e_n) = f(e_n, e) . (e - e_n)
         exactly (Simo and Tarnow 1992). The tangent is not symmetric.
         """
-        for term in self.terms:
-            if not term.law.linear:
-                raise ValueError(f"previous: the discrete gradient S_a = D (E_n + E)/2 is exact "
-                                 f"only for laws linear in E, got {type(term.law).__name__}")
         f, data = self._forces(continuum.DISCRETE_GRADIENT, e, previous)
         return f, self.pattern.csr(data)
 

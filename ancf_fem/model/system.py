@@ -25,6 +25,7 @@ from .constraints import clamp_position as clamp_position_dofs
 from .linear_constraints import LinearConstraint, constant
 from .reduced_system import ReducedSystem
 from .rigid_modes import skew
+from .system_assembly import SystemAssembly
 from .nonlinear_constraints import NonlinearConstraint, QuadraticConstraint
 
 
@@ -39,19 +40,6 @@ def _rotation(axis, angle):
     return np.eye(3) + np.sin(angle) * W + (1 - np.cos(angle)) * W @ W, W
 
 
-def _block_diagonal(blocks):
-    """CSR block-diagonal matrix of square sparse ``blocks`` with all their stored entries."""
-    blocks = [sp.csr_matrix(K) for K in blocks]
-    if len(blocks) == 1:
-        return blocks[0]
-    offsets = np.cumsum([0] + [K.shape[0] for K in blocks])
-    starts = np.cumsum([0] + [K.nnz for K in blocks])
-    indptr = np.concatenate([[0]] + [K.indptr[1:] + start for K, start in zip(blocks, starts)])
-    indices = np.concatenate([K.indices + offset for K, offset in zip(blocks, offsets)])
-    return sp.csr_matrix((np.concatenate([K.data for K in blocks]), indices, indptr),
-                         shape=(offsets[-1], offsets[-1]))
-
-
 class System:
     """Bodies, loads and constraints of a multibody model.
 
@@ -64,6 +52,7 @@ class System:
         self.linear, self.nonlinear, self.loads = [], [], []
         self.damping = []
         self._gravity_force = None
+        self._system_assembly = None
 
     # Bodies and coordinates -------------------------------------------------------------
 
@@ -75,7 +64,7 @@ class System:
             if not hasattr(body, name):
                 raise TypeError(f"body: expected a body with {name}, got {type(body).__name__}")
         offset = self._offsets[-1]
-        self._gravity_force = None
+        self._gravity_force = self._system_assembly = None
         self.bodies.append(body)
         self._offsets.append(offset + body.n_dofs)
         if hasattr(body, "orthonormality"):
@@ -104,27 +93,27 @@ class System:
         """Constant block-diagonal mass matrix of the bodies."""
         return sp.block_diag([body.mass_matrix() for body in self.bodies], format="csr")
 
-    def _per_body(self, method, *states):
-        """Concatenated forces and block-diagonal tangents of ``body.method(*states)``.
-
-        The tangent keeps every stored entry of the bodies' tangents (explicit
-        zeros too), so bodies with fixed patterns give a fixed pattern.
-        """
-        parts = [getattr(body, method)(*(x[self.block(body)] for x in states))
-                 for body in self.bodies]
-        return np.concatenate([f for f, _ in parts]), _block_diagonal([K for _, K in parts])
+    def _assembly(self):
+        """The :class:`~ancf_fem.model.system_assembly.SystemAssembly` of the bodies (built once)."""
+        if self._system_assembly is None:
+            self._system_assembly = SystemAssembly(self.bodies, self._offsets)
+        return self._system_assembly
 
     def internal_force(self, e):
         """Internal force of all bodies (without tangents)."""
-        return np.concatenate([body.internal_force(e[self.block(body)]) for body in self.bodies])
+        return self._assembly().internal_force(e)
 
     def internal_force_and_tangent(self, e):
-        """Internal force and tangent of all bodies (block diagonal)."""
-        return self._per_body("internal_force_and_tangent", e)
+        """Internal force and tangent of all bodies (block diagonal, a fixed pattern).
+
+        Continuum bodies with the same elastic terms are evaluated in one
+        kernel call per term (:mod:`ancf_fem.model.system_assembly`).
+        """
+        return self._assembly().internal_force_and_tangent(e)
 
     def discrete_gradient_force_and_tangent(self, previous, e):
         """Energy-conserving force f(e_n, e) of all bodies and its tangent d f / d e."""
-        return self._per_body("discrete_gradient_force_and_tangent", previous, e)
+        return self._assembly().discrete_gradient_force_and_tangent(previous, e)
 
     def add_damping(self, damping):
         """Add a damping component of a body of the system, e.g. a ``KelvinVoigt``; returns it.
@@ -193,7 +182,7 @@ class System:
         return force
 
     def strain_energy(self, e):
-        return sum(body.strain_energy(e[self.block(body)]) for body in self.bodies)
+        return self._assembly().strain_energy(e)
 
     def add_load(self, load):
         """A generalized force: a vector (N,) or a function of time returning one."""
