@@ -8,15 +8,22 @@ sys.path.insert(0, str(Path(__file__).parents[1] / "benchmarks"))
 import bench_assembly  # noqa: E402
 
 
-def test_assembly_benchmark_row():
-    row = bench_assembly.run(10, stock=True)
+def test_assembly_benchmark_rows():
+    """The compiled and the stock tangents agree to round-off in the rows (kernels: 1e-12 of the
+    largest entry, tests/test_kernels_continuum.py), and the row keys are filled."""
+    row = bench_assembly.run("assembly_3243_svk", 10, stock=True)
     json.dumps(row)
     assert row["n_elements"] == 10 and row["n_dofs"] == 11 * 12
     assert row["quadrature_points"] == 45
     assert row["speedup"] == row["t_stock_s"] / row["t_fast_s"]
-    # Fast and stock tangents agree to round-off.
     assert row["relative_difference"] < 1e-12
-    assert bench_assembly.run(10, stock=False)["t_stock_s"] is None
+    default = bench_assembly.run("assembly_3243", 10, stock=False)
+    assert default["t_stock_s"] is None
+    assert default["quadrature_points"] == 45 + 5 + 18  # full, centre (ECM) and nodal terms
+    hex2 = bench_assembly.run_hex2(2)
+    assert hex2["quadrature_points"] == 27 and hex2["relative_difference"] < 1e-12
+    chain = bench_assembly.run_chain(2)
+    assert chain["equal"] and chain["n_dofs"] == 2 * 36
 
 
 def test_load_stepping_benchmark_row():
