@@ -219,7 +219,7 @@ def torsion_correction(E, nu, J, second_moments, k2=1.0, k3=1.0):
     bending in a symmetry plane) do not change. The terms are quadratic
     energies of the Green-Lagrange strain like the others: the forces are
     exact energy gradients, the tangents symmetric, rigid motions stay
-    stress-free, and the form assembly and the fast path integrate them
+    stress-free, and the form assembly and the compiled kernels integrate them
     unchanged (negative quadrature weights included).
 
     The factor acts on both cross slopes, so it also scales the symmetric
@@ -235,7 +235,7 @@ def torsion_correction(E, nu, J, second_moments, k2=1.0, k3=1.0):
     p q never comes without E22' E33'. It would need a term that couples the
     points of a section (t from section moments of the shear strains, with a
     material tangent coupling those points), which neither the laws nor the
-    fast path have. On a curved
+    compiled kernels have. On a curved
     reference F = J J0^-1 is not exactly linear in (x2, x3); the slope rule
     then also sees the quadratic part of the strain across the section,
     which changes the corrected shear energy by a relative O(h / R) for a

@@ -1,4 +1,4 @@
-"""Kelvin-Voigt damping S_d = alpha D dE/dt: Chrono's values, forms, fast path, integrators.
+"""Kelvin-Voigt damping S_d = alpha D dE/dt: Chrono's values, forms, compiled kernels, integrators.
 
 The damping force f_d = int (F alpha D sym(F^T dF/dt)) : grad v is linear in
 the velocities and quadratic in the positions (F appears twice, once inside
@@ -52,7 +52,7 @@ def chrono_case(request):
 
 
 def damping(beam, damper, path, e, edot):
-    """(f_d, K_d, C) of the fast path or of the stock form assembly."""
+    """(f_d, K_d, C) of the compiled kernels or of the stock form assembly."""
     if path == "fast":
         f, K, C = damper.forces(e, edot)
         return f, K.toarray(), C.toarray()
@@ -64,7 +64,7 @@ def damping(beam, damper, path, e, edot):
 def test_damping_force_and_jacobians_match_chrono(chrono_case, path):
     # Chrono: Q = -(f_int + f_d), its Jacobians K = -dQ/de (elastic plus damping) stacked over
     # R = -dQ/de' = C. The rules integrate the polynomial integrands exactly: measured at
-    # most 1.3e-15 (3243) and 3.7e-15 (3333), fast path and forms alike, against 1e-6 asked.
+    # most 1.3e-15 (3243) and 3.7e-15 (3333), compiled kernels and forms alike, against 1e-6 asked.
     code, beam, damper, dof = chrono_case
     chrono = lambda name: np.loadtxt(DATA / f"UT_ANCFBeam_{code}_{name}.txt")  # noqa: E731
     n = beam.n_dofs

@@ -2,7 +2,7 @@
 
 The force f(e_n, e) = int (F_m S_a) : grad v with F_m = (F_n + F)/2 and
 S_a = D (E_n + E)/2 must satisfy U(e) - U(e_n) = f . (e - e_n) exactly, its
-tangent must be the derivative with respect to e, and the fast path must
+tangent must be the derivative with respect to e, and the compiled kernels must
 reproduce the forms. The integrator must then conserve the energy to what
 the Newton tolerance allows: per step the total energy changes by exactly
 (q - q_n) . r - lambda . (C(q) - C(q_n)) with the residual r of the step

@@ -1,4 +1,4 @@
-"""The structured fast path reproduces scikit-fem's stock form assembly."""
+"""The compiled kernels at large deformation on every beam model, and their fixed CSR pattern."""
 
 import numpy as np
 import pytest
@@ -9,7 +9,9 @@ import test_element_2232 as planar
 
 @pytest.mark.parametrize("build", [straight, curved])
 @pytest.mark.parametrize("model", sorted(MODELS))
-def test_fast_path_reproduces_form_assembly(build, model):
+def test_kernels_reproduce_form_assembly_at_large_deformation(build, model):
+    """Nodal perturbations of 0.1 (a tenth of the beam's length) on every model of conftest's
+    MODELS (svk-nodal too, which the pairwise design of test_kernels_continuum.py leaves out)."""
     beam = build(n_elements=4, **MODELS[model])
     e = deformed(beam, amplitude=0.1, seed=5)
     f_stock, K_stock = beam.assemble_forms(e)

@@ -91,8 +91,8 @@ class Beam(ContinuumBeam):
         three-point rule at the 3333's three nodes).
 
     Coordinates ``e`` are absolute nodal positions and gradients (``e0`` in
-    the reference state). The fast path (:meth:`internal_force_and_tangent`)
-    reproduces the form assembly (:meth:`assemble_forms`); it raises
+    the reference state). The compiled kernels (:meth:`internal_force_and_tangent`)
+    reproduce the form assembly (:meth:`assemble_forms`); they raise
     :class:`~ancf_fem.errors.InadmissibleStateError` for a state with
     det F <= 0 at a quadrature point.
     """

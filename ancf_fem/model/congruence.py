@@ -2,7 +2,7 @@
 
 The reduced system (:mod:`ancf_fem.model.reduced_system`) eliminates its
 linear constraints by e = T q + g, so every tangent it hands to a solver is
-T^T K T; with the fixed patterns of the fast paths this is one sparse
+T^T K T; with the fixed patterns of the compiled kernels this is one sparse
 matrix-vector product per call instead of two sparse matrix products.
 """
 

@@ -9,8 +9,9 @@ This base builds the elastic terms, each a law on its own rule (its
 Venant-Kirchhoff on the full rule (``"svk"``), the locking-relieved split
 (``"ecm"``, the element's law given by the subclass) or the Neo-Hookean law
 on the full rule (``"neo-hookean"``: no locking remedy, a warning for nu > 0), the transverse strains
-on the full rule or at the element's nodes (``"nodal"``); then their fast
-assembler (from the scalar element alone), the checks of the reference
+on the full rule or at the element's nodes (``"nodal"``); then their
+compiled assembler (:class:`~ancf_fem.model.continuum_assembly.ContinuumAssembler`,
+from the scalar element alone), the checks of the reference
 geometry and of the rule, the stock form assembly (on vector bases built when
 first used) and the positions at local points.
 """
@@ -75,7 +76,7 @@ class ContinuumBeam(ANCFBody):
         self._check_reference_geometry(positive("geometry_tolerance", geometry_tolerance))
 
     def _elasticity(self, elasticity, transverse, n_axial, n_section, ecm, extra=()):
-        """Build the elastic terms [(law, quadrature)] and their fast ``assembler``.
+        """Build the elastic terms [(law, quadrature)] and their compiled ``assembler``.
 
         ``ecm`` is the (full, centre) pair of the element's locking-relieved
         law, used with ``elasticity="ecm"``, and ``extra`` more (law,
@@ -130,7 +131,7 @@ class ContinuumBeam(ANCFBody):
     def basis(self):
         """The vector basis ``ElementVector`` of the full elastic rule (the first term's).
 
-        Built on first use (the fast path needs none): it holds the values
+        Built on first use (the kernels need none): it holds the values
         and gradients of all d n vector functions at every point, about 100
         kB per 3243 element at 5 x 3 x 3 points.
         """
@@ -141,7 +142,7 @@ class ContinuumBeam(ANCFBody):
         """(law, vector basis, local frame at the basis points) of each elastic term.
 
         The stock form assembly of :attr:`rules` (:meth:`assemble_forms`, the
-        reference path of the fast assembler); built on first use, the first
+        reference path of the compiled kernels); built on first use, the first
         basis is :attr:`basis`.
         """
         bases = [self.basis] + [self._basis(quadrature) for _, quadrature in self.rules[1:]]

@@ -72,7 +72,7 @@ class PlanarBeam(ContinuumBeam):
     Loads and points: ``point_force(s, force, x2)``, ``position(e, s, x2)``
     with 2-component forces, ``gravity(g)`` with g in the x-y plane (3
     components, g_z = 0, as a :class:`~ancf_fem.model.system.System` passes
-    it). The fast path (:meth:`internal_force_and_tangent`) reproduces the
+    it). The compiled kernels (:meth:`internal_force_and_tangent`) reproduce the
     form assembly (:meth:`assemble_forms`).
     """
 

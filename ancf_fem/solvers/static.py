@@ -119,7 +119,7 @@ class _FreeBlock:
     """The free block K[free][:, free] of sparse matrices through an index map.
 
     The map from the stored entries of K to the block is computed once per
-    sparsity pattern (the fast paths keep theirs fixed), so a call costs one
+    sparsity pattern (the compiled kernels keep theirs fixed), so a call costs one
     gather and one ``bincount`` (which sums duplicate entries) instead of two
     sparse slicings. The block is a dense array when ``dense``, otherwise CSC
     (what SuperLU factorizes).
