@@ -20,10 +20,10 @@ from pathlib import Path
 import numba
 
 
-def _source_hash():
-    """Hash of the package's Python sources (names and contents), 12 hex digits."""
+def source_hash(folder=Path(__file__).parent):
+    """Hash of the Python sources of ``folder`` (names and contents; default this package), 12 hex digits."""
     digest = hashlib.sha256()
-    for path in sorted(Path(__file__).parent.glob("*.py")):
+    for path in sorted(Path(folder).glob("*.py")):
         digest.update(path.name.encode())
         digest.update(path.read_bytes())
     return digest.hexdigest()[:12]
@@ -32,8 +32,8 @@ def _source_hash():
 def _cache_dir():
     base = os.environ.get("NUMBA_CACHE_DIR")
     if base:
-        return str(Path(base) / f"ancf_fem-{_source_hash()}")
-    return str(Path.home() / ".cache" / "ancf_fem" / f"numba-{_source_hash()}")
+        return str(Path(base) / f"ancf_fem-{source_hash()}")
+    return str(Path.home() / ".cache" / "ancf_fem" / f"numba-{source_hash()}")
 
 
 #: Where the compiled kernels are cached (set before any kernel module is imported).
