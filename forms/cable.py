@@ -305,7 +305,7 @@ def axial_damping_force(EA, alpha, measure="engineering"):
     u is the velocity field (keyword ``velocity``) at the state ``position``:
     the viscous part of EA (eps_m + alpha eps_m'). The reference path of the
     axial part of
-    :meth:`~ancf_fem.model.cable_assembly.CableAssembler.damping_element_arrays`.
+    :meth:`~ancf_fem.model.cable_assembly.CableAssembler.damping_forces`.
     """
     EA, measure = _stiffness("EA", EA), _choice("measure", measure, AXIAL_STRAINS)
     alpha = damping_coefficient(alpha)

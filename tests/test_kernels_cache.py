@@ -52,3 +52,16 @@ def test_a_change_of_any_kernel_source_changes_the_cache_folder(tmp_path):
     laws = copy / "laws.py"
     laws.write_text(laws.read_text() + "\n# a change\n")
     assert kernels.source_hash(copy) != before
+
+
+def test_warm_up_compiles_every_kernel():
+    """After ``warm_up`` every compiled entry point has machine code for the library's arguments
+    (the force-only, tangent and damping variants of both kernels, the patterns)."""
+    from ancf_fem.kernels import cable, continuum, pattern
+    from ancf_fem.warmup import warm_up
+
+    assert warm_up() > 0
+    entry_points = [continuum.internal_forces, continuum.strain_energy, continuum.damping_forces,
+                    pattern._build, cable.planar_cable_forces, cable.spatial_cable_forces,
+                    cable.planar_cable_damping, cable.reference_measures]
+    assert [f.__name__ for f in entry_points if not f.signatures] == []

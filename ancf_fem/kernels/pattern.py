@@ -7,8 +7,6 @@ pattern never changes between calls (scikit-fem's COO -> CSR conversion can
 drop entries that happen to be zero).
 """
 
-import functools
-
 import numpy as np
 from numba import njit
 from scipy.sparse import csr_matrix
@@ -87,7 +85,7 @@ class Pattern:
     holds the pattern and its maps only.
     """
 
-    def __init__(self, element_dofs, n_dofs, dim=1):
+    def __init__(self, element_dofs, n_dofs, dim):
         element_dofs = np.asarray(element_dofs)
         n_local, n_elements = element_dofs.shape
         self.n_dofs, self.dim = int(n_dofs), int(dim)
@@ -111,7 +109,6 @@ class Pattern:
         self.indptr = indptr.astype(index_type)
         self.dofs = dofs.astype(index_type)
 
-    @functools.cached_property
     def positions(self):
         """Where each element matrix entry (i, j) is stored: (n_elements, n_local, n_local).
 
@@ -142,5 +139,5 @@ class Pattern:
 
     def matrix(self, K):
         """Global CSR matrix of the element matrices K (n_elements, n_local, n_local)."""
-        return self.csr(np.bincount(self.positions.ravel(), weights=np.ravel(K),
+        return self.csr(np.bincount(self.positions().ravel(), weights=np.ravel(K),
                                     minlength=self.nnz))

@@ -52,9 +52,10 @@ class Cable(ANCFBody):
     a node; see :mod:`ancf_fem.forms.cable` for the root stretch it imposes
     under an axial force. The strain energy is not quadratic in e, so the
     cable has no exact discrete gradient (the energy-conserving scheme
-    refuses it). Force, tangent and energy come from the structured fast
-    path (:class:`~ancf_fem.model.cable_assembly.CableAssembler`), which
-    reproduces the stock form assembly (:meth:`assemble_forms`,
+    refuses it). Force, tangent and energy come from the compiled kernels
+    of :mod:`ancf_fem.kernels.cable`
+    (:class:`~ancf_fem.model.cable_assembly.CableAssembler`), which
+    reproduce the stock form assembly (:meth:`assemble_forms`,
     ``form_assembler``) to round-off.
     """
 
@@ -116,7 +117,7 @@ class Cable(ANCFBody):
         basis, _, keywords = self.form_assembler.terms[0]
         theta = self.material.thermal_expansion * temperature_at(change, basis)
         keywords["thermal_strain"] = theta
-        self.assembler.terms[0].thermal = theta
+        self.assembler.set_thermal_strain(theta)
 
     def assemble_forms(self, e):
         """Internal force and tangent by scikit-fem's stock form assembly (reference path)."""
