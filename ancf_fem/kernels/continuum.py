@@ -162,15 +162,21 @@ def _strain_matrix(G, F, B):
 
 
 @njit(cache=True)
+def _scaled_product(A, B, weight, C):
+    """C = weight A B of small matrices."""
+    for a in range(A.shape[0]):
+        for b in range(B.shape[1]):
+            total = 0.0
+            for c in range(A.shape[1]):
+                total += A[a, c] * B[c, b]
+            C[a, b] = weight * total
+
+
+@njit(cache=True)
 def _add_force(F, S, G, weight, f_e, P):
     """f_e[(i, a)] += weight (F S g_i)_a (P (d, d) scratch)."""
     dim, n = G.shape
-    for a in range(dim):
-        for b in range(dim):
-            total = 0.0
-            for c in range(dim):
-                total += F[a, c] * S[c, b]
-            P[a, b] = weight * total
+    _scaled_product(F, S, weight, P)
     for i in range(n):
         for a in range(dim):
             total = 0.0
@@ -180,10 +186,11 @@ def _add_force(F, S, G, weight, f_e, P):
 
 
 @njit(cache=True)
-def _add_material(B_left, DB, rows, K_e):
-    """K_e += B_left^T DB over the Voigt ``rows`` where DB is not zero.
+def _add_transpose_times(B_left, DB, rows, K_e):
+    """K_e += B_left[rows]^T DB[rows]: the material stiffness B^T D B over the Voigt rows where
+    DB is not zero, the geometric G^T S G and the damping's (D B)^T B(dF/dt).
 
-    Outer products of rows of B_left and DB, three Voigt rows at a time: the
+    Outer products of rows of B_left and DB, three rows at a time: the
     innermost loop runs along a row of K_e (it vectorizes), and each pass
     over K_e does three multiply-adds per load and store (measured about
     twice as fast as one row per pass, and faster than exploiting the
@@ -237,25 +244,6 @@ def _nonzero_rows(D):
                 count += 1
                 break
     return rows[:count]
-
-
-@njit(cache=True)
-def _add_geometric(G, S, weight, H, SG):
-    """H += weight G^T S G (n, n): g_i . S g_j at one point (SG (d, n) scratch)."""
-    dim, n = G.shape
-    for p in range(dim):
-        for j in range(n):
-            total = 0.0
-            for r in range(dim):
-                total += S[p, r] * G[r, j]
-            SG[p, j] = weight * total
-    for p in range(dim):
-        G_p, SG_p = G[p], SG[p]
-        for i in range(n):
-            g = G_p[i]
-            H_i = H[i]
-            for j in range(n):
-                H_i[j] += g * SG_p[j]
 
 
 @njit(cache=True)
@@ -342,7 +330,7 @@ def internal_forces(mode, e, e_previous, dofs, indptr, offsets, dN, W, powers, l
     f_e, K_e = np.empty(n_local), np.empty((n_local, n_local))
     DF, inverse, M, Q = np.empty((dim, dim)), np.empty((dim, dim)), np.empty((dim, dim)), np.empty(
         (dim, dim))
-    SG, H = np.empty((dim, n)), np.empty((n, n))
+    SG, H, all_rows = np.empty((dim, n)), np.empty((n, n)), np.arange(dim)
     linear = kind == LINEAR
     if linear:  # constant moduli: D once, and only its nonzero rows in the products
         stress_and_moduli(kind, params, np.zeros((dim, dim)), S_voigt, D, True, strain)
@@ -388,8 +376,9 @@ def internal_forces(mode, e, e_previous, dofs, indptr, offsets, dN, W, powers, l
             if mode == DISCRETE_GRADIENT:
                 _strain_matrix(G, F_left, B_left)
             _times_moduli(D, B, rows, factor * dx, DB)
-            _add_material(B_left if mode == DISCRETE_GRADIENT else B, DB, rows, K_e)
-            _add_geometric(G, S, factor * dx, H, SG)
+            _add_transpose_times(B_left if mode == DISCRETE_GRADIENT else B, DB, rows, K_e)
+            _scaled_product(S, G, factor * dx, SG)  # the geometric stiffness g_i . S g_j
+            _add_transpose_times(G, SG, all_rows, H)
         _scatter_vector(dofs, t, f_e, f)
         if tangent:
             _add_blocks(H, K_e, dim)
@@ -448,7 +437,7 @@ def damping_forces(tangent, alpha, e, edot, dofs, indptr, offsets, dN, W, powers
     f_e, K_e, C_e = np.empty(n_local), np.empty((n_local, n_local)), np.empty((n_local, n_local))
     DF, inverse, M, Q = np.empty((dim, dim)), np.empty((dim, dim)), np.empty((dim, dim)), np.empty(
         (dim, dim))
-    SG, H = np.empty((dim, n)), np.empty((n, n))
+    SG, H, all_rows = np.empty((dim, n)), np.empty((n, n)), np.arange(dim)
     rows = _nonzero_rows(voigt)
     for t in range(n_elements):
         _gather(e, dofs, t, x)
@@ -485,17 +474,13 @@ def damping_forces(tangent, alpha, e, edot, dofs, indptr, offsets, dN, W, powers
             if not tangent:
                 continue
             _times_moduli(voigt, B, rows, weight, DB)
-            _add_material(B, DB, rows, C_e)
+            _add_transpose_times(B, DB, rows, C_e)
             _gradient(xdot, G, F_dot)
             _strain_matrix(G, F_dot, B_dot)
-            for row in range(n_local):  # K_d += (D B)^T B(dF/dt)
-                for k in range(rows.shape[0]):
-                    v = rows[k]
-                    b = DB[v, row]
-                    for column in range(n_local):
-                        K_e[row, column] += b * B_dot[v, column]
+            _add_transpose_times(DB, B_dot, rows, K_e)  # K_d += (D B)^T B(dF/dt)
             _tensor(S_d, S)
-            _add_geometric(G, S, 1.0, H, SG)
+            _scaled_product(S, G, 1.0, SG)
+            _add_transpose_times(G, SG, all_rows, H)
         _scatter_vector(dofs, t, f_e, f)
         if tangent:
             _add_blocks(H, K_e, dim)
