@@ -19,6 +19,10 @@ def nodal_vectors(e, element_dofs, n_shape_functions):
     return local.T.reshape(-1, n_shape_functions, len(element_dofs) // n_shape_functions)
 
 
+def _nbytes(arrays):
+    return sum(a.nbytes for a in arrays)
+
+
 class MappingANCF(Mapping):
     """The mapping X(xi, x2, x3) = S(xi, x2, x3) e0 of the reference geometry.
 
@@ -41,11 +45,17 @@ class MappingANCF(Mapping):
     DF, invDF and detDF are cached for the :data:`CACHE_SIZE` most recently
     used point sets, so that sampling many points (positions in a time loop)
     does not grow memory; a basis keeps its own arrays once built, so an
-    evicted entry only costs a recomputation. A reference geometry whose
+    evicted entry only costs a recomputation. The cache also holds at most
+    :data:`CACHE_BYTES`: a larger point set is not cached at all (the checks
+    at construction evaluate all elements once: on 1e5 3243 elements the
+    nodal check alone held 275 MB), and older entries are evicted to make room
+    for a new one (a chunk of the mass matrix's scalar basis asks for its own
+    arrays several times, then never again). A reference geometry whose
     Jacobian is singular or inverted at a requested point raises ValueError.
     """
 
     CACHE_SIZE = 16
+    CACHE_BYTES = 32 * 2**20
 
     def __init__(self, mesh, element, e0, dofs):
         self.mesh = mesh
@@ -128,8 +138,12 @@ class MappingANCF(Mapping):
                     f"the gradient vectors {gradients} must be "
                     "independent and right-handed")
             invDF = np.moveaxis(np.linalg.inv(DFt), (-2, -1), (0, 1))
-            self._cache[key] = (DF, invDF, det)
-            if len(self._cache) > self.CACHE_SIZE:
+            entry = (DF, invDF, det)
+            if _nbytes(entry) > self.CACHE_BYTES:
+                return entry
+            self._cache[key] = entry
+            while (len(self._cache) > self.CACHE_SIZE
+                   or sum(map(_nbytes, self._cache.values())) > self.CACHE_BYTES):
                 self._cache.popitem(last=False)
         return self._cache[key]
 

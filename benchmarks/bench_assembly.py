@@ -19,9 +19,9 @@ Prints one JSON object per line:
   system: its force and tangent with the links in one batch (one kernel call per term for
   all) against evaluating each link on its own and joining the tangents with
   ``scipy.sparse.block_diag`` (as the system did before batching);
-- ``memory_3243`` (full mode, 10^5 elements, fresh process): build, gravity,
-  Kelvin-Voigt damping forces and one force and tangent held together, and
-  the peak RSS with what is held;
+- ``memory_3243`` (full mode, 10^5 elements, fresh process): build, gravity, one
+  force and tangent, the Kelvin-Voigt damping force and then its two Jacobians,
+  all held together, with the peak RSS after each step and what is held;
 - ``kernels_start_up``: :func:`ancf_fem.warmup.warm_up` in a fresh process
   with an empty numba cache (cold compile of every kernel) and again in a
   second process (cached start-up), each with its import time.
@@ -191,11 +191,16 @@ def run_memory(n_elements=100_000):
     start = time.perf_counter()
     g = beam.gravity((0.0, -9.81, 0.0))
     t_gravity = time.perf_counter() - start
+    rss_gravity = peak_rss_mb()
     start = time.perf_counter()
     f, K = beam.internal_force_and_tangent(e)
     t_tangent = time.perf_counter() - start
+    rss_tangent = peak_rss_mb()
+    damper = KelvinVoigt(beam, 1e-3)
+    damper.force(e, e - beam.e0)
+    rss_damping_force = peak_rss_mb()
     start = time.perf_counter()
-    f_d, K_d, C = KelvinVoigt(beam, 1e-3).forces(e, e - beam.e0)
+    f_d, K_d, C = damper.forces(e, e - beam.e0)
     t_damping = time.perf_counter() - start
     pattern = beam.assembler.pattern
     held = {"csr_values_one_matrix_mb": K.data.nbytes / 2**20,
@@ -205,7 +210,9 @@ def run_memory(n_elements=100_000):
     return {"name": "memory_3243", "n_elements": n_elements, "n_dofs": int(beam.n_dofs),
             "nnz": int(K.nnz), "t_build_s": t_build, "t_gravity_s": t_gravity,
             "t_force_and_tangent_s": t_tangent, "t_damping_s": t_damping,
-            "peak_rss_build_mb": rss_build, "peak_rss_mb": peak_rss_mb(),
+            "peak_rss_build_mb": rss_build, "peak_rss_gravity_mb": rss_gravity,
+            "peak_rss_tangent_mb": rss_tangent, "peak_rss_damping_force_mb": rss_damping_force,
+            "peak_rss_mb": peak_rss_mb(),
             "matrices_held": 3, "held": held, "blas_threads": blas_threads()}
 
 

@@ -383,3 +383,16 @@ def test_sampling_positions_does_not_grow_the_mapping_cache():
     assert len(beam.mapping._cache) <= beam.mapping.CACHE_SIZE
     # The bases' own rules are evaluated again on demand after eviction: still exact.
     assert np.abs(beam.internal_force(beam.e0)).max() < 1e-12 * EA
+
+
+def test_the_mapping_does_not_keep_large_point_sets():
+    """Arrays of more than CACHE_BYTES (the construction's checks on every element) are computed
+    and returned, not kept; small sets are."""
+    beam = beam_along_x()
+    beam.mapping._cache.clear()
+    n = beam.mapping.CACHE_BYTES // (19 * 8 * beam.mesh.t.shape[1]) + 1  # 19 doubles a point
+    X = np.vstack([np.linspace(0.0, 1.0, n), np.zeros((2, n))])
+    DF = beam.mapping.DF(X)
+    assert DF.shape[-1] == n and len(beam.mapping._cache) == 0
+    beam.mapping.DF(X[:, :3])
+    assert len(beam.mapping._cache) == 1

@@ -82,12 +82,20 @@ class ANCFBody:
         """A scikit-fem basis on ``quadrature`` (X, W) with the body's mapping.
 
         Of the vector ``element`` (sharing the body's Dofs) by default, or of
-        another element such as ``scalar_element`` (its own Dofs).
+        another element such as ``scalar_element`` (the scalar Dofs, built
+        once: scikit-fem numbers the whole mesh for each Dofs, which a basis of
+        a chunk of elements would otherwise repeat).
         """
         element = element or self.element
-        dofs = self.dofs if element is self.element else None
+        dofs = (self.dofs if element is self.element else
+                self._scalar_dofs if element is self.scalar_element else None)
         return CellBasis(self.mesh, element, mapping=self.mapping,
                          quadrature=quadrature, dofs=dofs, **kwargs)
+
+    @functools.cached_property
+    def _scalar_dofs(self):
+        """The Dofs of the scalar element on the mesh."""
+        return Dofs(self.mesh, self.scalar_element)
 
     def _coordinates(self, e, name="e"):
         e = float_array(name, e)

@@ -15,7 +15,8 @@ import numpy as np
 import scipy.sparse as sp
 from skfem import asm
 
-#: Elements per chunk of the scalar basis (about 17 MB for a 3243 beam at 16 mass points).
+#: Elements per chunk of the scalar basis (about 17 MB for a 3243 beam at 16 mass points; each
+#: basis also evaluates the whole mesh once in scikit-fem, so fewer, larger chunks are faster).
 CHUNK = 4096
 
 

@@ -113,9 +113,10 @@ class SolidBody:
     @functools.cached_property
     def _scalar_mass(self):
         """The scalar mass matrix int rho s_i s_j (chunk by chunk of elements)."""
+        dofs = Dofs(self.mesh, self.element.elem)  # once, not per chunk
         return assemble_in_chunks(forms.mass(self.material.rho), lambda elements: Basis(
-            self.mesh, self.element.elem, quadrature=self.quadrature, elements=elements),
-            self.mesh.t.shape[1])
+            self.mesh, self.element.elem, quadrature=self.quadrature, elements=elements,
+            dofs=dofs), self.mesh.t.shape[1])
 
     def gravity(self, g):
         """Generalized gravity force int rho g . v dV = (M_s 1) (x) g (Lagrange functions sum to 1)."""
