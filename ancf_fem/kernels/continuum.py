@@ -27,6 +27,14 @@ CSR values of a fixed pattern (:class:`~ancf_fem.kernels.pattern.Pattern`):
 ``indptr`` and ``offsets``, so several terms (and bodies) add into one array. A point with det F <= 0 (or
 NaN), or outside the law's domain, is skipped and reported in ``info`` =
 (smallest det F, element, point): the caller raises.
+
+Cost (benchmarks/bench_assembly.py): 58-68 us per 3243 element for force and
+tangent with the default 68 points, 163 us per Hex2 element. perf puts a third
+of it in numba's atomic reference counting of arrays (NRT_incref/decref);
+inlining the helpers, the NumPy error model, compile-time modes and reading
+the gradients from tables instead of rebuilding them did not change the time,
+so its source in this kernel is still to be found (the cable kernel lost it
+with compile-time sizes, :mod:`ancf_fem.kernels.cable`).
 """
 
 import numpy as np
