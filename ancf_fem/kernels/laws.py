@@ -27,6 +27,8 @@ from .dense import determinant, invert
 LINEAR = 0
 NEO_HOOKEAN = 1
 NEO_HOOKEAN_PLANE_STRESS = 2
+#: Machine epsilon of float64 (the plane-stress Newton stops at a few of it).
+EPS = float(np.finfo(np.float64).eps)
 
 
 @njit(cache=True)
@@ -52,7 +54,7 @@ def _out_of_plane_stretch(lam, mu, det):
     for _ in range(50):
         step = (mu * (c - 1) + 0.5 * lam * (math.log(det) + math.log(c))) / (mu + 0.5 * lam / c)
         c = max(c - step, 0.5 * c)
-        if abs(step) <= 4 * 2.220446049250313e-16 * c:
+        if abs(step) <= 4 * EPS * c:
             break
     return c
 
@@ -83,8 +85,9 @@ def _neo_hookean_state(kind, params, E, C_inv):
 def stress_and_moduli(kind, params, E, S, D, moduli, strain):
     """S (n,) and, if ``moduli``, D = dS/dE (n, n) of the mechanical strain E (d, d).
 
-    ``strain`` (n,) is scratch space. Returns False for a strain outside the
-    law's domain (det(I + 2 E) <= 0).
+    ``strain`` (n,) receives the engineering Voigt strains of E (linear law;
+    scratch otherwise). Returns False for a strain outside the law's domain
+    (det(I + 2 E) <= 0).
     """
     dim = E.shape[0]
     n = S.shape[0]
@@ -128,15 +131,11 @@ def energy_density(kind, params, E):
     NaN for a strain outside the law's domain.
     """
     dim = E.shape[0]
-    if kind == LINEAR:
+    if kind == LINEAR:  # S . strain / 2 with the engineering strains stress_and_moduli forms
         n = 3 if dim == 2 else 6
-        S = np.empty(n)
-        stress_and_moduli(kind, params, E, S, np.empty((0, 0)), False, np.empty(n))
-        total = 0.0
-        for v in range(n):
-            p, r = voigt_pair(dim, v)
-            total += S[v] * E[p, r] * (1.0 if p == r else 2.0)
-        return 0.5 * total
+        S, strain = np.empty(n), np.empty(n)
+        stress_and_moduli(kind, params, E, S, np.empty((0, 0)), False, strain)
+        return 0.5 * np.dot(S, strain)
     lam, mu = params[0], params[1]
     det, ln_J, trace, _ = _neo_hookean_state(kind, params, E, np.empty((dim, dim)))
     if not det > 0:

@@ -14,7 +14,7 @@ forms (:mod:`ancf_fem.forms`) is their definition and reference
 (tests/test_kernels_continuum.py).
 """
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -57,14 +57,12 @@ def reference_derivatives(element, X):
     return np.ascontiguousarray(np.transpose(dN, (1, 0, 2)), dtype=float), powers
 
 
-def elastic_terms(terms):
-    """:class:`ElasticTerm` of each ``(law, (X, W), element)``: the law compiled, the rule's tables."""
-    built = []
-    for law, (X, W), element in terms:
-        derivatives, powers = reference_derivatives(element, X)
-        built.append(ElasticTerm(law, *compiled_law(law), derivatives,
-                                 np.ascontiguousarray(W, dtype=float), powers))
-    return built
+def elastic_term(law, rule, element):
+    """The :class:`ElasticTerm` of ``law`` on ``rule`` (X, W) of ``element``: the law compiled, the rule's tables."""
+    X, W = rule
+    derivatives, powers = reference_derivatives(element, X)
+    return ElasticTerm(law, *compiled_law(law), derivatives, np.ascontiguousarray(W, dtype=float),
+                       powers)
 
 
 @dataclass
@@ -99,8 +97,8 @@ class ContinuumAssembler:
     terms
         ``(law, (X, W), element)`` per term: a law of
         :mod:`ancf_fem.forms.materials` (d-dimensional), its rule in the
-        element's local coordinates and the scalar element s; or the
-        :class:`ElasticTerm` list of :func:`elastic_terms`.
+        element's local coordinates and the scalar element s; or an
+        :class:`ElasticTerm` (:func:`elastic_term`).
     inadmissible_note
         Appended to the message of an inadmissible state (what the model knows).
     """
@@ -113,7 +111,7 @@ class ContinuumAssembler:
         self.element_dofs = element_dofs
         self.lengths = np.ascontiguousarray(lengths, dtype=float)
         self.inadmissible_note = inadmissible_note
-        self.terms = [term if isinstance(term, ElasticTerm) else elastic_terms([term])[0]
+        self.terms = [term if isinstance(term, ElasticTerm) else elastic_term(*term)
                       for term in terms]
         for term in self.terms:
             if term.law.dim != self.dim:
@@ -143,8 +141,8 @@ class ContinuumAssembler:
         batch = cls(np.hstack([a.element_dofs + offset for a, offset in zip(assemblers, offsets)]),
                     n_dofs, np.concatenate([a.x0 for a in assemblers]),
                     np.concatenate([a.lengths for a in assemblers]),
-                    [ElasticTerm(t.law, t.kind, t.params, t.derivatives, t.weights, t.powers)
-                     for t in first.terms], first.inadmissible_note)
+                    [replace(term, thermal=_NO_THERMAL) for term in first.terms],
+                    first.inadmissible_note)
         starts = np.cumsum([0] + [a.n_elements for a in assemblers[:-1]])
         batch.members = list(zip(starts, numbers))
         batch.refresh_thermal(assemblers)
@@ -167,15 +165,11 @@ class ContinuumAssembler:
         return all(term.law.linear for term in self.terms)
 
     def set_thermal_strain(self, index, theta):
-        """theta = alpha_T dT (n_elements, n_points) at the points of term ``index`` (None: none)."""
+        """theta = alpha_T dT (n_elements, n_points) at the points of term ``index``."""
         term = self.terms[index]
         self.version += 1
-        if theta is None:
-            term.thermal = _NO_THERMAL
-            return
-        theta = np.ascontiguousarray(np.broadcast_to(theta, (self.n_elements, len(term.weights))),
-                                     dtype=float)
-        term.thermal = theta
+        term.thermal = np.ascontiguousarray(
+            np.broadcast_to(theta, (self.n_elements, len(term.weights))), dtype=float)
 
     def _geometry(self, term):
         return (term.derivatives, term.weights, term.powers, self.lengths, self.x0,
@@ -285,10 +279,10 @@ class ContinuumAssembler:
         f = np.zeros(self.n_dofs)
         size = self.pattern.nnz if tangent else 0
         data_K, data_C = np.zeros(size), np.zeros(size)
-        for term in self.terms:
+        n_voigt = 3 if self.dim == 2 else 6
+        for term in self.terms:  # a linear law's params are its Voigt matrix D, row by row
             continuum.damping_forces(tangent, alpha, e, edot, *self._maps, *self._geometry(term),
-                                     np.ascontiguousarray(term.law.voigt, dtype=float), f, data_K,
-                                     data_C)
+                                     term.params.reshape(n_voigt, n_voigt), f, data_K, data_C)
         return f, data_K, data_C
 
     def damping_force(self, e, edot, alpha):
