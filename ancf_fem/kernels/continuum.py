@@ -11,22 +11,17 @@ integrates the forms of :mod:`ancf_fem.forms.elasticity` and
     K_(ia)(jb) = sum_q dx [B_ia . D B_jb + delta_ab g_i . S g_j],
 
 with g_i = grad_X s_i and B[v, (i, a)] = dE_v/dx_ia the strain matrix
-(dE = sym(F^T (e_a (x) g_i)), engineering shear). The material gradients are
-not stored: at each point the kernel rebuilds the reference Jacobian
-DF = sum_i x0_i (x) ds_i/dxi from the reference nodal vectors x0 and the local
-derivatives of the reference functions, and g_i = DF^-T ds_i/dxi (rotated
-into the beam frame Q, Gram-Schmidt of the columns of DF, for a local law:
-Q^T g_i), dx = |det DF| w. The local derivatives are those of the element of
-unit length times l^p_i (the Hermite slope functions carry the element length
-l, ``powers`` p_i = 1; Lagrange functions p_i = 0), so one table per rule
-serves every element: memory per element is its nodal vectors, not its points.
+(dE = sym(F^T (e_a (x) g_i)), engineering shear). The material gradients
+g_i and weights dx are not stored: each point rebuilds them from the
+element's reference nodal vectors (:mod:`ancf_fem.kernels.geometry`).
 
 Element vectors and matrices go straight into a global vector and into the
 CSR values of a fixed pattern (:class:`~ancf_fem.kernels.pattern.Pattern`):
 ``f[dofs[t, i]] += f_e[i]`` and each element block into its rows through
-``indptr`` and ``offsets``, so several terms (and bodies) add into one array. A point with det F <= 0 (or
-NaN), or outside the law's domain, is skipped and reported in ``info`` =
-(smallest det F, element, point): the caller raises.
+``indptr`` and ``offsets``, so several terms (and bodies) add into one
+array. A point with det F <= 0 (or NaN), or outside the law's domain, is
+skipped and reported in ``info`` = (smallest det F, element, point): the
+caller raises.
 
 Cost (benchmarks/bench_assembly.py): 58-68 us per 3243 element for force and
 tangent with the default 68 points, 163 us per Hex2 element. perf puts a third
@@ -40,77 +35,12 @@ with compile-time sizes, :mod:`ancf_fem.kernels.cable`).
 import numpy as np
 from numba import njit
 
-from .dense import determinant, invert
+from .dense import determinant
+from .geometry import material_gradients, scaled_reference
 from .laws import LINEAR, energy_density, stress_and_moduli, voigt_pair
 
 #: Modes of :func:`internal_forces`: the force, the force and its tangent, the discrete gradient.
 FORCE, FORCE_AND_TANGENT, DISCRETE_GRADIENT = 0, 1, 2
-
-
-@njit(cache=True)
-def material_gradients(x0, dN, q, scale, local, G, DF, inverse, M, Q):
-    """g_i = grad_X s_i (into G (d, n)) at point q of one element; returns |det DF|.
-
-    ``x0`` (n, d) the element's reference nodal vectors times l^p_i
-    (:func:`_scaled_reference`), ``dN`` (q, d, n) local derivatives of the
-    unit-length functions, ``scale`` (n,) l^p_i. With ``local`` the
-    gradients are in the frame Q of the reference: Q^T g_i. DF, inverse, M,
-    Q (d, d) are scratch space: the point loops neither allocate nor take
-    views (each view costs reference counting).
-    """
-    dim, n = G.shape
-    for a in range(dim):
-        for b in range(dim):
-            total = 0.0
-            for i in range(n):
-                total += x0[i, a] * dN[q, b, i]
-            DF[a, b] = total
-    det = invert(DF, inverse)
-    # g_i = M ds_i/dxi with M = DF^-T, or Q^T DF^-T
-    if local:
-        _frame(DF, Q)
-        for a in range(dim):
-            for c in range(dim):
-                total = 0.0
-                for b in range(dim):
-                    total += Q[b, a] * inverse[c, b]
-                M[a, c] = total
-    else:
-        for a in range(dim):
-            for c in range(dim):
-                M[a, c] = inverse[c, a]
-    for i in range(n):
-        for a in range(dim):
-            total = 0.0
-            for c in range(dim):
-                total += M[a, c] * dN[q, c, i]
-            G[a, i] = total * scale[i]
-    return abs(det)
-
-
-@njit(cache=True)
-def _frame(DF, Q):
-    """Q = [t, n2, n3]: t along DF e_1, n2 the part of DF e_2 normal to t, n3 = t x n2 (3D)."""
-    dim = DF.shape[0]
-    norm = 0.0
-    for a in range(dim):
-        norm += DF[a, 0] ** 2
-    norm = np.sqrt(norm)
-    projection = 0.0
-    for a in range(dim):
-        Q[a, 0] = DF[a, 0] / norm
-        projection += DF[a, 1] * Q[a, 0]
-    norm = 0.0
-    for a in range(dim):
-        Q[a, 1] = DF[a, 1] - projection * Q[a, 0]
-        norm += Q[a, 1] ** 2
-    norm = np.sqrt(norm)
-    for a in range(dim):
-        Q[a, 1] /= norm
-    if dim == 3:
-        Q[0, 2] = Q[1, 0] * Q[2, 1] - Q[2, 0] * Q[1, 1]
-        Q[1, 2] = Q[2, 0] * Q[0, 1] - Q[0, 0] * Q[2, 1]
-        Q[2, 2] = Q[0, 0] * Q[1, 1] - Q[1, 0] * Q[0, 1]
 
 
 @njit(cache=True)
@@ -265,15 +195,6 @@ def _add_blocks(H, K_e, dim):
 
 
 @njit(cache=True)
-def _scaled_reference(x0, lengths, powers, t, scale, x0_scaled):
-    """scale_i = l_t^p_i of element t and its reference nodal vectors times them, x0_scaled (n, d)."""
-    for i in range(scale.shape[0]):
-        scale[i] = lengths[t] ** powers[i]
-        for a in range(x0_scaled.shape[1]):
-            x0_scaled[i, a] = x0[t, i, a] * scale[i]
-
-
-@njit(cache=True)
 def _report(info, det, t, q):
     """Keep the worst inadmissible point in ``info`` (NaN before any negative value)."""
     worse = np.isnan(det) or (not np.isnan(info[0]) and det < info[0])
@@ -350,7 +271,7 @@ def internal_forces(mode, e, e_previous, dofs, indptr, offsets, dN, W, powers, l
         _gather(e, dofs, t, x)
         if mode == DISCRETE_GRADIENT:
             _gather(e_previous, dofs, t, x_previous)
-        _scaled_reference(x0, lengths, powers, t, scale, x0_scaled)
+        scaled_reference(x0, lengths, powers, t, scale, x0_scaled)
         f_e[:] = 0.0
         if tangent:
             K_e[:, :] = 0.0
@@ -408,7 +329,7 @@ def strain_energy(e, dofs, dN, W, powers, lengths, x0, local, theta, kind, param
     energy = 0.0
     for t in range(n_elements):
         _gather(e, dofs, t, x)
-        _scaled_reference(x0, lengths, powers, t, scale, x0_scaled)
+        scaled_reference(x0, lengths, powers, t, scale, x0_scaled)
         for q in range(n_points):
             dx = material_gradients(x0_scaled, dN, q, scale, local, G, DF, inverse, M, Q) * W[q]
             _gradient(x, G, F)
@@ -453,7 +374,7 @@ def damping_forces(tangent, alpha, e, edot, dofs, indptr, offsets, dN, W, powers
         for i in range(n):
             for a in range(dim):
                 x_local[i * dim + a] = xdot[i, a]
-        _scaled_reference(x0, lengths, powers, t, scale, x0_scaled)
+        scaled_reference(x0, lengths, powers, t, scale, x0_scaled)
         f_e[:] = 0.0
         if tangent:
             K_e[:, :] = 0.0
@@ -494,17 +415,3 @@ def damping_forces(tangent, alpha, e, edot, dofs, indptr, offsets, dN, W, powers
             _add_blocks(H, K_e, dim)
             _scatter_matrix(dofs, indptr, offsets, t, K_e, data_K)
             _scatter_matrix(dofs, indptr, offsets, t, C_e, data_C)
-
-
-@njit(cache=True)
-def material_gradient_table(dN, W, powers, lengths, x0, local, G, dx):
-    """g_i and dx = |det DF| w at every point of every element: G (t, q, d, n), dx (t, q)."""
-    scale, dim = np.empty(dN.shape[2]), dN.shape[1]
-    x0_scaled = np.empty((dN.shape[2], dim))
-    DF, inverse, M, Q = np.empty((dim, dim)), np.empty((dim, dim)), np.empty((dim, dim)), np.empty(
-        (dim, dim))
-    for t in range(G.shape[0]):
-        _scaled_reference(x0, lengths, powers, t, scale, x0_scaled)
-        for q in range(G.shape[1]):
-            dx[t, q] = W[q] * material_gradients(x0_scaled, dN, q, scale, local, G[t, q], DF,
-                                                 inverse, M, Q)

@@ -20,7 +20,7 @@ import numpy as np
 
 from ..errors import InadmissibleStateError
 from ..forms.materials import LinearElasticLaw, NeoHookean, lame_parameters
-from ..kernels import continuum
+from ..kernels import continuum, geometry
 from ..kernels.laws import LINEAR, NEO_HOOKEAN, NEO_HOOKEAN_PLANE_STRESS
 from ..kernels.pattern import Pattern
 
@@ -272,7 +272,7 @@ class ContinuumAssembler:
         term = self.terms[index]
         G = np.empty((self.n_elements, len(term.weights), self.dim, self.n_scalar))
         dx = np.empty(G.shape[:2])
-        continuum.material_gradient_table(*self._geometry(term), G, dx)
+        geometry.material_gradient_table(*self._geometry(term), G, dx)
         return G, dx
 
     def _damping(self, tangent, alpha, e, edot):
