@@ -222,15 +222,23 @@ def in_fresh_process(function, *args):
         return pool.submit(function, *args).result()
 
 
-def start_up():
-    """Cold compile (empty cache) and cached start-up of every kernel, each in a new process."""
-    script = ("import time; t = time.perf_counter(); import ancf_fem.warmup as w; "
-              "i = time.perf_counter() - t; print(i, w.warm_up())")
+def cold_and_cached(script):
+    """The numbers ``script`` prints, run in a new process on an empty numba cache, then again.
+
+    The first run compiles the kernels it calls, the second loads them from
+    the cache the first filled.
+    """
     with tempfile.TemporaryDirectory() as cache:
         environment = {**os.environ, "NUMBA_CACHE_DIR": cache}
-        cold, cached = (tuple(float(x) for x in subprocess.run(
+        return [tuple(float(x) for x in subprocess.run(
             [sys.executable, "-c", script], env=environment, check=True, capture_output=True,
-            text=True).stdout.split()) for _ in range(2))
+            text=True).stdout.split()) for _ in range(2)]
+
+
+def start_up():
+    """Cold compile (empty cache) and cached start-up of every kernel, each in a new process."""
+    cold, cached = cold_and_cached("import time; t = time.perf_counter(); import ancf_fem.warmup "
+                                   "as w; i = time.perf_counter() - t; print(i, w.warm_up())")
     return {"name": "kernels_start_up", "import_s": cached[0], "cold_compile_s": cold[1],
             "cached_warm_up_s": cached[1], "cold_import_s": cold[0],
             "blas_threads": blas_threads()}

@@ -30,9 +30,6 @@ element length.
 import argparse
 import json
 import os
-import subprocess
-import sys
-import tempfile
 import time
 
 import numpy as np
@@ -43,7 +40,7 @@ from ancf_fem.elements import cable_coordinates
 from ancf_fem.kernels import cable as kernels
 from ancf_fem.model.cable import Cable
 
-from bench_assembly import median_seconds  # benchmarks/ is the script's folder
+from bench_assembly import cold_and_cached, median_seconds  # benchmarks/ is the script's folder
 
 SIZES = (2, 16, 64, 128)
 STEEL = Material(E=2.07e11, nu=0.3, rho=7850.0)
@@ -95,13 +92,9 @@ def first_call(dim):
 
 def start_up(dim):
     """One ``start_up_cable`` row: :func:`first_call` in a fresh process, cold and cached."""
-    script = (f"import sys; sys.path.insert(0, {os.path.dirname(os.path.abspath(__file__))!r}); "
-              f"import bench_cable_assembly as b; print(*b.first_call({dim}))")
-    with tempfile.TemporaryDirectory() as cache:
-        environment = {**os.environ, "NUMBA_CACHE_DIR": cache}
-        (build, compile_s), (_, cached) = (tuple(float(x) for x in subprocess.run(
-            [sys.executable, "-c", script], env=environment, check=True, capture_output=True,
-            text=True).stdout.split()) for _ in range(2))
+    (build, compile_s), (_, cached) = cold_and_cached(
+        f"import sys; sys.path.insert(0, {os.path.dirname(os.path.abspath(__file__))!r}); "
+        f"import bench_cable_assembly as b; print(*b.first_call({dim}))")
     return {"name": "start_up_cable", "dim": dim, "build_s": build, "compile_s": compile_s,
             "cached_s": cached}
 

@@ -165,7 +165,8 @@ def test_flexible_pendulum_dop853_and_adams_agree():
     (0.08-0.17 of n_steps rtol max|q| with adams' 546-742 steps: the step counts change with
     the round-off of the forces), tip positions within 4.9e-11 to 2.0e-10 L, energy errors
     4.6e-13 (DOP853) and 1.6e-11 to 2.1e-11 (adams) m g L / 2. The tip is the free node's
-    position, two of the coordinates q: it differs by at most sqrt(2) max |q_DOP853 - q_adams|."""
+    position, coordinates of q, so the bound on q covers it; no tighter bound follows from the
+    tolerances, so the tips' agreement is reported here, not asserted."""
     beam, reduced = pendulum.build(2)
     q0, v0 = reduced.initial_state()
     rtol, runs = 1e-8, {}
@@ -178,11 +179,9 @@ def test_flexible_pendulum_dop853_and_adams_agree():
         runs[method] = result
     dop853, adams = runs["DOP853"], runs["adams"]
     scale = np.abs(dop853.q[-1]).max()
-    difference = np.abs(dop853.q[-1] - adams.q[-1]).max()
-    assert difference < adams.n_steps * rtol * scale
-    tips = [pendulum.tip_positions(beam, reduced, result)[-1] for result in (dop853, adams)]
-    assert np.linalg.norm(tips[0] - tips[1]) <= np.sqrt(2) * difference
-    assert tips[0][1] < -0.01  # it fell: measured -0.013 m (a rigid rod: -3 g t^2 / 4 = -0.018 m)
+    assert np.abs(dop853.q[-1] - adams.q[-1]).max() < adams.n_steps * rtol * scale
+    tip = pendulum.tip_positions(beam, reduced, dop853)[-1]
+    assert tip[1] < -0.01  # it fell: measured -0.013 m (a rigid rod: -3 g t^2 / 4 = -0.018 m)
 
 
 # Failures and bad input -------------------------------------------------------------------

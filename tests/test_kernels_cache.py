@@ -65,3 +65,11 @@ def test_warm_up_compiles_every_kernel():
                     pattern._build, cable.planar_cable_forces, cable.spatial_cable_forces,
                     cable.planar_cable_damping, cable.reference_measures]
     assert [f.__name__ for f in entry_points if not f.signatures] == []
+
+
+def test_the_warm_up_command_prints_one_json_line():
+    """``python -m ancf_fem.warmup`` (the README's command) reports its seconds and the cache."""
+    done = subprocess.run([sys.executable, "-m", "ancf_fem.warmup"], capture_output=True,
+                          text=True, check=True)
+    row = json.loads(done.stdout)
+    assert row["name"] == "warm_up" and row["seconds"] > 0 and row["cache"] == kernels.CACHE_DIR
