@@ -2,12 +2,15 @@
 
 import numpy as np
 import pytest
-from skfem import MeshLine1
+from skfem import ElementHex2, ElementVector, MeshHex, MeshLine1, asm
 
-from ancf_fem import Beam, Cable, Material, RectangularSection, straight_beam
+from ancf_fem import Beam, Cable, Material, RectangularSection, SolidBody, forms, straight_beam
 from ancf_fem.elements import cable_coordinates
 from ancf_fem.model.constraints import clamp, free_coordinates
 from ancf_fem.solvers.static import solve_static
+
+from conftest import ELEMENTS, curved
+import test_element_2232 as planar
 
 MATERIAL = Material(E=2.1e11, nu=0.0, rho=7850.0)
 SECTION = RectangularSection(0.01, 0.01)  # L/h = 100
@@ -86,3 +89,34 @@ def test_a_couple_of_dead_forces_does_not_roll_the_beam_up():
     # closed circle that the generalized moment gives (tests/test_moments.py).
     assert 0 < np.arctan2(tangent[1], tangent[0]) < np.pi / 2
     assert np.linalg.norm(body.position(result.e, 1.0)) > 0.5
+
+
+
+def _curved_bodies():
+    """A curved 3243 and 3333 beam, a curved planar beam and a distorted Hex2 solid."""
+    mesh = MeshHex.init_tensor(np.linspace(0, 1, 3), np.linspace(0, 0.2, 2), np.linspace(0, 0.1, 2))
+    mesh = MeshHex(mesh.p + 0.02 * np.sin(7 * mesh.p[[1, 2, 0]]), mesh.t)
+    return {"3243": curved(), "3333": curved(element=ELEMENTS["3333"]), "2232": planar.curved(),
+            "hex2": SolidBody(mesh, MATERIAL, element=ElementVector(ElementHex2()))}
+
+
+@pytest.mark.parametrize("name", ["3243", "3333", "2232", "hex2"])
+def test_gravity_from_the_scalar_mass_is_the_gravity_form(name):
+    """(M_s c) (x) g with the unit field c equals forms.gravity on the vector basis of the mass
+    rule: both are exact for the same integrand, so they differ by the round-off of the sums."""
+    body = _curved_bodies()[name]
+    dim = getattr(body, "dim", 3)
+    g = np.array([0.3, -9.81, 1.2 if dim == 3 else 0.0])
+    basis, density = ((body.basis, body.material.rho) if name == "hex2" else
+                      (body._basis(body._mass_quadrature()), body.mass_density))
+    expected = asm(forms.gravity(density, g[:dim]), basis)
+    assert np.abs(body.gravity(g) - expected).max() < 1e-13 * np.abs(expected).max()
+
+
+@pytest.mark.parametrize("name", ["3243", "3333", "2232"])
+def test_line_load_from_the_scalar_matrix_is_the_distributed_force_form(name):
+    """(M_l c) (x) q equals forms.distributed_force on the vector basis of the centreline rule."""
+    body = _curved_bodies()[name]
+    q = np.array([1.5, -2.0, 0.7])[:body.dim]
+    expected = asm(forms.distributed_force(q), body._basis(body._line_quadrature()))
+    assert np.abs(body.line_load(q) - expected).max() < 1e-13 * np.abs(expected).max()
