@@ -6,7 +6,7 @@ install or a change of :mod:`ancf_fem.kernels` pays the compilation, and
 every later one only loads the cache. :func:`warm_up` makes that first call
 on tiny bodies of every family (3D and planar beams, a solid, planar and 3D
 cables), through every kernel: force, tangent, energy, discrete gradient,
-damping, the patterns. Every kernel has one signature whatever the element,
+damping, the patterns, and the compiled time loop. Every kernel has one signature whatever the element,
 law or dimension, so one call each compiles all. Run it once after
 installing, or before timing anything.
 """
@@ -26,6 +26,8 @@ from .model.material import Material
 from .model.planar_beam import PlanarBeam
 from .model.section import RectangularSection
 from .model.solid import SolidBody
+from .model.system import System
+from .solvers import integrate
 
 
 def _bodies():
@@ -65,7 +67,22 @@ def warm_up():
             damping = KelvinVoigt(body, 1e-3)
             damping.force(e, e - body.e0)
             damping.forces(e, e - body.e0)
+    _compiled_loop()
     return time.perf_counter() - start
+
+
+def _compiled_loop():
+    """Two steps of the compiled time loop (one signature for every system) in both Newton modes."""
+    mesh = MeshLine1.init_tensor(np.linspace(0.0, 1.0, 3))
+    system = System(gravity=(0.0, -9.81, 0.0))
+    cable = system.add(Cable(mesh, cable_coordinates(mesh, lambda x: (
+        np.vstack([x, 0 * x]), np.vstack([np.ones_like(x), 0 * x]))),
+        RectangularSection(0.05, 0.03), Material(E=1e7, nu=0.0, rho=1e3)))
+    system.spherical((cable, 0), np.zeros(2))
+    reduced = system.reduce()
+    for newton in ("full", "modified"):
+        integrate(reduced, *reduced.initial_state(), 2e-3, 1e-3, newton=newton, loop="compiled",
+                  progress=False)
 
 
 if __name__ == "__main__":

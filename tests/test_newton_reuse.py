@@ -5,6 +5,7 @@ import pytest
 import scipy.sparse as sp
 from skfem import MeshLine1
 
+import ancf_fem.solvers.banded_lu as banded_lu
 import ancf_fem.solvers.sparse_lu as sparse_lu
 from ancf_fem import Beam, Material, RectangularSection, System, straight_beam
 from ancf_fem.elements import cable_coordinates
@@ -106,7 +107,10 @@ def test_modified_and_full_newton_agree_on_a_cable():
     assert runs[0].factorizations < runs[1].factorizations
     # the kept factorizations' iterations use the residual without tangents
     assert runs[0].tangent_evaluations < runs[0].force_evaluations
-    assert runs[1].tangent_evaluations == runs[1].force_evaluations
+    # full Newton evaluates a tangent for each factorization (the start's included) and none at
+    # the iterate of each step that the increment test accepts, which the residual test passes
+    assert runs[1].tangent_evaluations == runs[1].factorizations
+    assert runs[1].force_evaluations == runs[1].tangent_evaluations + runs[1].n_steps
 
 
 @pytest.mark.parametrize("mode", ["modified", "full"])
@@ -120,7 +124,26 @@ def test_factorization_counts_are_the_lu_factorizations(mode, monkeypatch):
     monkeypatch.setattr(sparse_lu, "splu", counting_splu)
     problem = Pendulum()
     q0, v0 = problem.state(1.0, 0.0)
+    result = integrate(problem, q0, v0, 0.5, 0.01, newton=mode, linear_solver="sparse",
+                       progress=False)
+    assert result.factorizations == len(calls) + 1  # + the start matrix (its own splu)
+    if mode == "full":
+        assert len(calls) == result.newton_iterations
+
+
+@pytest.mark.parametrize("mode", ["modified", "full"])
+def test_factorization_counts_are_the_band_factorizations(mode, monkeypatch):
+    calls = []
+
+    def counting_factorize(solver, values):
+        calls.append(values.size)
+        return factorize(solver, values)
+    factorize = banded_lu.iteration_matrix.factorize
+    monkeypatch.setattr(banded_lu.iteration_matrix, "factorize", counting_factorize)
+    problem = Pendulum()
+    q0, v0 = problem.state(1.0, 0.0)
     result = integrate(problem, q0, v0, 0.5, 0.01, newton=mode, progress=False)
+    assert result.loop == "python"  # a DynamicProblem written in Python: the band chosen there
     assert result.factorizations == len(calls) + 1  # + the start matrix (its own splu)
     if mode == "full":
         assert len(calls) == result.newton_iterations

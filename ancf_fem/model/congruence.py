@@ -31,12 +31,17 @@ class Congruence:
     def __call__(self, A):
         """T^T A T (CSR)."""
         A = sp.csr_matrix(A)
+        P, indptr, indices = self.linear_map(A)
+        n = self.T.shape[1]
+        return sp.csr_matrix((P @ A.data, indices, indptr), shape=(n, n))
+
+    def linear_map(self, A):
+        """(P, indptr, indices) for the pattern of A: the values of T^T A T are P @ A.data."""
         if not (self._pattern is not None and A.shape == self._pattern[0]
                 and np.array_equal(A.indptr, self._pattern[1])
                 and np.array_equal(A.indices, self._pattern[2])):
             self._build(A)
-        n = self.T.shape[1]
-        return sp.csr_matrix((self._map @ A.data, self._indices, self._indptr), shape=(n, n))
+        return self._map, self._indptr, self._indices
 
     def _build(self, A):
         T, n = self.T, self.T.shape[1]

@@ -171,6 +171,16 @@ class ContinuumAssembler:
         term.thermal = np.ascontiguousarray(
             np.broadcast_to(theta, (self.n_elements, len(term.weights))), dtype=float)
 
+    def term_arguments(self, term):
+        """The arguments of the continuum kernels for one of :attr:`terms`, after ``indptr``.
+
+        (dofs, offsets, dN, W, powers, lengths, x0, local, theta, kind, params):
+        :func:`ancf_fem.kernels.continuum.internal_forces` takes them between
+        ``indptr`` and its output arrays.
+        """
+        return (self.pattern.dofs, self.pattern.offsets, *self._geometry(term), term.thermal,
+                term.kind, term.params)
+
     def _geometry(self, term):
         return (term.derivatives, term.weights, term.powers, self.lengths, self.x0,
                 term.law.local)
@@ -202,10 +212,9 @@ class ContinuumAssembler:
                                      f"{type(term.law).__name__}")
         info = np.empty(3)
         for term in self.terms:
-            continuum.internal_forces(mode, e, e if previous is None else previous,
-                                      self.pattern.dofs, indptr, self.pattern.offsets,
-                                      *self._geometry(term), term.thermal, term.kind, term.params,
-                                      f, data, info)
+            dofs, offsets, *rest = self.term_arguments(term)
+            continuum.internal_forces(mode, e, e if previous is None else previous, dofs, indptr,
+                                      offsets, *rest, f, data, info)
             self._check(info)
 
     def _forces(self, mode, e, previous=None):

@@ -20,11 +20,15 @@ from scipy.linalg import qr, solve_triangular
 RANK_TOL = 1e-10
 
 
-def constant(b):
-    """b(t) for a constant right-hand side: (b, 0, 0)."""
-    b = np.asarray(b, dtype=float)
-    zero = np.zeros_like(b)
-    return lambda t: (b, zero, zero)
+class Constant:
+    """b(t) for a constant right-hand side: (b, 0, 0); the compiled loop recognizes it."""
+
+    def __init__(self, b):
+        self.b = np.asarray(b, dtype=float)
+        self._zero = np.zeros_like(self.b)
+
+    def __call__(self, t):
+        return self.b, self._zero, self._zero
 
 
 @dataclass
@@ -63,6 +67,11 @@ class Elimination:
     A: sp.csr_matrix
     _coefficients: np.ndarray = field(repr=False)  # maps b to the dependent coordinates
     _rhs: list = field(repr=False)
+
+    @property
+    def steady(self):
+        """Whether g does not depend on time (every right-hand side is a :class:`Constant`)."""
+        return all(isinstance(rhs, Constant) for rhs in self._rhs)
 
     def particular(self, t):
         """(g, g', g'') at time ``t``: zero on the independent coordinates."""

@@ -17,6 +17,7 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.linalg import qr
 
+from .compiled_model import compiled_model, fingerprint
 from .congruence import Congruence
 from .linear_constraints import RANK_TOL, LinearConstraint, eliminate
 from .nonlinear_constraints import NonlinearConstraint
@@ -76,6 +77,7 @@ class ReducedSystem:
         self._tangent, self._damping, self._discrete, self._hessian = (
             Congruence(self.T) for _ in range(4))
         self._gravity = system.gravity_force()
+        self._compiled = None  # (CompiledModel or None, reason), built on demand
         self.n_coordinates = self.T.shape[1]
         self.q0 = e0[self.elimination.independent]
         kept = [_LinearRows(c) for c in system.linear if not c.eliminate] + system.nonlinear
@@ -254,6 +256,17 @@ class ReducedSystem:
         return {"kinetic": 0.5 * edot @ (self._M @ edot),
                 "gravitational": -self._gravity @ e,
                 "strain": self.system.strain_energy(e)}
+
+    def compiled_model(self):
+        """(arrays for the compiled step loop, "") or (None, why there are none).
+
+        See :mod:`ancf_fem.model.compiled_model`; kept between calls while
+        the bodies' thermal strains and the system's loads stay those it was
+        built with, built again otherwise.
+        """
+        if self._compiled is None or self._compiled[0] != fingerprint(self.system):
+            self._compiled = (fingerprint(self.system), compiled_model(self))
+        return self._compiled[1]
 
     # Static analysis and reactions -------------------------------------------------------
 

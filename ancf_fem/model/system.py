@@ -22,7 +22,7 @@ import scipy.sparse as sp
 from ..validation import float_array, vector, vector3
 from .constraints import clamp as clamp_dofs
 from .constraints import clamp_position as clamp_position_dofs
-from .linear_constraints import LinearConstraint, constant
+from .linear_constraints import Constant, LinearConstraint
 from .reduced_system import ReducedSystem
 from .rigid_modes import skew
 from .system_assembly import SystemAssembly
@@ -225,13 +225,13 @@ class System:
                                  f"({rows.shape[0]} rows), got one with {other.shape[0]} (a planar "
                                  "body cannot be joined to a 3D one)")
             return self._add_linear(kind, name, rows - other,
-                                    constant(np.zeros(rows.shape[0])), eliminate)
-        return self._add_linear(kind, name, rows, constant(vector("b", ground, rows.shape[0])),
+                                    Constant(np.zeros(rows.shape[0])), eliminate)
+        return self._add_linear(kind, name, rows, Constant(vector("b", ground, rows.shape[0])),
                                 eliminate)
 
     def fix(self, body, dofs, name=None, eliminate=True, kind="fixed"):
         """Fix the body's coordinates ``dofs`` (local indices) at their reference values."""
-        return self.prescribe(body, dofs, constant(body.e0[np.asarray(dofs, dtype=np.intp)]),
+        return self.prescribe(body, dofs, Constant(body.e0[np.asarray(dofs, dtype=np.intp)]),
                               name, eliminate, kind)
 
     def clamp(self, beam, node=None, *, at=None, name=None, eliminate=True):

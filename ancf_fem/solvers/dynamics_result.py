@@ -68,6 +68,10 @@ class DynamicsResult:
         the start: ``force`` F, ``length`` L and ``constraint`` G (see
         :func:`ancf_fem.solvers.implicit.integrate`, Notes); so the dynamic
         residual of every accepted step is at most max(tol F, round-off).
+    loop : str
+        Where the implicit steps ran: ``"compiled"`` (the compiled step loop,
+        :mod:`ancf_fem.solvers.compiled_loop`) or ``"python"``; the explicit
+        integrators report ``"python"``.
     """
 
     t: np.ndarray
@@ -88,6 +92,7 @@ class DynamicsResult:
     velocity_residual: np.ndarray
     seconds: float
     scales: dict[str, float] = field(default_factory=dict)
+    loop: str = "python"
 
 
 @dataclass(frozen=True)
@@ -124,6 +129,11 @@ class Checkpoint:
         (None: none yet), so that a restart continues on the same path.
     matrix_h : float or None
         The step size of ``matrix``.
+    tangent : scipy.sparse.csr_matrix or None
+        The last tangent K evaluated (None: none yet), whose magnitude the
+        round-off floor of the residual test takes where an iteration
+        evaluates no tangent (modified Newton), so that a restart tests
+        convergence as the uninterrupted run does.
     """
 
     t: float
@@ -141,6 +151,7 @@ class Checkpoint:
     scales: tuple[float, float, float]
     matrix: sp.csc_matrix | None = None
     matrix_h: float | None = None
+    tangent: sp.csr_matrix | None = None
 
     def save(self, path) -> None:
         """Write an .npz file atomically: a temporary file in the same folder, then os.replace.
@@ -153,41 +164,46 @@ class Checkpoint:
         try:
             with os.fdopen(handle, "wb") as file:
                 np.savez(file, **{field.name: np.asarray(getattr(self, field.name))
-                                  for field in fields(self)[:-2]}, **self._matrix_arrays())
+                                  for field in fields(self)[:-3]},
+                         **_sparse_arrays("matrix", self.matrix), **_sparse_arrays(
+                             "tangent", self.tangent), matrix_h=(
+                             np.nan if self.matrix_h is None else self.matrix_h))
             os.replace(temporary, path)
         except BaseException:
             os.unlink(temporary)
             raise
 
-    def _matrix_arrays(self):
-        """The kept matrix as arrays (an empty shape and a NaN step size for none)."""
-        if self.matrix is None:
-            return {"matrix_shape": np.zeros(0, int), "matrix_h": np.nan}
-        A = sp.csc_matrix(self.matrix)
-        return {"matrix_shape": np.array(A.shape), "matrix_data": A.data,
-                "matrix_indices": A.indices, "matrix_indptr": A.indptr, "matrix_h": self.matrix_h}
-
     @classmethod
     def load(cls, path) -> Checkpoint:
         """Read a checkpoint written by :meth:`save`."""
         with np.load(path) as data:
-            missing = {field.name for field in fields(cls)[:-2]} - set(data.files)
+            missing = {field.name for field in fields(cls)[:-3]} - set(data.files)
             if missing:
                 raise ValueError(f"restart: expected a checkpoint file, got {path!s} "
                                  f"without {sorted(missing)}")
+            matrix = _load_sparse(data, "matrix")
             return cls(t=float(data["t"]), h=float(data["h"]), step=float(data["step"]),
                        streak=int(data["streak"]), index=int(data["index"]),
                        q=data["q"], v=data["v"], a=data["a"], qdd=data["qdd"],
                        multipliers=data["multipliers"], method=str(data["method"]),
                        scheme=tuple(float(x) for x in data["scheme"]),
-                       scales=tuple(float(x) for x in data["scales"]), **cls._load_matrix(data))
+                       scales=tuple(float(x) for x in data["scales"]), matrix=matrix,
+                       matrix_h=None if matrix is None else float(data["matrix_h"]),
+                       tangent=_load_sparse(data, "tangent"))
 
-    @staticmethod
-    def _load_matrix(data):
-        """``matrix`` and ``matrix_h`` of a file (none in files written without them)."""
-        if "matrix_shape" not in data.files or data["matrix_shape"].size == 0:
-            return {}
-        return {"matrix": sp.csc_matrix((data["matrix_data"], data["matrix_indices"],
-                                         data["matrix_indptr"]),
-                                        shape=tuple(data["matrix_shape"])),
-                "matrix_h": float(data["matrix_h"])}
+
+def _sparse_arrays(name, A):
+    """A sparse matrix (or None) as arrays ``name_shape`` (empty for none), ``_data``, ``_indices``, ``_indptr``."""
+    if A is None:
+        return {f"{name}_shape": np.zeros(0, int)}
+    A = sp.csc_matrix(A)
+    return {f"{name}_shape": np.array(A.shape), f"{name}_data": A.data,
+            f"{name}_indices": A.indices, f"{name}_indptr": A.indptr}
+
+
+def _load_sparse(data, name):
+    """The sparse matrix ``name`` of a file (None where it has none or was written without it)."""
+    if f"{name}_shape" not in data.files or data[f"{name}_shape"].size == 0:
+        return None
+    return sp.csc_matrix((data[f"{name}_data"], data[f"{name}_indices"], data[f"{name}_indptr"]),
+                         shape=tuple(data[f"{name}_shape"]))

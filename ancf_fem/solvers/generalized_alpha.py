@@ -79,8 +79,20 @@ class GeneralizedAlphaStep:
         return self.K, self.D
 
     def floor(self, X, lam):
+        """eps max(|K||q| + |M||q''| + |C_q^T||lambda|) with the last tangent K evaluated.
+
+        That is K at X where this iterate evaluated it, else at an earlier
+        iterate (of the kept factorization, with modified Newton): the floor
+        is a magnitude, which a few iterations do not change, and taking it
+        from an earlier K spares the tangent evaluations modified Newton
+        exists to save. Only before any tangent of the run (a restart on a
+        checkpoint's factorization) are the tangents evaluated at X.
+        """
         q, qdd = X[0], X[3]
-        magnitude = abs_product(self._tangents(X)[0], q) + abs_product(self.M, qdd)
+        K = self.K if self.K is not None else self.calls.last_tangent
+        if K is None:
+            K = self._tangents(X)[0]
+        magnitude = abs_product(K, q) + abs_product(self.M, qdd)
         if self.calls.m:
             magnitude = magnitude + abs_product(self.C_q.T, lam)
         return np.finfo(float).eps * norm(magnitude)

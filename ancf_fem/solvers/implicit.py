@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import os
 import time
-from dataclasses import asdict, astuple
+from dataclasses import asdict, astuple, dataclass
 from typing import Callable
 
 import numpy as np
@@ -27,6 +27,8 @@ from tqdm import tqdm
 from ..errors import InadmissibleStateError
 from ..threads import with_blas_thread_policy
 from ..validation import instance, number_in, positive, positive_int, real, vector
+from ..kernels.iteration_matrix import banded_pays
+from .compiled_loop import LOOPS, CompiledSteps, compiled_problem
 from .dynamics_result import Checkpoint, DynamicsResult
 from .energy_conserving import EnergyConserving, EnergyConservingStep
 from .generalized_alpha import GeneralizedAlphaStep
@@ -126,6 +128,112 @@ def _from_checkpoint(calls: Calls, restart, scheme, t0):
     return restart, scheme
 
 
+@dataclass
+class _Run:
+    """Where a run is: the state, the step size and its growth streak, the step index, the counts."""
+
+    state: State
+    step: float
+    streak: int
+    index: int
+    n_steps: int = 0
+    rejected: int = 0
+
+
+@dataclass(frozen=True)
+class Settings:
+    """The settings of :func:`integrate` that the steppers need."""
+
+    t_end: float
+    h: float
+    min_step: float
+    tol: float
+    max_iterations: int
+    adaptive: bool
+    store_every: int
+    checkpoint_every: int  # 0: none
+
+    def stop(self, index: int, t: float) -> bool:
+        """Whether the state after step ``index``, at ``t``, is stored or checkpointed."""
+        return (index % self.store_every == 0 or t == self.t_end
+                or (self.checkpoint_every > 0 and index % self.checkpoint_every == 0))
+
+
+class _PythonSteps:
+    """The step loop in Python on the problem's callbacks (any problem, any scheme)."""
+
+    name = "python"
+
+    def __init__(self, scheme, calls: Calls, M, scales: Scales, factorization: Factorization,
+                 settings: Settings):
+        self.scheme, self.calls, self.M, self.scales = scheme, calls, M, scales
+        self.factorization, self.settings = factorization, settings
+
+    def advance(self, run: _Run):
+        """Steps until a state to store (None) or a step that failed for good ((reason, h))."""
+        settings, factorization = self.settings, self.factorization
+        equations = STEPS[type(self.scheme)]
+        while run.state.t < settings.t_end:
+            rest = settings.t_end - run.state.t
+            d, t_new = ((rest, settings.t_end) if rest <= run.step * (1 + 1e-8)
+                        else (run.step, run.state.t + run.step))
+            for full in (False, True):  # a failed modified attempt is repeated by full Newton
+                new, reason = newton_attempt(
+                    equations(self.scheme, self.calls, self.M, run.state, d, t_new), self.calls,
+                    self.scales, settings.max_iterations, settings.tol, factorization, full)
+                if new is not None or not factorization.reused:
+                    break
+            if new is None:
+                factorization.discard()
+                run.rejected += 1
+                if settings.adaptive and d / 2 >= settings.min_step:
+                    run.step, run.streak = d / 2, 0
+                    continue
+                return reason, d
+            run.state, run.n_steps, run.index = new, run.n_steps + 1, run.index + 1
+            if run.step < settings.h:
+                run.streak += 1
+                if run.streak >= GROWTH_STEPS:
+                    run.step, run.streak = min(2 * run.step, settings.h), 0
+            if settings.stop(run.index, run.state.t):
+                return None
+        return None
+
+    def kept_matrix(self):
+        """(the factorized matrix, its step size) for a checkpoint; (None, None) if none."""
+        return self.factorization.matrix, self.factorization.h
+
+    def kept_tangent(self):
+        """The last tangent evaluated (the round-off floor's) for a checkpoint; None if none."""
+        return self.calls.last_tangent
+
+    def restore(self, matrix, h, tangent):
+        """Take a checkpoint's kept ``matrix`` (factorized, of the step ``h``; or None) and
+        last ``tangent`` (or None)."""
+        if tangent is not None:
+            self.calls.last_tangent = sp.csr_matrix(tangent)
+        if matrix is not None:
+            self.factorization.restore(matrix, h)
+
+
+def _stepper(loop, compiled, scheme, calls, M, scales, factorization, settings):
+    """:class:`~ancf_fem.solvers.compiled_loop.CompiledSteps` where ``loop``, the ``compiled``
+    model (model or None, why) and the linear solver allow them, else :class:`_PythonSteps`."""
+    model, why = compiled
+    if model is not None and factorization.linear_solver == "sparse":
+        model, why = None, "linear_solver='sparse' factorizes in Python"
+    elif model is not None and factorization.linear_solver == "auto" and not banded_pays(
+            model.indptr, model.indices):
+        model, why = None, ("the iteration matrix is not banded enough for the compiled band "
+                            "factorization (the Python loop factorizes it by sparse LU)")
+    if model is None or loop == "python":
+        if loop == "compiled":
+            raise ValueError(f"loop: expected 'auto' or 'python' for this run, got 'compiled': "
+                             f"{why}")
+        return _PythonSteps(scheme, calls, M, scales, factorization, settings)
+    return CompiledSteps(model, scheme, calls.counts, scales, factorization.mode, settings)
+
+
 class _Recorder:
     """Stored states with their diagnostics; calls the callback at each one."""
 
@@ -158,7 +266,8 @@ class _Recorder:
 @with_blas_thread_policy
 def integrate(problem: DynamicProblem, q0, v0, t_end: float, h: float, *,
               t0: float | None = None, scheme: Scheme | EnergyConserving | None = None,
-              adaptive: bool = False, newton: str = "full",
+              adaptive: bool = False, newton: str = "full", loop: str = "auto",
+              linear_solver: str = "auto",
               min_step: float | None = None, max_iterations: int = 20, tol: float = 1e-10,
               store_every: int = 1, callback: Callable | None = None,
               checkpoint=None, checkpoint_every: int | None = None, restart=None,
@@ -202,6 +311,23 @@ def integrate(problem: DynamicProblem, q0, v0, t_end: float, h: float, *,
         force and tangent evaluation, as on large solids (a Hex2 cantilever
         of 60 x 3 x 3 bricks, 17640 unknowns, 20 steps: 54 s against 129 s;
         ``python benchmarks/bench_dynamics.py --newton``).
+    loop : {"auto", "compiled", "python"}
+        Where the steps run. ``"auto"`` (default) runs them in compiled code
+        where the scheme and the problem allow it (the generalized-alpha
+        family on a problem with a compiled model and a banded iteration
+        matrix, :mod:`ancf_fem.solvers.compiled_loop`), else in Python;
+        ``"compiled"`` raises ValueError with the reason where it cannot.
+        Both take the same steps, iterations and factorizations; the result's
+        ``loop`` says which ran. Callbacks, checkpoints, storage and the
+        progress bar are served between chunks of compiled steps.
+    linear_solver : {"auto", "banded", "sparse"}
+        The factorization of the iteration matrix: the compiled banded
+        Cholesky (LU where it fails or the matrix is not symmetric by
+        construction), or the sparse LU (SuperLU, its ordering kept);
+        ``"auto"`` takes the band where its half-bandwidth (in the
+        reverse Cuthill-McKee order where that is narrower) is at most
+        ``MAX_BANDWIDTH`` of :mod:`ancf_fem.kernels.iteration_matrix`. The
+        compiled loop factorizes by the band only.
     min_step : float in (0, h], optional
         Smallest step tried with ``adaptive``; default ``h / 1024``.
     max_iterations : int >= 1
@@ -264,7 +390,9 @@ def integrate(problem: DynamicProblem, q0, v0, t_end: float, h: float, *,
     * ``max|r| <= max(tol F, eps max(|K||q| + |M||q''| + |C_q^T||lambda|))`` for
       the dynamic residual r of the scheme (generalized-alpha: M q'' + R + C_q^T lambda
       at t_{n+1}), the second term being the round-off floor of the forces
-      (in slender ANCF beams the internal forces exceed F by orders of magnitude);
+      (in slender ANCF beams the internal forces exceed F by orders of magnitude),
+      with K the last tangent evaluated (at this iterate, or at an earlier one
+      where it evaluated none: the floor is a magnitude);
     * ``max|C(q, t)| <= tol G`` (so ``|C| <= 1e-10 G`` after every accepted
       step with the default tol);
     * ``max|dq| <= tol max(max|q|, L)`` for the last increment dq.
@@ -278,8 +406,8 @@ def integrate(problem: DynamicProblem, q0, v0, t_end: float, h: float, *,
     solves with a factorization of an earlier attempt, the step size
     changes, or an attempt fails: it is then renewed at the current iterate.
     Iterations that keep it evaluate the forces without tangents where the
-    problem has ``residual`` (the tangents follow only where the round-off
-    floor of the residual test decides). An attempt that fails
+    problem has ``residual``; so does an iterate that the increment test
+    already accepts (in either mode). An attempt that fails
     after solving with a kept factorization is repeated, from the predictor,
     by full Newton before the step counts as failed. ``newton="full"``
     renews it at every iteration. A checkpoint keeps the factorized matrix,
@@ -319,7 +447,11 @@ def integrate(problem: DynamicProblem, q0, v0, t_end: float, h: float, *,
         raise ValueError(f"t_end: expected a finite number > t0 = {t0!r}, got {t_end!r}")
     instance("adaptive", adaptive, (bool, np.bool_), "a bool")
     instance("progress", progress, (bool, np.bool_), "a bool")
-    factorization = Factorization(newton, counts)
+    if loop not in LOOPS:
+        raise ValueError(f"loop: expected one of {LOOPS}, got {loop!r}")
+    model, why = compiled_problem(problem, scheme)
+    # the compiled model's matrices are symmetric by construction (no damping, no multipliers)
+    factorization = Factorization(newton, counts, linear_solver, symmetric=model is not None)
     min_step = h / 1024 if min_step is None else number_in("min_step", min_step, 0.0, h)
     max_iterations = positive_int("max_iterations", max_iterations)
     tol = positive("tol", tol)
@@ -349,57 +481,48 @@ def integrate(problem: DynamicProblem, q0, v0, t_end: float, h: float, *,
         scales = Scales(*saved.scales)
         step, streak = (saved.step, saved.streak) if saved.h == h else (h, 0)
         index = saved.index
-        if saved.matrix is not None and newton == "modified":
-            factorization.restore(saved.matrix, saved.matrix_h)
-    equations = STEPS[type(scheme)]
+    run = _Run(state, step, streak, index)
+    stepper = _stepper(loop, (model, why), scheme, calls, M, scales, factorization,
+                       Settings(t_end, h, min_step, tol, max_iterations, adaptive, store_every,
+                                checkpoint_every or 0))
+    if restart is not None:
+        kept = saved.matrix is not None and newton == "modified"
+        stepper.restore(saved.matrix if kept else None, saved.matrix_h, saved.tangent)
     recorder = _Recorder(calls, callback)
     recorder.store(state)
 
     def save():
-        Checkpoint(state.t, h, step, streak, index, state.q, state.v, state.a, state.qdd,
-                   state.lam, scheme.name, astuple(scheme), astuple(scales),
-                   factorization.matrix, factorization.h).save(checkpoint)
+        matrix, matrix_h = stepper.kept_matrix()
+        Checkpoint(run.state.t, h, run.step, run.streak, run.index, run.state.q, run.state.v,
+                   run.state.a, run.state.qdd, run.state.lam, scheme.name, astuple(scheme),
+                   astuple(scales), matrix, matrix_h, stepper.kept_tangent()).save(checkpoint)
 
-    n_steps = rejected = 0
     success, message = True, "the run reached t_end"
     with tqdm(total=t_end - t0, disable=None if progress else True, desc=scheme.name,
               bar_format="{l_bar}{bar}| t - t0 = {n:.4g} of {total:.4g} [{elapsed}<{remaining}]"
               ) as bar:
-        while state.t < t_end:
-            rest = t_end - state.t
-            d, t_new = (rest, t_end) if rest <= step * (1 + 1e-8) else (step, state.t + step)
-            for full in (False, True):  # a failed modified attempt is repeated by full Newton
-                new, reason = newton_attempt(equations(scheme, calls, M, state, d, t_new), calls,
-                                             scales, max_iterations, tol, factorization, full)
-                if new is not None or not factorization.reused:
-                    break
-            if new is None:
-                factorization.discard()
-                rejected += 1
-                if adaptive and d / 2 >= min_step:
-                    step, streak = d / 2, 0
-                    continue
+        while run.state.t < t_end:
+            before = run.state.t
+            failure = stepper.advance(run)
+            bar.update(run.state.t - before)
+            if failure is not None:
+                reason, d = failure
                 success = False
-                message = (f"the step from t = {state.t:.6g} with h = {d:.6g} failed ({reason})"
+                message = (f"the step from t = {run.state.t:.6g} with h = {d:.6g} failed ({reason})"
                            + (f" and its half is below min_step = {min_step:.6g}" if adaptive
                               else "; adaptive=True retries failed steps with smaller ones"))
                 break
-            bar.update(new.t - state.t)
-            state, n_steps, index = new, n_steps + 1, index + 1
-            if step < h:
-                streak += 1
-                if streak >= GROWTH_STEPS:
-                    step, streak = min(2 * step, h), 0
-            if index % store_every == 0 or state.t == t_end:
-                recorder.store(state)
-            if checkpoint_every and index % checkpoint_every == 0:
+            if run.index % store_every == 0 or run.state.t == t_end:
+                recorder.store(run.state)
+            if checkpoint_every and run.index % checkpoint_every == 0:
                 save()
+    state = run.state
     if recorder.last_t != state.t:
         recorder.store(state)
     if checkpoint is not None:
         save()
     return recorder.result(
-        success=success, message=message, n_steps=n_steps, rejected_steps=rejected,
+        success=success, message=message, n_steps=run.n_steps, rejected_steps=run.rejected,
         newton_iterations=counts.newton_iterations, force_evaluations=counts.force_evaluations,
         tangent_evaluations=counts.tangent_evaluations, factorizations=counts.factorizations,
-        seconds=time.perf_counter() - clock, scales=asdict(scales))
+        seconds=time.perf_counter() - clock, scales=asdict(scales), loop=stepper.name)

@@ -23,7 +23,7 @@ import scipy.sparse as sp
 from ..errors import InadmissibleStateError
 from ..validation import positive_int
 from .scheme import SaddleMatrix
-from .sparse_lu import OrderedLU
+from .banded_lu import LINEAR_SOLVERS, linear_solver
 from .static import MAX_BACKTRACKS
 
 #: A Newton attempt fails as diverging when its normalized residual exceeds this
@@ -119,6 +119,8 @@ class Calls:
         self.m = positive_int("problem.n_constraints", getattr(problem, "n_constraints", None), 0)
         self._no_constraints = (np.zeros(0), sp.csr_matrix((0, self.n)))
         self.has_residual = callable(getattr(problem, "residual", None))
+        #: K of the last call of :meth:`forces` (None before the first)
+        self.last_tangent = None
 
     def require(self, methods, what="a DynamicProblem"):
         """Raise TypeError unless the problem has every one of ``methods``."""
@@ -141,7 +143,8 @@ class Calls:
         self.counts.tangent_evaluations += 1
         R, K, D = self.problem.forces(q, v, t)
         square = (self.n, self.n)
-        return (_array("problem.forces: R", R, (self.n,)), _matrix("problem.forces: K", K, square),
+        self.last_tangent = _matrix("problem.forces: K", K, square)
+        return (_array("problem.forces: R", R, (self.n,)), self.last_tangent,
                 None if D is None else _matrix("problem.forces: D", D, square))
 
     def discrete_gradient_forces(self, q_previous, q, t_previous, t):
@@ -218,14 +221,22 @@ class Factorization:
     solved with a factorization made at an earlier iterate. ``matrix`` is the
     factorized matrix and ``h`` its step size (None before the first one): a
     checkpoint keeps them, so that a restarted run renews the same
-    factorization.
+    factorization. ``linear_solver`` (:data:`~ancf_fem.solvers.banded_lu.LINEAR_SOLVERS`)
+    chooses the factorization at the first matrix
+    (:func:`~ancf_fem.solvers.banded_lu.linear_solver`); ``symmetric``: the
+    matrices are symmetric by construction (the band tries Cholesky first).
     """
 
-    def __init__(self, mode: str, counts: Counts):
+    def __init__(self, mode: str, counts: Counts, linear_solver: str = "auto",
+                 symmetric: bool = False):
         if mode not in NEWTON_MODES:
             raise ValueError(f"newton: expected one of {NEWTON_MODES}, got {mode!r}")
+        if linear_solver not in LINEAR_SOLVERS:
+            raise ValueError(f"linear_solver: expected one of {LINEAR_SOLVERS}, got "
+                             f"{linear_solver!r}")
         self.mode, self.counts = mode, counts
-        self.saddle, self._ordered = SaddleMatrix(), OrderedLU()
+        self.linear_solver, self.symmetric = linear_solver, symmetric
+        self.saddle, self._factorizer = SaddleMatrix(), None  # chosen at the first matrix
         self.matrix = self.h = self._lu = None
         self.reused, self._kept_solves = False, 0
 
@@ -263,7 +274,9 @@ class Factorization:
 
     def _factorize(self, matrix, h):
         self.counts.factorizations += 1
-        self._lu = self._ordered.factor(matrix)  # RuntimeError: "Factor is exactly singular"
+        if self._factorizer is None:
+            self._factorizer = linear_solver(self.linear_solver, matrix, self.symmetric)
+        self._lu = self._factorizer.factor(matrix)  # RuntimeError: "Factor is exactly singular"
         self.matrix, self.h = matrix, h
 
 
@@ -276,8 +289,12 @@ def newton(equations: StepEquations, calls: Calls, scales: Scales, max_iteration
     iteration whatever its mode. In the modified mode it is renewed after
     an iteration that reduced the normalized residual max(|r|/F, |C|/G) by
     less than the factor CONTRACTION while the residual tests still fail.
-    The tangents are asked for only where a matrix will be factorized; the
-    round-off floor (which needs them) only where max|r| > tol F decides.
+    The tangents are asked for only where a matrix will be factorized and
+    the increment test does not already accept the iterate (where it does,
+    the residual test rarely fails; if it fails, the matrix evaluates them
+    then). The round-off floor of the residual test, needed only where
+    max|r| > tol F, takes |K| of the last tangent evaluated
+    (``StepEquations.floor``).
     The convergence tests do not depend on the factorization: a kept one
     changes the path to the solution, not the tolerance it is solved to.
     """
@@ -287,8 +304,12 @@ def newton(equations: StepEquations, calls: Calls, scales: Scales, max_iteration
     previous = None  # normalized residual before the last solve
     factorization.begin()
     for iteration in range(max_iterations + 1):
+        # the tangents only where a matrix will be factorized, and not at an iterate that the
+        # increment test already accepts (the residual test then rarely fails)
+        tangent = (full or factorization.stale(equations)) and not (
+            dq_norm <= tol * max(norm(X[0]), scales.length))
         try:
-            r, C = equations.evaluate(X, lam, full or factorization.stale(equations))
+            r, C = equations.evaluate(X, lam, tangent)
         except InadmissibleStateError as error:
             # The last iterate was admissible and det F is continuous: halve the increment
             # (at most MAX_BACKTRACKS times), as the static solver does. An inadmissible

@@ -1,0 +1,72 @@
+"""The internal force and tangent of a whole system of compiled bodies, callable from compiled code.
+
+The compiled time loop (:mod:`ancf_fem.kernels.time_loop`) evaluates the
+bodies of a system through one function: :func:`system_forces` calls the
+cable kernels (:mod:`ancf_fem.kernels.cable`) on every planar and every 3D
+cable and the continuum kernel (:mod:`ancf_fem.kernels.continuum`) on every
+elastic term of every batch of continuum bodies (beams, solids), all adding
+into one force vector ``f`` and the CSR values ``data`` of the system's
+block-diagonal pattern (row starts ``indptr``). The bodies come as three
+numba typed lists of argument tuples, one per family (a list, not a tuple,
+so that the number of bodies is not part of the type: every system
+compiles to the same machine code):
+
+* a cable: (dofs, offsets, axial_rates, axial_dx, eps0, theta, EA, green,
+  bending_rates, bending_dx, kappa0, EI, power) of
+  :meth:`ancf_fem.model.cable_assembly.CableAssembler.force_arguments`, its
+  ``dofs`` numbered in the system's coordinates;
+* an elastic term: (dofs, offsets, dN, W, powers, lengths, x0, local, theta,
+  kind, params) of
+  :meth:`ancf_fem.model.continuum_assembly.ContinuumAssembler.term_arguments`.
+"""
+
+from numba import njit
+
+from .cable import ADMISSIBLE, planar_cable_forces, spatial_cable_forces
+from .continuum import FORCE, FORCE_AND_TANGENT, internal_forces
+
+#: The family codes of the status ``info[3]``.
+PLANAR_CABLE, SPATIAL_CABLE, CONTINUUM = 0, 1, 2
+
+
+@njit(cache=True, error_model="numpy")
+def _admissible(term, element, point, aa, info, family, number):
+    """Whether a cable kernel's status is admissible; else fill ``info``."""
+    if term == ADMISSIBLE:
+        return True
+    info[0], info[1], info[2], info[3], info[4] = aa, element, point, family, number
+    return False
+
+
+@njit(cache=True, error_model="numpy")
+def system_forces(tangent, planar, spatial, continua, indptr, e, f, data, info):
+    """Add the internal force (and, if ``tangent``, the tangent values) of every body into f, data.
+
+    Returns True for an admissible state. Else False with ``info`` (5,) =
+    (the offending value: |r'|^2 of a cable or det F of a continuum term,
+    element, point, family code, entry number in its family); ``f`` and
+    ``data`` are then partly written.
+    """
+    for k in range(len(planar)):
+        c = planar[k]
+        _, term, element, point, aa = planar_cable_forces(
+            tangent, e, c[0], indptr, c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8], c[9], c[10],
+            c[11], c[12], f, data)
+        if not _admissible(term, element, point, aa, info, PLANAR_CABLE, k):
+            return False
+    for k in range(len(spatial)):
+        c = spatial[k]
+        _, term, element, point, aa = spatial_cable_forces(
+            tangent, e, c[0], indptr, c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8], c[9], c[10],
+            c[11], c[12], f, data)
+        if not _admissible(term, element, point, aa, info, SPATIAL_CABLE, k):
+            return False
+    mode = FORCE_AND_TANGENT if tangent else FORCE
+    for k in range(len(continua)):
+        c = continua[k]
+        internal_forces(mode, e, e, c[0], indptr, c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8],
+                        c[9], c[10], f, data, info)
+        if info[1] >= 0:
+            info[3], info[4] = CONTINUUM, k
+            return False
+    return True

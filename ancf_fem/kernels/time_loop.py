@@ -1,0 +1,272 @@
+"""The compiled step loop of the generalized-alpha family (generalized-alpha, HHT, Newmark).
+
+The same steps, Newton iterations and convergence tests as the Python loop
+(:func:`ancf_fem.solvers.integrate` with :mod:`ancf_fem.solvers.step` and
+:mod:`ancf_fem.solvers.generalized_alpha`; their docstrings are the
+specification), for a reduced system without constraints kept with
+multipliers whose parts are all compiled (:mod:`ancf_fem.model.compiled_model`):
+
+    R(q) = T^T (f_int(T q + g) - f_ext),    K = T^T (d f_int / d e) T,
+
+g and f_ext constant. Python calls :func:`advance` once per chunk of steps:
+it returns after an accepted step whose state must be stored or
+checkpointed, at t_end, or when a step fails for good (after the adaptive
+halvings); the driver (:mod:`ancf_fem.solvers.compiled_loop`) stores,
+writes and calls again.
+
+Arrays (n the independent coordinates):
+
+* ``problem``: the tuple of :func:`ancf_fem.model.compiled_model.CompiledModel.problem`;
+* ``solver``: the tuple of :mod:`ancf_fem.kernels.iteration_matrix`;
+* ``scheme`` (4,): alpha_m, alpha_f, beta, gamma;
+* ``settings`` (9,): t_end, h, min_step, tol, max_iterations, modified (0/1),
+  adaptive (0/1), force scale F, length scale L;
+* ``stops`` (2,) int64: store_every, checkpoint_every (0: none);
+* ``state`` (4, n): q, v, a (algorithmic) and q'' of the current state, in place;
+* ``clock`` (4,): t, the current step size, the size of the last failed
+  step, the step size of the kept factorization (NaN: none);
+* ``control`` (6,) int64: streak, step index, accepted steps, rejected
+  steps, failure reason (:data:`REASONS`), Newton attempts;
+* ``counts`` (4,) int64: force evaluations, tangent evaluations, Newton
+  iterations, factorizations (added to);
+* ``factor`` (3,) int64: kept solves in the current attempt (negative:
+  renewed in it), whether the current attempt solved with an earlier one,
+  whether ``work``'s K holds a tangent of this run (the round-off floor of
+  the residual test takes the last one, as ``GeneralizedAlphaStep.floor``);
+* ``work``: the tuple of scratch arrays of :func:`ancf_fem.solvers.compiled_loop.work_arrays`.
+"""
+
+import numpy as np
+from numba import njit
+
+from .iteration_matrix import factorize, solve
+from .system_forces import system_forces
+
+#: Return codes of :func:`advance`.
+DONE, STOP, FAILED = 0, 1, 2
+#: Failure reasons (``control[4]``), as the Python loop words them.
+REASONS = {1: "inadmissible state", 2: "non-finite residual", 3: "diverging residual",
+           4: "singular iteration matrix", 5: "non-finite Newton increment", 6: "no convergence"}
+INADMISSIBLE, NONFINITE_RESIDUAL, DIVERGING, SINGULAR, NONFINITE_INCREMENT, NO_CONVERGENCE = (
+    1, 2, 3, 4, 5, 6)
+#: The constants of :mod:`ancf_fem.solvers.step` and :mod:`ancf_fem.solvers.static`
+#: (tests/test_compiled_loop.py checks that they agree).
+DIVERGENCE_FACTOR, CONTRACTION, KEPT_SOLVES, MAX_BACKTRACKS, GROWTH_STEPS = 1e6, 0.1, 3, 10, 4
+EPS = np.finfo(np.float64).eps
+
+
+@njit(cache=True, error_model="numpy")
+def csr_product(indptr, indices, data, x, y, absolute):
+    """y = A x (or |A| |x| if ``absolute``) for the CSR matrix (indptr, indices, data)."""
+    for i in range(indptr.size - 1):
+        s = 0.0
+        for k in range(indptr[i], indptr[i + 1]):
+            if absolute:
+                s += abs(data[k]) * abs(x[indices[k]])
+            else:
+                s += data[k] * x[indices[k]]
+        y[i] = s
+
+
+@njit(cache=True, error_model="numpy")
+def max_norm(x):
+    """max |x_i| (0 for an empty vector); NaN propagates as inf."""
+    m = 0.0
+    for value in x:
+        a = abs(value)
+        if not a <= m:
+            m = a if a == a else np.inf
+    return m
+
+
+@njit(cache=True, error_model="numpy")
+def reduced_forces(problem, tangent, q, R, K, work):
+    """R(q) into ``R`` and, if ``tangent``, the values of T^T K T in the iteration pattern into ``K``.
+
+    Returns False for an inadmissible state (``work``'s info holds where).
+    """
+    (planar, spatial, continua, indptr, T_indptr, T_indices, T_data, g, Tt_indptr, Tt_indices,
+     Tt_data, f_ext, P_indptr, P_indices, P_data, _, _, _) = problem
+    e, f, data, info = work[0], work[1], work[2], work[3]
+    csr_product(T_indptr, T_indices, T_data, q, e, False)
+    e += g
+    f[:] = 0.0
+    if tangent:
+        data[:] = 0.0
+    if not system_forces(tangent, planar, spatial, continua, indptr, e, f, data, info):
+        return False
+    f -= f_ext
+    csr_product(Tt_indptr, Tt_indices, Tt_data, f, R, False)
+    if tangent:
+        csr_product(P_indptr, P_indices, P_data, data, K, False)
+    return True
+
+
+@njit(cache=True, error_model="numpy")
+def _evaluate(problem, tangent, X, R, K, r, counts, work):
+    """r = M q'' + R at the iterate X, counted as the Python loop counts it."""
+    counts[0] += 1
+    if tangent:
+        counts[1] += 1
+    if not reduced_forces(problem, tangent, X[0], R, K, work):
+        return False
+    U_indptr, U_indices, M = problem[15], problem[16], problem[17]
+    csr_product(U_indptr, U_indices, M, X[3], r, False)
+    r += R
+    return True
+
+
+@njit(cache=True, error_model="numpy")
+def _floor(problem, X, K, work):
+    """eps max(|K| |q| + |M| |q''|): the round-off floor of r (``GeneralizedAlphaStep.floor``)."""
+    U_indptr, U_indices, M = problem[15], problem[16], problem[17]
+    a, b = work[4], work[5]
+    csr_product(U_indptr, U_indices, K, X[0], a, True)
+    csr_product(U_indptr, U_indices, M, X[3], b, True)
+    a += b
+    return EPS * max_norm(a)
+
+
+@njit(cache=True, error_model="numpy")
+def _stale(modified, clock, factor, h):
+    """Whether the next solve factorizes whatever the contraction (``Factorization.stale``)."""
+    return (not modified or not clock[3] == h or factor[0] >= KEPT_SOLVES)
+
+
+@njit(cache=True, error_model="numpy")
+def attempt(problem, solver, scheme, settings, state, clock, counts, factor, h, t_new, full,
+            work):
+    """One Newton attempt of the step h from ``state`` to ``t_new``: 0 or a failure reason.
+
+    The converged (q, v, a, q'') are left in ``work``'s X.
+    """
+    am, af, beta, gamma = scheme[0], scheme[1], scheme[2], scheme[3]
+    tol, max_iterations, modified = settings[3], int(settings[4]), settings[5] > 0
+    force_scale, length = settings[7], settings[8]
+    X, X_last, R, K, r, x, S = work[6], work[7], work[8], work[9], work[10], work[11], work[12]
+    scale = beta * h * h
+    rates = (1.0, gamma / (beta * h), 1 / scale, (1 - am) / (scale * (1 - af)))
+    mass_factor = (1 - am) / (1 - af)
+    q, v, a, qdd = state[0], state[1], state[2], state[3]
+    for i in range(q.size):  # the predictor: q''_{n+1} = q''_n
+        a_new = (qdd[i] - am * a[i]) / (1 - am)
+        X[0, i] = q[i] + h * v[i] + h * h * ((0.5 - beta) * a[i] + beta * a_new)
+        X[1, i] = v[i] + h * ((1 - gamma) * a[i] + gamma * a_new)
+        X[2, i] = a_new
+        X[3, i] = qdd[i]
+    dq_norm, start, previous = np.inf, -1.0, -1.0
+    have_last, backtracks = False, 0
+    factor[0], factor[1] = 0, 0
+    for iteration in range(max_iterations + 1):
+        # the tangents only where a matrix will be factorized, and not at an iterate that the
+        # increment test already accepts (the residual test then rarely fails)
+        tangent = (full or _stale(modified, clock, factor, h)) and not (
+            dq_norm <= tol * max(max_norm(X[0]), length))
+        if not _evaluate(problem, tangent, X, R, K, r, counts, work):
+            if not have_last or backtracks == MAX_BACKTRACKS:
+                return INADMISSIBLE
+            backtracks += 1
+            x *= 0.5  # halve the last increment (det F is continuous: the last iterate was fine)
+            for k in range(4):
+                for i in range(q.size):
+                    X[k, i] = X_last[k, i] + rates[k] * x[i]
+            dq_norm = np.inf
+            continue
+        at_X = tangent  # whether K holds the tangent at X
+        if tangent:
+            factor[2] = 1
+        r_norm = max_norm(r)
+        size = r_norm / force_scale
+        if not np.isfinite(size):
+            return NONFINITE_RESIDUAL
+        residual_converged = r_norm <= tol * force_scale
+        if not residual_converged:
+            if not at_X and factor[2] == 0:  # no tangent in this run yet (a restart)
+                counts[0] += 1
+                counts[1] += 1
+                reduced_forces(problem, True, X[0], R, K, work)
+                at_X = True
+            factor[2] = 1
+            residual_converged = r_norm <= _floor(problem, X, K, work)  # the last tangent
+        if residual_converged and dq_norm <= tol * max(max_norm(X[0]), length):
+            return 0
+        if iteration == max_iterations:
+            break
+        if start < 0:
+            start = size
+        if size > DIVERGENCE_FACTOR * max(start, 1.0):
+            return DIVERGING
+        refresh = full or (previous >= 0 and not residual_converged
+                           and size > CONTRACTION * previous)
+        if refresh or _stale(modified, clock, factor, h):
+            clock[3] = np.nan
+            if not at_X:
+                counts[0] += 1
+                counts[1] += 1
+                reduced_forces(problem, True, X[0], R, K, work)
+            M = problem[17]
+            for k in range(S.size):
+                S[k] = mass_factor * M[k] + scale * K[k]
+            counts[3] += 1
+            if not factorize(solver, S):
+                return SINGULAR
+            clock[3] = h
+            factor[0] = -(1 << 40)  # renewed in this attempt: no limit
+        else:
+            factor[1] = 1
+            factor[0] += 1
+        for i in range(q.size):
+            x[i] = -scale * r[i]
+        solve(solver, x)
+        counts[2] += 1
+        if not np.isfinite(max_norm(x)):
+            return NONFINITE_INCREMENT
+        previous = size
+        dq_norm = max_norm(x)
+        have_last = True
+        for k in range(4):
+            for i in range(q.size):
+                X_last[k, i] = X[k, i]
+                X[k, i] += rates[k] * x[i]
+    return NO_CONVERGENCE
+
+
+@njit(cache=True, error_model="numpy")
+def advance(problem, solver, scheme, settings, stops, state, clock, control, counts, factor,
+            work):
+    """Steps from ``state`` until a stop (module docstring): :data:`DONE`, :data:`STOP` or :data:`FAILED`."""
+    t_end, h, min_step, adaptive = settings[0], settings[1], settings[2], settings[6] > 0
+    X = work[6]
+    while clock[0] < t_end:
+        t, step = clock[0], clock[1]
+        rest = t_end - t
+        if rest <= step * (1 + 1e-8):
+            d, t_new = rest, t_end
+        else:
+            d, t_new = step, t + step
+        reason = attempt(problem, solver, scheme, settings, state, clock, counts, factor, d,
+                         t_new, False, work)
+        if reason != 0 and factor[1] == 1:  # a failed modified attempt is repeated by full Newton
+            reason = attempt(problem, solver, scheme, settings, state, clock, counts, factor, d,
+                             t_new, True, work)
+        if reason != 0:
+            clock[3] = np.nan  # discard the factorization
+            control[3] += 1
+            if adaptive and d / 2 >= min_step:
+                clock[1], control[0] = d / 2, 0
+                continue
+            clock[2], control[4] = d, reason
+            return FAILED
+        state[:, :] = X
+        clock[0] = t_new
+        control[1] += 1
+        control[2] += 1
+        if clock[1] < h:
+            control[0] += 1
+            if control[0] >= GROWTH_STEPS:
+                clock[1], control[0] = min(2 * clock[1], h), 0
+        index = control[1]
+        if (index % stops[0] == 0 or clock[0] == t_end
+                or (stops[1] > 0 and index % stops[1] == 0)):
+            return STOP if clock[0] < t_end else DONE
+    return DONE

@@ -1,0 +1,234 @@
+"""A reduced system as arrays for the compiled time loop, or the reason it cannot be one.
+
+The compiled step loop (:mod:`ancf_fem.kernels.time_loop`) sees a
+:class:`~ancf_fem.model.reduced_system.ReducedSystem` as
+
+    R(q) = T^T (f_int(T q + g) - f_ext),    K = T^T (d f_int / d e) T,    M = T^T M_e T,
+
+with every body's internal force a compiled kernel. :func:`compiled_model`
+builds these arrays once (:class:`CompiledModel`) where the system allows
+it, and otherwise says why, so that the integrators run their Python loop on
+the same kernels instead:
+
+* every body is a cable or a continuum body (beam, planar beam, Lagrange
+  solid) of a kernel batch; rigid bodies are not (yet) compiled;
+* no constraint is kept with multipliers (the compiled loop has no
+  saddle-point rows: rigid-body orthonormality, distances and linear
+  constraints with ``eliminate=False`` run in Python);
+* no damping component, no load given as a function of time, and every
+  eliminated constraint has a constant right-hand side (no prescribed
+  motion): R has no t and no q' in it, and K is symmetric.
+
+The thermal strains and loads are those of the system when the model is built
+(:func:`fingerprint` tells when to build it again).
+
+The iteration matrix c_M M + c_K K lives in one pattern, the union of the
+patterns of M and of T^T K T (:attr:`CompiledModel.indptr`, ``indices``):
+the reduced tangent's values come from the system's by a constant sparse
+map (:class:`~ancf_fem.model.congruence.Congruence`), written straight into
+that pattern.
+"""
+
+import numba
+import numpy as np
+import scipy.sparse as sp
+from numba.typed import List
+
+from .cable_assembly import CableAssembler
+from .continuum_assembly import ContinuumAssembler
+from .congruence import Congruence
+
+__all__ = ["CompiledModel", "compiled_body", "compiled_model", "fingerprint"]
+
+
+def _csr(A):
+    """(indptr, indices, data) of A as int64 index and float value arrays."""
+    A = sp.csr_matrix(A)
+    A.sum_duplicates()
+    return (A.indptr.astype(np.int64), A.indices.astype(np.int64),
+            np.ascontiguousarray(A.data, dtype=float))
+
+
+def _keys(indptr, indices, n):
+    """row * n + column of every stored entry of a CSR pattern."""
+    rows = np.repeat(np.arange(indptr.size - 1, dtype=np.int64), np.diff(indptr))
+    return rows * n + indices
+
+
+def _typed_list(entries, example):
+    """A numba typed list of the argument tuples ``entries``, of the type of ``example``.
+
+    A list (not a tuple) so that the number of bodies is not part of the
+    compiled loop's signature: one compilation serves every system.
+    """
+    items = List.empty_list(numba.typeof(example))
+    for entry in entries:
+        items.append(entry)
+    return items
+
+
+def _empty_cable(dtype):
+    """A cable without elements: the type of the cables' argument tuples."""
+    return (np.zeros((0, 8), dtype=dtype), np.zeros((0, 4, 4), dtype=dtype),
+            np.zeros((0, 1, 1, 4)), np.zeros((0, 1)), np.zeros((0, 1)), np.zeros((0, 1)), 0.0,
+            False, np.zeros((0, 1, 2, 4)), np.zeros((0, 1)), np.zeros((0, 1)), 0.0, 0.0)
+
+
+def _empty_term(dtype):
+    """An elastic term without elements: the type of the terms' argument tuples."""
+    return (np.zeros((0, 8), dtype=dtype), np.zeros((0, 4, 4), dtype=dtype),
+            np.zeros((1, 2, 4)), np.ones(1), np.zeros(4), np.zeros(0), np.zeros((0, 4, 2)),
+            False, np.zeros((0, 0)), 0, np.zeros(9))
+
+
+def fingerprint(system):
+    """What a compiled model takes from the system's mutable state: the versions of the bodies'
+    thermal strains and the loads (the model is built again when it changes)."""
+    thermal = []
+    for body in system.bodies:
+        assembler = getattr(body, "assembler", None)
+        thermal.append(id(assembler.thermal_strain) if isinstance(assembler, CableAssembler)
+                       else getattr(assembler, "version", None))
+    return tuple(thermal), tuple(id(load) for load in system.loads)
+
+
+def compiled_model(reduced):
+    """(:class:`CompiledModel`, "") of ``reduced``, or (None, the reason it is not compiled)."""
+    system = reduced.system
+    if reduced.n_constraints:
+        return None, f"{reduced.n_constraints} constraint rows are kept with multipliers"
+    if system.damping:
+        return None, "the system has damping components"
+    if any(callable(load) for load in system.loads):
+        return None, "a load is a function of time"
+    if not reduced.elimination.steady:
+        return None, "an eliminated constraint prescribes a motion (a right-hand side b(t))"
+    assembly = system._assembly()
+    for k in assembly.others:
+        if not isinstance(getattr(system.bodies[k], "assembler", None), CableAssembler):
+            return None, f"body {k} ({type(system.bodies[k]).__name__}) has no compiled kernel"
+    _, K = system.internal_force_and_tangent(system.e0)  # the system's fixed pattern
+    K = sp.csr_matrix(K)
+    families = _Families(K.indptr.dtype)
+    for k in assembly.others:
+        body = system.bodies[k]
+        families.add_cable(body.assembler, system.block(body).start, f"body {k}")
+    for _, assembler, _ in assembly.batches:
+        families.add_continuum(assembler)
+    return CompiledModel(families, K, reduced.T, reduced.elimination.particular(reduced.t0)[0],
+                         system.external_force(reduced.t0), reduced.mass_matrix()), ""
+
+
+def compiled_body(body, e, free):
+    """(:class:`CompiledModel`, "") of one body's internal force on its ``free`` coordinates,
+    the others held at ``e``; or (None, the reason it is not compiled).
+
+    For the static solver: R(q) = f_int(e)[free] with e[free] = q, no loads
+    (the solver scales its own) and no mass.
+    """
+    assembler = getattr(body, "assembler", None)
+    if not isinstance(assembler, (CableAssembler, ContinuumAssembler)):
+        return None, f"a {type(body).__name__} has no compiled kernel"
+    _, K = body.internal_force_and_tangent(e)
+    K = sp.csr_matrix(K)
+    families = _Families(K.indptr.dtype)
+    if isinstance(assembler, CableAssembler):
+        families.add_cable(assembler, 0, "the body")
+    else:
+        families.add_continuum(assembler)
+    n_full, free = K.shape[0], np.asarray(free, dtype=np.int64)
+    T = sp.csr_matrix((np.ones(free.size), (free, np.arange(free.size))),
+                      shape=(n_full, free.size))
+    g = np.array(e, dtype=float)
+    g[free] = 0.0
+    return CompiledModel(families, K, T, g, np.zeros(n_full),
+                         sp.csr_matrix((free.size, free.size))), ""
+
+
+class _Families:
+    """The argument tuples of the bodies, by family (:mod:`ancf_fem.kernels.system_forces`)."""
+
+    def __init__(self, index_type):
+        self.index_type = index_type
+        self.planar, self.spatial, self.continua = [], [], []
+        #: (family code, number) -> (a body's name, or the batch's assembler) for messages
+        self.labels = {}
+
+    def add_cable(self, assembler, offset, name):
+        args = assembler.force_arguments(np.zeros(0), np.zeros(0), np.zeros(0))
+        family = self.planar if assembler.dim == 2 else self.spatial
+        self.labels[(0 if assembler.dim == 2 else 1, len(family))] = (name, None)
+        family.append((np.ascontiguousarray(args[1] + offset, dtype=self.index_type),
+                       args[3].astype(self.index_type), *args[4:15]))
+
+    def add_continuum(self, assembler):
+        for term in assembler.terms:
+            dofs, offsets, *rest = assembler.term_arguments(term)
+            self.labels[(2, len(self.continua))] = (None, assembler)
+            self.continua.append((dofs.astype(self.index_type),
+                                  offsets.astype(self.index_type), *rest))
+
+    def typed(self):
+        """The three typed lists."""
+        return (_typed_list(self.planar, _empty_cable(self.index_type)),
+                _typed_list(self.spatial, _empty_cable(self.index_type)),
+                _typed_list(self.continua, _empty_term(self.index_type)))
+
+
+class CompiledModel:
+    """The arrays of :mod:`ancf_fem.kernels.time_loop`: R(q) = T^T (f_int(T q + g) - f_ext) and M.
+
+    Built from the bodies' ``families``, the system tangent ``K`` (its fixed
+    pattern), ``T``, ``g``, ``f_ext`` and the reduced mass matrix ``M``.
+    Attributes: ``n`` independent coordinates; ``indptr``, ``indices`` the
+    iteration pattern (n, n), the union of those of M and T^T K T; ``mass``
+    M's values in it; ``labels`` (family, number) -> a description of the
+    body for messages.
+    """
+
+    def __init__(self, families, K, T, g, f_ext, M):
+        T = sp.csr_matrix(T)
+        self.n_full, self.n = n_full, n = T.shape
+        self.families, self.labels = families.typed(), families.labels
+        self.system_indptr = K.indptr
+        self.n_values = K.nnz
+        P, K_indptr, K_indices = Congruence(T).linear_map(K)
+        M = sp.csr_matrix(M)
+        M.sum_duplicates()
+        M.sort_indices()
+        K_keys = _keys(K_indptr.astype(np.int64), K_indices.astype(np.int64), n)
+        M_keys = _keys(M.indptr.astype(np.int64), M.indices.astype(np.int64), n)
+        keys = np.union1d(K_keys, M_keys)
+        self.indices = keys % n
+        self.indptr = np.searchsorted(keys // n, np.arange(n + 1)).astype(np.int64)
+        self.mass = np.zeros(keys.size)
+        self.mass[np.searchsorted(keys, M_keys)] = M.data
+        P = P.tocoo()
+        self._P = _csr(sp.csr_matrix((P.data, (np.searchsorted(keys, K_keys)[P.row], P.col)),
+                                     shape=(keys.size, K.nnz)))
+        self._T, self._Tt = _csr(T), _csr(T.T)
+        self._g = np.ascontiguousarray(g, dtype=float)
+        self._f_ext = np.ascontiguousarray(f_ext, dtype=float)
+
+    def problem(self):
+        """The ``problem`` tuple of :mod:`ancf_fem.kernels.time_loop`."""
+        return (*self.families, self.system_indptr, *self._T, self._g, *self._Tt, self._f_ext,
+                *self._P, self.indptr, self.indices, self.mass)
+
+    def work(self):
+        """Scratch arrays of :mod:`ancf_fem.kernels.time_loop`: e, f, data, info, two n-vectors,
+        X and X_last (4, n), R, K, r, x (n and pattern sizes), S (pattern)."""
+        n, nnz = self.n, self.indices.size
+        return (np.zeros(self.n_full), np.zeros(self.n_full), np.zeros(self.n_values), np.zeros(5),
+                np.zeros(n), np.zeros(n), np.zeros((4, n)), np.zeros((4, n)), np.zeros(n),
+                np.zeros(nnz), np.zeros(n), np.zeros(n), np.zeros(nnz))
+
+    def describe(self, info):
+        """Words for the inadmissible point of a kernel's ``info`` (:mod:`ancf_fem.kernels.system_forces`)."""
+        value, element, point, family, number = info
+        body, assembler = self.labels[(int(family), int(number))]
+        if assembler is not None:
+            return (f"det F = {value:.3g} <= 0 in {assembler._element_name(int(element))} at "
+                    f"quadrature point {int(point)} (the material is inverted or collapsed)")
+        return (f"|r'|^2 = {value:.3g} in element {int(element)} of {body} at quadrature point "
+                f"{int(point)} (the cable is collapsed to a point there)")

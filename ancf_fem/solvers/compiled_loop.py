@@ -1,0 +1,152 @@
+"""Where the compiled step loop runs, and its Python side (:class:`CompiledSteps`).
+
+:func:`~ancf_fem.solvers.integrate` runs the steps of the generalized-alpha
+family in compiled code (:mod:`ancf_fem.kernels.time_loop`) when
+
+* the scheme is a :class:`~ancf_fem.solvers.scheme.Scheme` (generalized-alpha,
+  HHT, Newmark; the energy-conserving scheme runs in Python);
+* the problem has a method ``compiled_model()`` that returns a model of
+  arrays (:class:`~ancf_fem.model.compiled_model.CompiledModel`; a
+  :class:`~ancf_fem.model.reduced_system.ReducedSystem` of compiled bodies
+  without multipliers, damping, time-dependent loads or prescribed motions)
+  and not the reason it cannot;
+* the iteration matrix is banded enough for the compiled banded
+  factorization (:func:`ancf_fem.kernels.iteration_matrix.banded_pays`).
+
+Otherwise the Python loop runs, on the same compiled force kernels.
+``integrate(loop="compiled")`` raises with the reason instead, and
+``loop="python"`` always runs the Python loop. Both loops take the same
+steps with the same iterations and the same factorization (see
+:mod:`ancf_fem.solvers.step`), so they agree to round-off
+(tests/test_compiled_loop.py).
+
+The driver calls :meth:`CompiledSteps.advance` once per chunk of steps: up to
+the next state that it stores (``store_every``), checkpoints, or the end.
+"""
+
+from __future__ import annotations
+
+from dataclasses import astuple
+
+import numpy as np
+import scipy.sparse as sp
+
+from ..kernels import iteration_matrix, time_loop
+from .scheme import Scheme
+from .step import State
+
+__all__ = ["LOOPS", "CompiledSteps", "compiled_problem"]
+
+#: The choices of ``integrate(loop=...)``.
+LOOPS = ("auto", "compiled", "python")
+
+
+def compiled_problem(problem, scheme):
+    """(the problem's compiled model, "") or (None, why the compiled loop cannot run it).
+
+    The band of the iteration matrix is checked by the caller (``integrate``),
+    which knows the linear solver asked for.
+    """
+    if not isinstance(scheme, Scheme):
+        return None, f"the {scheme.name} scheme has no compiled loop"
+    build = getattr(problem, "compiled_model", None)
+    if not callable(build):
+        return None, f"a {type(problem).__name__} has no compiled model (no method compiled_model)"
+    return build()
+
+
+class CompiledSteps:
+    """The compiled steps of one run of ``integrate`` (the stepper interface of its Python loop)."""
+
+    name = "compiled"
+
+    def __init__(self, model, scheme, counts, scales, mode, settings):
+        self.model, self.counts, self.settings = model, counts, settings
+        self.problem, self.work = model.problem(), model.work()
+        self.solver = iteration_matrix.band_solver(model.indptr, model.indices, symmetric=True)
+        self.scheme = np.array(astuple(scheme), dtype=float)
+        self.values = np.array([settings.t_end, settings.h, settings.min_step, settings.tol,
+                                settings.max_iterations, mode == "modified", settings.adaptive,
+                                scales.force, scales.length], dtype=float)
+        self.stops = np.array([settings.store_every, settings.checkpoint_every], dtype=np.int64)
+        self.state = np.zeros((4, model.n))
+        #: t, step, the last failed step, the step size of the kept factorization (NaN: none)
+        self.clock = np.full(4, np.nan)
+        self.control = np.zeros(6, dtype=np.int64)
+        self.factor = np.zeros(3, dtype=np.int64)
+
+    def advance(self, run):
+        """Steps until a state to store (None) or a step that failed for good ((reason, h))."""
+        s = run.state
+        for row, value in zip(self.state, (s.q, s.v, s.a, s.qdd)):
+            row[:] = value
+        self.clock[0], self.clock[1] = s.t, run.step
+        self.control[:] = (run.streak, run.index, 0, 0, 0, 0)
+        counts = np.zeros(4, dtype=np.int64)
+        code = time_loop.advance(self.problem, self.solver, self.scheme, self.values, self.stops,
+                                 self.state, self.clock, self.control, counts, self.factor,
+                                 self.work)
+        run.state = State(float(self.clock[0]), *(row.copy() for row in self.state), np.zeros(0))
+        run.step, run.streak, run.index = float(self.clock[1]), int(self.control[0]), int(
+            self.control[1])
+        run.n_steps += int(self.control[2])
+        run.rejected += int(self.control[3])
+        for name, count in zip(("force_evaluations", "tangent_evaluations", "newton_iterations",
+                                "factorizations"), counts):
+            setattr(self.counts, name, getattr(self.counts, name) + int(count))
+        if code != time_loop.FAILED:
+            return None
+        return self._reason(int(self.control[4])), float(self.clock[2])
+
+    def _reason(self, code):
+        """The words of the Python loop for a failure ``code`` of :mod:`ancf_fem.kernels.time_loop`."""
+        if code == time_loop.INADMISSIBLE:
+            return f"inadmissible state: e: not an admissible state: {self.model.describe(self.work[3])}"
+        if code == time_loop.NO_CONVERGENCE:
+            return f"no convergence in max_iterations={self.settings.max_iterations} iterations"
+        return time_loop.REASONS[code]
+
+    def kept_matrix(self):
+        """(the factorized matrix, its step size) for a checkpoint; (None, None) if none."""
+        if np.isnan(self.clock[3]):
+            return None, None
+        n, S = self.model.n, self.work[12]
+        return sp.csc_matrix(sp.csr_matrix((S.copy(), self.model.indices, self.model.indptr),
+                                           shape=(n, n))), float(self.clock[3])
+
+    def kept_tangent(self):
+        """The last tangent evaluated (the round-off floor's) for a checkpoint; None if none."""
+        if not self.factor[2]:
+            return None
+        n = self.model.n
+        return sp.csr_matrix((self.work[9].copy(), self.model.indices, self.model.indptr),
+                             shape=(n, n))
+
+    def restore(self, matrix, h, tangent):
+        """Take a checkpoint's kept ``matrix`` (factorized, of the step ``h``; or None) and
+        last ``tangent`` (or None)."""
+        if tangent is not None:
+            self.work[9][:] = self._values(tangent, "tangent")
+            self.factor[2] = 1
+        if matrix is not None:
+            S = self.work[12]
+            S[:] = self._values(matrix, "matrix")
+            self.counts.factorizations += 1
+            if iteration_matrix.factorize(self.solver, S):
+                self.clock[3] = h
+
+    def _values(self, A, name):
+        """The values of the sparse matrix A in the iteration pattern (zero where A has none)."""
+        A = sp.csr_matrix(A)
+        A.sum_duplicates()
+        n = self.model.n
+        keys = np.repeat(np.arange(n, dtype=np.int64), np.diff(self.model.indptr)) * n + \
+            self.model.indices
+        A_keys = np.repeat(np.arange(n, dtype=np.int64), np.diff(A.indptr)) * n + A.indices
+        where = np.minimum(np.searchsorted(keys, A_keys), keys.size - 1)
+        if np.any(keys[where] != A_keys):
+            raise ValueError(f"restart: expected a kept {name} with the pattern of the iteration "
+                             f"matrix, got one with entries outside it")
+        values = np.zeros(keys.size)
+        values[where] = A.data
+        return values

@@ -1,0 +1,191 @@
+"""The compiled step loop against the Python loop: the same steps, iterations and factorizations.
+
+With the same factorization in both (the compiled band factorization, which
+``integrate`` chooses for these narrow-band models in either loop) the two
+loops evaluate the same kernels in the same sequence; what differs is only
+the order of some floating-point sums (the residual M q'' + R and the
+reduced tangent are summed in the iteration pattern's order in compiled
+code, by scipy.sparse in Python). So the states agree to round-off
+amplified by the Newton iterations of a short run: 1e-12 relative to the
+largest coordinate, the counts exactly.
+"""
+
+import numpy as np
+import pytest
+from skfem import MeshLine1
+
+from ancf_fem import Beam, Material, RectangularSection, System, straight_beam
+from ancf_fem.elements import cable_coordinates
+from ancf_fem.kernels import time_loop
+from ancf_fem.model.cable import Cable
+from ancf_fem.solvers import EnergyConserving, Scheme, implicit, integrate, static, step
+from dynamics_problems import Pendulum
+
+SECTION = RectangularSection(height=0.02, width=0.01)
+SQUARE = RectangularSection(height=0.02, width=0.02)  # a 3D cable has one bending stiffness
+MATERIAL = Material(E=1e7, nu=0.0, rho=2000.0)
+SCHEMES = {"generalized-alpha": Scheme.generalized_alpha(0.8), "HHT": Scheme.hht(0.1),
+           "Newmark": Scheme.newmark()}
+COUNTS = ("n_steps", "rejected_steps", "newton_iterations", "force_evaluations",
+          "tangent_evaluations", "factorizations")
+
+
+def cable_pendulum(n_elements=4, dim=2):
+    """A cable pinned at node 0 (eliminated), released horizontally; 3D: along x, gravity -y."""
+    mesh = MeshLine1.init_tensor(np.linspace(0.0, 1.0, n_elements + 1))
+
+    def line(x):
+        zero = np.zeros_like(x)
+        return (np.vstack([x, zero, zero][:dim]), np.vstack([np.ones_like(x), zero, zero][:dim]))
+    body = Cable(mesh, cable_coordinates(mesh, line), SECTION if dim == 2 else SQUARE, MATERIAL)
+    system = System(gravity=(0.0, -9.81, 0.0))
+    system.add(body)
+    system.spherical((body, 0), np.zeros(dim), name="pin")
+    return system.reduce()
+
+
+def beam_pendulum(n_elements=2):
+    """A 3243 beam pinned at node 0, released horizontally."""
+    mesh = MeshLine1.init_tensor(np.linspace(0.0, 1.0, n_elements + 1))
+    system = System(gravity=(0.0, -9.81, 0.0))
+    body = system.add(Beam(mesh, straight_beam(mesh, section_axis=(0.0, 1.0, 0.0)), SECTION,
+                           MATERIAL))
+    system.spherical((body, 0), np.zeros(3), name="pin")
+    return system.reduce()
+
+
+def both_loops(reduced, **options):
+    """(compiled result, Python result) of the same run."""
+    q0, v0 = reduced.initial_state()
+    results = [integrate(reduced, q0, v0, progress=False, loop=loop, **options)
+               for loop in ("compiled", "python")]
+    assert [r.loop for r in results] == ["compiled", "python"]
+    return results
+
+
+def assert_same_run(compiled, python):
+    for name in COUNTS:
+        assert getattr(compiled, name) == getattr(python, name), name
+    assert compiled.success and python.success
+    np.testing.assert_array_equal(compiled.t, python.t)
+    for name in ("q", "v", "a"):
+        scale = np.abs(getattr(python, name)).max()
+        np.testing.assert_allclose(getattr(compiled, name), getattr(python, name), rtol=0,
+                                   atol=1e-12 * scale, err_msg=name)
+
+
+def test_the_constants_are_those_of_the_python_loop():
+    assert time_loop.DIVERGENCE_FACTOR == step.DIVERGENCE_FACTOR
+    assert time_loop.CONTRACTION == step.CONTRACTION
+    assert time_loop.KEPT_SOLVES == step.KEPT_SOLVES
+    assert time_loop.MAX_BACKTRACKS == static.MAX_BACKTRACKS
+    assert time_loop.GROWTH_STEPS == implicit.GROWTH_STEPS
+
+
+@pytest.mark.parametrize("scheme", SCHEMES)
+@pytest.mark.parametrize("newton", ["full", "modified"])
+def test_planar_cable_pendulum_same_in_both_loops(scheme, newton):
+    compiled, python = both_loops(cable_pendulum(), t_end=0.06, h=2e-3, scheme=SCHEMES[scheme],
+                                  newton=newton)
+    assert compiled.n_steps == 30
+    assert_same_run(compiled, python)
+
+
+@pytest.mark.parametrize("model", ["3D cable", "3243 beam"])
+def test_spatial_bodies_same_in_both_loops(model):
+    reduced = cable_pendulum(dim=3) if model == "3D cable" else beam_pendulum()
+    compiled, python = both_loops(reduced, t_end=0.02, h=2e-3, newton="modified")
+    assert_same_run(compiled, python)
+
+
+def test_store_every_and_callback_between_chunks():
+    seen = []
+    reduced = cable_pendulum()
+    q0, v0 = reduced.initial_state()
+    result = integrate(reduced, q0, v0, 0.05, 2e-3, store_every=4, progress=False,
+                       callback=lambda t, q, v: seen.append(t))
+    assert result.loop == "compiled"
+    steps = round(0.05 / 2e-3)
+    assert len(result.t) == 1 + steps // 4 + (steps % 4 > 0)
+    np.testing.assert_array_equal(seen, result.t)
+    python = integrate(reduced, q0, v0, 0.05, 2e-3, store_every=4, progress=False, loop="python")
+    np.testing.assert_allclose(result.q, python.q, rtol=0, atol=1e-12 * np.abs(python.q).max())
+
+
+def test_adaptive_halving_in_both_loops():
+    """max_iterations=2 fails the first steps of 4e-3; halving (and growing) is the same in both."""
+    compiled, python = both_loops(cable_pendulum(), t_end=0.04, h=8e-3, adaptive=True,
+                                  max_iterations=3)
+    assert compiled.rejected_steps > 0
+    assert_same_run(compiled, python)
+
+
+def test_a_failed_step_reports_as_the_python_loop():
+    compiled, python = [integrate(cable_pendulum(), *cable_pendulum().initial_state(), 0.04,
+                                  8e-3, max_iterations=1, progress=False, loop=loop)
+                        for loop in ("compiled", "python")]
+    assert not compiled.success and not python.success
+    assert compiled.message == python.message
+    assert "no convergence in max_iterations=1 iterations" in compiled.message
+
+
+H = 2.0**-9  # dyadic: the checkpoint time 16 H is reached exactly, as in the uninterrupted run
+
+
+@pytest.mark.parametrize("loops", [("compiled", "compiled"), ("python", "compiled"),
+                                   ("compiled", "python")])
+def test_a_restart_continues_the_modified_newton_run_exactly(tmp_path, loops):
+    """The checkpoint keeps the factorized matrix and the last tangent (the round-off floor's)."""
+    reduced = cable_pendulum()
+    q0, v0 = reduced.initial_state()
+    whole = integrate(reduced, q0, v0, 32 * H, H, newton="modified", progress=False)
+    path = tmp_path / "run.npz"
+    first = integrate(reduced, q0, v0, 16 * H, H, newton="modified", checkpoint=path,
+                      progress=False, loop=loops[0])
+    rest = integrate(reduced, None, None, 32 * H, H, newton="modified", restart=path,
+                     progress=False, loop=loops[1])
+    assert (first.loop, rest.loop) == loops
+    assert first.newton_iterations + rest.newton_iterations == whole.newton_iterations
+    assert first.factorizations + rest.factorizations == whole.factorizations + 1  # the restore
+    if loops[0] == loops[1]:
+        np.testing.assert_array_equal(rest.q[-1], whole.q[-1])
+    else:  # the residuals are summed in another order: round-off (see the module docstring)
+        np.testing.assert_allclose(rest.q[-1], whole.q[-1], rtol=0,
+                                   atol=1e-12 * np.abs(whole.q).max())
+
+
+def test_where_the_compiled_loop_does_not_run():
+    reduced = beam_pendulum()
+    q0, v0 = reduced.initial_state()
+    energy = integrate(reduced, q0, v0, 4e-3, 2e-3, scheme=EnergyConserving(), progress=False)
+    assert energy.loop == "python"
+    with pytest.raises(ValueError, match="energy-conserving scheme has no compiled loop"):
+        integrate(reduced, q0, v0, 4e-3, 2e-3, scheme=EnergyConserving(), loop="compiled",
+                  progress=False)
+    with pytest.raises(ValueError, match="linear_solver='sparse'"):
+        integrate(reduced, q0, v0, 4e-3, 2e-3, linear_solver="sparse", loop="compiled",
+                  progress=False)
+    pendulum = Pendulum()
+    with pytest.raises(ValueError, match="no compiled model"):
+        integrate(pendulum, *pendulum.state(0.5, 0.0), 0.01, 1e-3, loop="compiled",
+                  progress=False)
+    with pytest.raises(ValueError, match="loop: expected one of"):
+        integrate(reduced, q0, v0, 4e-3, 2e-3, loop="numba", progress=False)
+    with pytest.raises(ValueError, match="linear_solver: expected one of"):
+        integrate(reduced, q0, v0, 4e-3, 2e-3, linear_solver="dense", progress=False)
+
+
+def test_a_time_dependent_load_runs_in_python():
+    reduced = cable_pendulum()
+    reduced.system.add_load(lambda t: np.zeros(reduced.system.n_coordinates))
+    assert reduced.compiled_model() == (None, "a load is a function of time")
+
+
+def test_a_temperature_change_after_a_run_is_taken():
+    reduced = cable_pendulum()
+    q0, v0 = reduced.initial_state()
+    cold = integrate(reduced, q0, v0, 4e-3, 2e-3, progress=False)
+    reduced.system.bodies[0].assembler.set_thermal_strain(0.01)
+    compiled, python = both_loops(reduced, t_end=4e-3, h=2e-3)
+    assert_same_run(compiled, python)
+    assert np.abs(compiled.q[-1] - cold.q[-1]).max() > 1e-6  # the heated cable moved otherwise
