@@ -17,7 +17,9 @@ Prints one JSON object per (integrator, dt or rtol), with the same keys:
 * ``newton_iterations``, ``factorizations``, ``force_evaluations`` of the
   run, ``n_dofs`` (the independent coordinates);
 * ``t_s``: the median wall time of 3 runs (every step stored with its
-  energies, as the energy error needs).
+  energies, as the energy error needs);
+* ``loop``: where the implicit steps ran ("compiled" or "python", see
+  ``integrate``'s ``loop``).
 
 ``--quick`` runs the step 4e-3 and rtol 1e-6 only, once, over 0.5 s against
 a reference at rtol 1e-10.
@@ -26,7 +28,9 @@ a reference at rtol 1e-10.
 pendulum and on the 2222 cable of ``demos/pendulum.py`` (16 elements, the
 steps 2e-3, 1e-3, 5e-4; with ``--quick`` 2e-3 only, over 0.2 s) one row per
 Newton mode of ``integrate`` ("full", "modified") with the keys above plus
-``newton``, ``element``, ``tangent_evaluations``, ``s_per_iteration`` and
+``newton``, ``element``, ``tangent_evaluations``, ``s_per_iteration``,
+``compile_s`` (the first, unreported run's time minus the median: compiling
+or loading the cached loop in this process) and
 ``ratio_to_full`` (wall time over that of the full Newton, the same run),
 and the same two rows for Hex2 solid cantilevers (``cantilever_solids``, L/h = 20,
 nu = 0.3, 40 x 2 x 2 and 60 x 3 x 3 bricks; 20 x 1 x 1 with ``--quick``) released
@@ -89,7 +93,8 @@ def run(integrator, setting, repeats, t_end=pendulum.T_END,
             "energy_error": pendulum.energy_error(result),
             "newton_iterations": result.newton_iterations,
             "factorizations": result.factorizations,
-            "force_evaluations": result.force_evaluations, "t_s": statistics.median(times)}
+            "force_evaluations": result.force_evaluations, "t_s": statistics.median(times),
+            "loop": getattr(result, "loop", "python")}
 
 
 def newton_modes(reduced, t_end, h, repeats, element, errors):
@@ -97,12 +102,14 @@ def newton_modes(reduced, t_end, h, repeats, element, errors):
     rows = []
     for mode in ("full", "modified"):
         times = []
-        for _ in range(repeats):
+        for _ in range(repeats + 1):  # the first run compiles or loads the cache: compile_s
             start = time.perf_counter()
             result = integrate(reduced, *reduced.initial_state(), t_end, h,
                                scheme=Scheme.generalized_alpha(0.8), newton=mode, progress=False)
             times.append(time.perf_counter() - start)
+        first, times = times[0], times[1:]
         rows.append({"integrator": "generalized-alpha rho_inf=0.8", "newton": mode,
+                     "loop": result.loop, "compile_s": max(first - statistics.median(times), 0.0),
                      "element": element, "dt": h, "t_end": t_end,
                      "n_dofs": reduced.n_coordinates, **errors(result),
                      "newton_iterations": result.newton_iterations,

@@ -64,32 +64,37 @@ cannot take.
 
 The same pendulum with the planar cable (``element="2222"``, the scene's
 :class:`~ancf_fem.model.cable.Cable`: 16 elements, 68 coordinates, 66 after
-the pin) runs every integrator but the energy-conserving scheme, which has no
+the pin, the axial term on 5 Gauss points: the scene's docstring says why)
+runs every integrator but the energy-conserving scheme, which has no
 exact discrete gradient of the cable's strain energy
 (``implicit_integrators``). Its full run uses the steps CABLE_STEPS
-(2e-3, 1e-3, 5e-4): at 4e-3 the trapezoidal rule's Newton iteration fails in
-the whip (t = 0.856 s). Measured over 1 s (the reference: 2786 steps, 7.2 s):
+(2e-3, 1e-3, 5e-4): with the cable's earlier 3 Lobatto axial points the
+trapezoidal rule's Newton iteration failed in the whip at 4e-3 (t = 0.856
+s); with 5 Gauss points it runs there (3.6e-3 L at t_end). Measured over 1 s
+(the reference: 1701 steps):
 
-* energy error: generalized-alpha rho_inf = 1: 1.9e-3, 8.0e-4, 1.7e-4;
-  rho_inf = 0.8: 3.4e-3, 1.6e-3, 3.2e-4; DOP853 3.1e-6 and 1.9e-8, Adams
-  5.9e-5 and 7.3e-7 at rtol 1e-6 and 1e-8.
-* tip error at t_end: 1.3e-2, 5.4e-3, 1.1e-3 L (rho_inf = 1), 1.4e-2,
-  3.4e-3, 2.4e-3 L (0.8); DOP853 5.8e-6 and 2.7e-8 L, Adams 8.8e-5 and
-  8.6e-7 L. The cable whips harder than the 3243 (its tip errors at the same
+* energy error: generalized-alpha rho_inf = 1: 1.5e-3, 3.6e-4, 9.0e-5;
+  rho_inf = 0.8: 1.6e-3, 3.9e-4, 9.6e-5 (orders 2.01 to 2.02); DOP853
+  2.9e-7 and 4.5e-9, Adams 8.9e-6 and 1.9e-7 at rtol 1e-6 and 1e-8.
+* tip error at t_end: 6.1e-3, 8.5e-4, 4.8e-4 L (rho_inf = 1), 6.3e-3,
+  8.0e-4, 4.8e-4 L (0.8); DOP853 3.8e-6 and 1.5e-8 L, Adams 5.8e-5 and
+  4.2e-7 L. The cable whips harder than the 3243 (its tip errors at the same
   step are 2 to 5 times larger) and is again out of the asymptotic range at
-  t_end (orders 0.5 to 2.2); over the quick mode's 0.2 s both
-  generalized-alpha variants converge at order 1.92 (tests/test_demo_pendulum_cable.py).
-* cost per step: generalized-alpha 3.7 to 4.8 ms (2.5 to 3.6 Newton
-  iterations of about 1.4 ms: 68 coordinates against 204);
-  DOP853 0.19 ms per force evaluation and a mean step of 1.7e-3 s at rtol
-  1e-6, 2.3 times the 3243's (no section modes limit its stability), so
-  1.7 s for 5.8e-6 L against 7.4 s for 1.1e-3 L by generalized-alpha.
+  t_end (orders 0.7 to 3.0); over the quick mode's 0.2 s both
+  generalized-alpha variants converge at order 1.91 to 1.92
+  (tests/test_demo_pendulum_cable.py).
+* cost: generalized-alpha 2.4 to 3.2 Newton iterations per step (each a
+  force, tangent and factorization of 66 unknowns against the 3243's 201);
+  DOP853 takes a mean step of 2.7e-3 s at rtol 1e-6, 3.8 times the 3243's
+  (no section modes limit its stability): 5788 force evaluations for 3.8e-6
+  L against 4857 Newton iterations for 4.8e-4 L by generalized-alpha
+  (rho_inf = 0.8) at 5e-4 s.
 
 The two models are different rods (the 3243 is extensible, shear
 deformable and has a deformable section; the cable is an Euler-Bernoulli
 rod), so their tips part: between their DOP853 references
-(:func:`tip_difference`) by 1.4e-3 L at 0.2 s, 2.2e-2 L at 0.5 s (entering
-the whip) and at most 0.19 L (t = 0.97 s; 0.17 L at t_end) once the whip's
+(:func:`tip_difference`) by 7.0e-4 L at 0.2 s, 2.5e-2 L at 0.5 s (entering
+the whip) and at most 0.19 L (t = 0.95 s; 0.16 L at t_end) once the whip's
 phase differs.
 
 Run ``python demos/pendulum.py`` to print both tables and the tip

@@ -45,9 +45,11 @@ elongation under an axial load is (1 - 1/(6 n)) P L/(EA) with n elements (axial 
 :func:`~ancf_fem.elements.hermite_cubic.cable_quadrature`), and with the geometric
 curvature the tip under a transverse load converges at O(h) instead of O(h^4).
 
-Every tangent is the exact second derivative of its energy (symmetric). Assemble the axial forms
-with 3 Gauss-Lobatto points (no membrane locking) and the bending forms with 3 Gauss points:
-:func:`ancf_fem.elements.hermite_cubic.cable_quadrature` gives the rules and the measurements.
+Every tangent is the exact second derivative of its energy (symmetric). Assemble the bending
+forms with 3 Gauss points and the axial forms with 3 Gauss-Lobatto points (the default: no
+membrane locking in slender statics) or 3 or 5 Gauss points (dynamics of moderately slender
+cables): :func:`ancf_fem.elements.hermite_cubic.cable_quadrature` gives the rules and the
+measurements.
 """
 
 import numpy as np

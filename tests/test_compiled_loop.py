@@ -16,9 +16,8 @@ from skfem import MeshLine1
 
 from ancf_fem import Beam, Material, RectangularSection, System, straight_beam
 from ancf_fem.elements import cable_coordinates
-from ancf_fem.kernels import time_loop
 from ancf_fem.model.cable import Cable
-from ancf_fem.solvers import EnergyConserving, Scheme, implicit, integrate, static, step
+from ancf_fem.solvers import EnergyConserving, Scheme, integrate
 from dynamics_problems import Pendulum
 
 SECTION = RectangularSection(height=0.02, width=0.01)
@@ -72,14 +71,6 @@ def assert_same_run(compiled, python):
         scale = np.abs(getattr(python, name)).max()
         np.testing.assert_allclose(getattr(compiled, name), getattr(python, name), rtol=0,
                                    atol=1e-12 * scale, err_msg=name)
-
-
-def test_the_constants_are_those_of_the_python_loop():
-    assert time_loop.DIVERGENCE_FACTOR == step.DIVERGENCE_FACTOR
-    assert time_loop.CONTRACTION == step.CONTRACTION
-    assert time_loop.KEPT_SOLVES == step.KEPT_SOLVES
-    assert time_loop.MAX_BACKTRACKS == static.MAX_BACKTRACKS
-    assert time_loop.GROWTH_STEPS == implicit.GROWTH_STEPS
 
 
 @pytest.mark.parametrize("scheme", SCHEMES)

@@ -23,19 +23,20 @@ def test_cable_pendulum_demo_quick(tmp_path):
                 for h in (4e-3, 2e-3)]
     assert list(rows) == implicit + [("DOP853", 1e-6), ("adams", 1e-6)]
     # Generalized-alpha is second order: halving the step divides the tip error against the
-    # cable's own DOP853 reference (rtol 1e-10) by about 4. Measured 9.3e-5 and 2.5e-5 L
-    # (rho_inf = 1), 9.8e-5 and 2.6e-5 L (0.8): observed orders 1.92; unlike the 3243, whose
-    # section modes make the short run pre-asymptotic (2.6 to 2.9), the cable is in the
-    # asymptotic range, and the tolerance 0.25 on the order covers the O(h) correction.
+    # cable's own DOP853 reference (rtol 1e-10) by about 4. Measured 9.6e-5 and 2.5e-5 L
+    # (rho_inf = 1), 1.0e-4 and 2.7e-5 L (0.8): observed orders 1.92 and 1.91; unlike the
+    # 3243, whose section modes make the short run pre-asymptotic (2.6 to 2.9), the cable is in
+    # the asymptotic range, and the tolerance 0.25 on the order covers the O(h) correction.
     for name in ("generalized-alpha rho_inf=1", "generalized-alpha rho_inf=0.8"):
         assert rows[(name, 4e-3)]["tip_error"] < 2e-4
         (order,) = out["orders"]["tip_error"][name]
         assert order == pytest.approx(2.0, abs=0.25)
-    # The trapezoidal rule keeps the energy to O(h^2): measured 5.5e-5 and 1.4e-5 m g L / 2.
+    # The trapezoidal rule keeps the energy to O(h^2): measured 5.1e-5 and 1.3e-5 m g L / 2.
     ga = "generalized-alpha rho_inf=1"
     assert out["orders"]["energy_error"][ga][0] == pytest.approx(2.0, abs=0.25)
-    # DOP853 controls its local error (rtol 1e-6): measured 1.8e-8 L off the reference; its
-    # step, 5.7e-3 s, is 7 times the 3243's (the cable has no section modes). Adams 1.7e-6 L.
+    # DOP853 controls its local error (rtol 1e-6): measured 9.8e-9 L off the reference; its
+    # step, 8.0e-3 s, is 10 times the 3243's (the cable has no section modes; 5.7e-3 s with
+    # 3 Lobatto axial points). Adams 5.3e-7 L.
     assert rows[("DOP853", 1e-6)]["tip_error"] < 1e-7
     assert rows[("adams", 1e-6)]["tip_error"] < 1e-5
     assert (tmp_path / "pendulum_cable.png").stat().st_size > 0

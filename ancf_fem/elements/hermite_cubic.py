@@ -100,18 +100,49 @@ def cable_coordinates(mesh, centreline):
     return np.stack([position.T, tangent.T], axis=1).ravel()
 
 
-def cable_quadrature(term):
+#: The axial rules of :func:`cable_quadrature` (its ``axial_rule``; ``Cable(axial_rule=...)``).
+AXIAL_RULES = ("lobatto3", "gauss3", "gauss5")
+#: Gauss points of each term's rule, and of the axial Gauss rules by name.
+_GAUSS_POINTS = {"mass": 4, "bending": 3, "gauss3": 3, "gauss5": 5}
+
+
+def cable_quadrature(term, axial_rule="lobatto3"):
     """Quadrature (X, W) on the reference line [0, 1] for one term of a cable: X (1, n), sum W = 1.
 
     - ``"mass"``: 4 Gauss points, exact for rho A int S^T S dx (degree 6).
-    - ``"axial"``: 3 Gauss-Lobatto points (Simpson: xi = 0, 1/2, 1, weights 1/6, 2/3, 1/6).
-      Exact for uniform strain (the stretch patch test) and rank-complete: a free
-      cable keeps only its rigid-body modes (2 Gauss points leave one zero-energy
-      mode, equal nodal gradient changes at every node). It removes the membrane
-      locking of the Gauss rules; the linear axial stiffness (degree 4) is not
-      integrated exactly.
+    - ``"axial"``: the rule ``axial_rule`` (one of :data:`AXIAL_RULES`; the
+      other terms check it and do not use it):
+
+      - ``"lobatto3"`` (default): 3 Gauss-Lobatto points (Simpson: xi = 0,
+        1/2, 1, weights 1/6, 2/3, 1/6), exact for polynomials of degree 3.
+        Exact for uniform strain (the stretch patch test) and rank-complete:
+        a free cable keeps only its rigid-body modes (2 Gauss points leave one
+        zero-energy mode, equal nodal gradient changes at every node). It
+        removes the membrane locking of the Gauss rules; the linear axial
+        stiffness (degree 4) is not integrated exactly.
+      - ``"gauss3"``: 3 Gauss points, exact to degree 5 (the linear axial
+        stiffness is).
+      - ``"gauss5"``: 5 Gauss points, exact to degree 9 (Exudyn's default
+        rule for its ``ObjectANCFCable2D``, with 3 Gauss points bending).
+
     - ``"bending"``: 3 Gauss points, exact for the linear bending stiffness
       EI int s_i'' s_j'' dx of a straight cable (degree 2).
+
+    Which axial rule: ``"lobatto3"`` for slender cables in statics (the table
+    below: the Gauss rules lock as L/h grows, Lobatto does not); ``"gauss5"``
+    for moderately slender cables that stretch a lot in dynamics. Measured on the 16-element flexible pendulum
+    (:mod:`ancf_fem.studies.scenes.pendulum`, L/h ~ 133, 35-50 % axial strain
+    at the whip): the Lobatto rule makes the upper axial branch 30-60 % too
+    stiff (largest frequency 1935 rad/s against 1431 with 5 Gauss points; the
+    continuum's 750-956), excites 4 to 6 times the high-frequency content at
+    the whip, and generalized-alpha (rho_inf = 0.8) tip errors at t = 1 s
+    stall: 1.355e-2, 3.363e-3, 2.391e-3, 2.021e-3, 3.999e-4 L at h = 2e-3,
+    1e-3, 5e-4, 2.5e-4, 1.25e-4 s, against 6.288e-3, 7.992e-4, 4.843e-4,
+    1.633e-4, 4.147e-5 L with ``"gauss5"`` (equal to Exudyn's to 4 digits).
+    The spatial error of the tip at t = 1 s against 128 elements is 1.22e-2,
+    4.14e-3, 3.88e-4 L (Lobatto) and 6.80e-3, 1.74e-3, 6.14e-5 L (5 Gauss) at
+    16, 32, 64 elements. ``"gauss3"``, the fewest Gauss points exact for the
+    linear axial stiffness, locks as ``"gauss5"`` does (the table below).
 
     Measured on the planar tip-loaded cantilever (k = P L^2/(EI) = 3, L = 2,
     square section, clamped position and gradient, engineering strain and
@@ -135,11 +166,13 @@ def cable_quadrature(term):
     bending points change the errors by 12 % at 2 elements and by less than 1 %
     from 8 elements on; 2 bending points are 3 to 5 times less accurate.
     """
-    if term == "axial":
-        return np.array([[0.0, 0.5, 1.0]]), np.array([1.0, 4.0, 1.0]) / 6
-    gauss_points = {"mass": 4, "bending": 3}
-    if not isinstance(term, str) or term not in gauss_points:
+    if not isinstance(term, str) or term not in ("mass", "axial", "bending"):
         raise ValueError(f"term: expected one of 'mass', 'axial', 'bending', got {term!r}")
-    x, w = np.polynomial.legendre.leggauss(gauss_points[term])
+    if not isinstance(axial_rule, str) or axial_rule not in AXIAL_RULES:
+        raise ValueError(f"axial_rule: expected one of {', '.join(map(repr, AXIAL_RULES))}, "
+                         f"got {axial_rule!r}")
+    rule = axial_rule if term == "axial" else term
+    if rule == "lobatto3":
+        return np.array([[0.0, 0.5, 1.0]]), np.array([1.0, 4.0, 1.0]) / 6
+    x, w = np.polynomial.legendre.leggauss(_GAUSS_POINTS[rule])
     return 0.5 * (x[None] + 1), 0.5 * w
-

@@ -19,8 +19,10 @@ Arrays (n the independent coordinates):
 * ``problem``: the tuple of :func:`ancf_fem.model.compiled_model.CompiledModel.problem`;
 * ``solver``: the tuple of :mod:`ancf_fem.kernels.iteration_matrix`;
 * ``scheme`` (4,): alpha_m, alpha_f, beta, gamma;
-* ``settings`` (9,): t_end, h, min_step, tol, max_iterations, modified (0/1),
-  adaptive (0/1), force scale F, length scale L;
+* ``settings`` (14,): t_end, h, min_step, tol, max_iterations, modified (0/1),
+  adaptive (0/1), force scale F, length scale L, and the constants of the
+  Python loop: DIVERGENCE_FACTOR, CONTRACTION, KEPT_SOLVES
+  (:mod:`ancf_fem.solvers.step`), MAX_BACKTRACKS, GROWTH_STEPS;
 * ``stops`` (2,) int64: store_every, checkpoint_every (0: none);
 * ``state`` (4, n): q, v, a (algorithmic) and q'' of the current state, in place;
 * ``clock`` (4,): t, the current step size, the size of the last failed
@@ -33,7 +35,7 @@ Arrays (n the independent coordinates):
   renewed in it), whether the current attempt solved with an earlier one,
   whether ``work``'s K holds a tangent of this run (the round-off floor of
   the residual test takes the last one, as ``GeneralizedAlphaStep.floor``);
-* ``work``: the tuple of scratch arrays of :func:`ancf_fem.solvers.compiled_loop.work_arrays`.
+* ``work``: the scratch arrays of :meth:`ancf_fem.model.compiled_model.CompiledModel.work`.
 """
 
 import numpy as np
@@ -49,22 +51,16 @@ REASONS = {1: "inadmissible state", 2: "non-finite residual", 3: "diverging resi
            4: "singular iteration matrix", 5: "non-finite Newton increment", 6: "no convergence"}
 INADMISSIBLE, NONFINITE_RESIDUAL, DIVERGING, SINGULAR, NONFINITE_INCREMENT, NO_CONVERGENCE = (
     1, 2, 3, 4, 5, 6)
-#: The constants of :mod:`ancf_fem.solvers.step` and :mod:`ancf_fem.solvers.static`
-#: (tests/test_compiled_loop.py checks that they agree).
-DIVERGENCE_FACTOR, CONTRACTION, KEPT_SOLVES, MAX_BACKTRACKS, GROWTH_STEPS = 1e6, 0.1, 3, 10, 4
 EPS = np.finfo(np.float64).eps
 
 
 @njit(cache=True, error_model="numpy")
-def csr_product(indptr, indices, data, x, y, absolute):
-    """y = A x (or |A| |x| if ``absolute``) for the CSR matrix (indptr, indices, data)."""
+def csr_product(indptr, indices, data, x, y):
+    """y = A x for the CSR matrix (indptr, indices, data)."""
     for i in range(indptr.size - 1):
         s = 0.0
         for k in range(indptr[i], indptr[i + 1]):
-            if absolute:
-                s += abs(data[k]) * abs(x[indices[k]])
-            else:
-                s += data[k] * x[indices[k]]
+            s += data[k] * x[indices[k]]
         y[i] = s
 
 
@@ -88,7 +84,7 @@ def reduced_forces(problem, tangent, q, R, K, work):
     (planar, spatial, continua, indptr, T_indptr, T_indices, T_data, g, Tt_indptr, Tt_indices,
      Tt_data, f_ext, P_indptr, P_indices, P_data, _, _, _) = problem
     e, f, data, info = work[0], work[1], work[2], work[3]
-    csr_product(T_indptr, T_indices, T_data, q, e, False)
+    csr_product(T_indptr, T_indices, T_data, q, e)
     e += g
     f[:] = 0.0
     if tangent:
@@ -96,9 +92,9 @@ def reduced_forces(problem, tangent, q, R, K, work):
     if not system_forces(tangent, planar, spatial, continua, indptr, e, f, data, info):
         return False
     f -= f_ext
-    csr_product(Tt_indptr, Tt_indices, Tt_data, f, R, False)
+    csr_product(Tt_indptr, Tt_indices, Tt_data, f, R)
     if tangent:
-        csr_product(P_indptr, P_indices, P_data, data, K, False)
+        csr_product(P_indptr, P_indices, P_data, data, K)
     return True
 
 
@@ -111,26 +107,30 @@ def _evaluate(problem, tangent, X, R, K, r, counts, work):
     if not reduced_forces(problem, tangent, X[0], R, K, work):
         return False
     U_indptr, U_indices, M = problem[15], problem[16], problem[17]
-    csr_product(U_indptr, U_indices, M, X[3], r, False)
+    csr_product(U_indptr, U_indices, M, X[3], r)
     r += R
     return True
 
 
 @njit(cache=True, error_model="numpy")
-def _floor(problem, X, K, work):
+def _floor(problem, X, K):
     """eps max(|K| |q| + |M| |q''|): the round-off floor of r (``GeneralizedAlphaStep.floor``)."""
-    U_indptr, U_indices, M = problem[15], problem[16], problem[17]
-    a, b = work[4], work[5]
-    csr_product(U_indptr, U_indices, K, X[0], a, True)
-    csr_product(U_indptr, U_indices, M, X[3], b, True)
-    a += b
-    return EPS * max_norm(a)
+    indptr, indices, M = problem[15], problem[16], problem[17]
+    q, qdd = X[0], X[3]
+    largest = 0.0
+    for i in range(indptr.size - 1):
+        s = 0.0
+        for k in range(indptr[i], indptr[i + 1]):
+            j = indices[k]
+            s += abs(K[k]) * abs(q[j]) + abs(M[k]) * abs(qdd[j])
+        largest = max(largest, s)
+    return EPS * largest
 
 
 @njit(cache=True, error_model="numpy")
-def _stale(modified, clock, factor, h):
+def _stale(modified, kept_solves, clock, factor, h):
     """Whether the next solve factorizes whatever the contraction (``Factorization.stale``)."""
-    return (not modified or not clock[3] == h or factor[0] >= KEPT_SOLVES)
+    return (not modified or not clock[3] == h or factor[0] >= kept_solves)
 
 
 @njit(cache=True, error_model="numpy")
@@ -143,7 +143,9 @@ def attempt(problem, solver, scheme, settings, state, clock, counts, factor, h, 
     am, af, beta, gamma = scheme[0], scheme[1], scheme[2], scheme[3]
     tol, max_iterations, modified = settings[3], int(settings[4]), settings[5] > 0
     force_scale, length = settings[7], settings[8]
-    X, X_last, R, K, r, x, S = work[6], work[7], work[8], work[9], work[10], work[11], work[12]
+    divergence, contraction, kept_solves, backtrack_limit = (settings[9], settings[10],
+                                                             settings[11], settings[12])
+    X, X_last, R, K, r, x, S = work[4], work[5], work[6], work[7], work[8], work[9], work[10]
     scale = beta * h * h
     rates = (1.0, gamma / (beta * h), 1 / scale, (1 - am) / (scale * (1 - af)))
     mass_factor = (1 - am) / (1 - af)
@@ -160,10 +162,10 @@ def attempt(problem, solver, scheme, settings, state, clock, counts, factor, h, 
     for iteration in range(max_iterations + 1):
         # the tangents only where a matrix will be factorized, and not at an iterate that the
         # increment test already accepts (the residual test then rarely fails)
-        tangent = (full or _stale(modified, clock, factor, h)) and not (
+        tangent = (full or _stale(modified, kept_solves, clock, factor, h)) and not (
             dq_norm <= tol * max(max_norm(X[0]), length))
         if not _evaluate(problem, tangent, X, R, K, r, counts, work):
-            if not have_last or backtracks == MAX_BACKTRACKS:
+            if not have_last or backtracks == backtrack_limit:
                 return INADMISSIBLE
             backtracks += 1
             x *= 0.5  # halve the last increment (det F is continuous: the last iterate was fine)
@@ -187,18 +189,18 @@ def attempt(problem, solver, scheme, settings, state, clock, counts, factor, h, 
                 reduced_forces(problem, True, X[0], R, K, work)
                 at_X = True
             factor[2] = 1
-            residual_converged = r_norm <= _floor(problem, X, K, work)  # the last tangent
+            residual_converged = r_norm <= _floor(problem, X, K)  # the last tangent
         if residual_converged and dq_norm <= tol * max(max_norm(X[0]), length):
             return 0
         if iteration == max_iterations:
             break
         if start < 0:
             start = size
-        if size > DIVERGENCE_FACTOR * max(start, 1.0):
+        if size > divergence * max(start, 1.0):
             return DIVERGING
         refresh = full or (previous >= 0 and not residual_converged
-                           and size > CONTRACTION * previous)
-        if refresh or _stale(modified, clock, factor, h):
+                           and size > contraction * previous)
+        if refresh or _stale(modified, kept_solves, clock, factor, h):
             clock[3] = np.nan
             if not at_X:
                 counts[0] += 1
@@ -232,11 +234,17 @@ def attempt(problem, solver, scheme, settings, state, clock, counts, factor, h, 
 
 
 @njit(cache=True, error_model="numpy")
-def advance(problem, solver, scheme, settings, stops, state, clock, control, counts, factor,
-            work):
-    """Steps from ``state`` until a stop (module docstring): :data:`DONE`, :data:`STOP` or :data:`FAILED`."""
+def advance(planar, spatial, continua, arrays, solver, scheme, settings, stops, state, clock,
+            control, counts, factor, work):
+    """Steps from ``state`` until a stop (module docstring): :data:`DONE`, :data:`STOP` or :data:`FAILED`.
+
+    The ``problem`` tuple comes in two parts, its three typed lists and the
+    arrays after them: numba unboxes a tuple that holds typed lists 50-100
+    times slower (150-260 us per call, measured) than the lists alone.
+    """
+    problem = (planar, spatial, continua) + arrays
     t_end, h, min_step, adaptive = settings[0], settings[1], settings[2], settings[6] > 0
-    X = work[6]
+    X = work[4]
     while clock[0] < t_end:
         t, step = clock[0], clock[1]
         rest = t_end - t
@@ -263,7 +271,7 @@ def advance(problem, solver, scheme, settings, stops, state, clock, control, cou
         control[2] += 1
         if clock[1] < h:
             control[0] += 1
-            if control[0] >= GROWTH_STEPS:
+            if control[0] >= settings[13]:
                 clock[1], control[0] = min(2 * clock[1], h), 0
         index = control[1]
         if (index % stops[0] == 0 or clock[0] == t_end

@@ -45,23 +45,45 @@ class Cable(ANCFBody):
         (default) or ``"green"`` axial strain, ``"elastica"`` (default) or
         ``"geometric"`` curvature. The defaults converge to the extensible
         elastica of BENCHMARKS.md sec. 1.
+    axial_rule
+        The quadrature of the axial term, one of
+        :data:`~ancf_fem.elements.hermite_cubic.AXIAL_RULES`:
+        ``"lobatto3"`` (default; 3 Gauss-Lobatto points), ``"gauss3"`` or
+        ``"gauss5"`` (3 or 5 Gauss points); the bending term always has 3
+        Gauss points (:func:`~ancf_fem.elements.cable_quadrature` gives the
+        rules and the measurements).
 
-    The axial term is integrated with 3 Lobatto points, the bending term with
-    3 Gauss points (:func:`~ancf_fem.elements.cable_quadrature`: no membrane
-    locking at L/h = 1e4, O(h^4) tip convergence). A clamp fixes r and r_x of
-    a node; see :mod:`ancf_fem.forms.cable` for the root stretch it imposes
-    under an axial force. The strain energy is not quadratic in e, so the
-    cable has no exact discrete gradient (the energy-conserving scheme
-    refuses it). Force, tangent and energy come from the compiled kernels
-    of :mod:`ancf_fem.kernels.cable`
-    (:class:`~ancf_fem.model.cable_assembly.CableAssembler`), which
-    reproduce the stock form assembly (:meth:`assemble_forms`,
-    ``form_assembler``) to round-off.
+    Which axial rule: ``"lobatto3"`` for statics of slender cables: it does
+    not lock (the cantilever's tip error is the same at L/h = 20 and 1e4 and
+    converges at O(h^4)), where the Gauss rules are 1200 times less accurate
+    at L/h = 1e4 and 16 elements. ``"gauss5"`` (Exudyn's default) for
+    moderately slender cables that stretch a lot in dynamics: measured on
+    the 16-element flexible pendulum (L/h ~ 133, 35-50 % axial strain at
+    the whip), the Lobatto rule makes the upper axial branch 30-60 % too
+    stiff (largest frequency 1935 rad/s against 1431; continuum 750-956)
+    and excites 4 to 6 times the high-frequency content at the whip;
+    generalized-alpha's (rho_inf = 0.8) tip error at t = 1 s stalls at
+    3.4e-3, 2.4e-3, 2.0e-3 L for h = 1e-3, 5e-4, 2.5e-4 s, against 8.0e-4,
+    4.8e-4, 1.6e-4 L with ``"gauss5"``, and the spatial error of the tip at
+    t = 1 s (against 128 elements) at 16, 32, 64 elements is 1.22e-2,
+    4.14e-3, 3.88e-4 L (Lobatto) against 6.80e-3, 1.74e-3, 6.14e-5 L
+    (5 Gauss).
+
+    A clamp fixes r and r_x of a node; see :mod:`ancf_fem.forms.cable` for
+    the root stretch it imposes under an axial force. The strain energy is
+    not quadratic in e, so the cable has no exact discrete gradient (the
+    energy-conserving scheme refuses it). Force, tangent and energy come
+    from the compiled kernels of :mod:`ancf_fem.kernels.cable`
+    (:class:`~ancf_fem.model.cable_assembly.CableAssembler`, whose tables
+    come from the two bases, so they follow the axial rule); they reproduce
+    the stock form assembly (:meth:`assemble_forms`, ``form_assembler``) to
+    round-off.
     """
 
     nodal_vectors = ("r", "r_x")
 
-    def __init__(self, mesh, e0, section, material, axial="engineering", curvature="elastica"):
+    def __init__(self, mesh, e0, section, material, axial="engineering", curvature="elastica",
+                 axial_rule="lobatto3"):
         if not all(hasattr(section, name) for name in ("area", "second_moments")):
             raise TypeError("section: expected a cross-section with area and second_moments "
                             f"such as RectangularSection, got {type(section).__name__}")
@@ -70,6 +92,7 @@ class Cable(ANCFBody):
             raise ValueError(f"axial: expected one of {AXIAL_STRAINS}, got {axial!r}")
         if curvature not in CURVATURES:
             raise ValueError(f"curvature: expected one of {tuple(CURVATURES)}, got {curvature!r}")
+        rules = {term: cable_quadrature(term, axial_rule) for term in ("axial", "bending")}
         size = np.size(e0) / (2 * mesh.p.shape[1])
         if size not in (2, 3):
             raise ValueError(f"e0: expected [r, r_x] with 2 or 3 components per node, "
@@ -85,14 +108,14 @@ class Cable(ANCFBody):
         self._check_tangents()
         E = material.E
         EA, EI = E * section.area, E * I3
-        self.axial, self.curvature = axial, curvature
+        self.axial, self.curvature, self.axial_rule = axial, curvature, axial_rule
         terms = []
-        for rule, measure, factories in (
+        for term, measure, factories in (
                 ("axial", axial, (forms.axial_internal_force, forms.axial_tangent,
                                   forms.axial_strain_energy, EA)),
                 ("bending", curvature, (forms.bending_internal_force, forms.bending_tangent,
                                         forms.bending_strain_energy, EI))):
-            basis = self._basis(cable_quadrature(rule))
+            basis = self._basis(rules[term])
             force, tangent, energy, stiffness = factories
             terms.append((basis, {"force": force(stiffness, measure),
                                   "tangent": tangent(stiffness, measure),

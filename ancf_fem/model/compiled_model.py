@@ -216,12 +216,12 @@ class CompiledModel:
                 *self._P, self.indptr, self.indices, self.mass)
 
     def work(self):
-        """Scratch arrays of :mod:`ancf_fem.kernels.time_loop`: e, f, data, info, two n-vectors,
-        X and X_last (4, n), R, K, r, x (n and pattern sizes), S (pattern)."""
+        """Scratch arrays of :mod:`ancf_fem.kernels.time_loop`: e, f, data, info, X and X_last
+        (4, n), R, K (pattern), r, x (n), S (pattern)."""
         n, nnz = self.n, self.indices.size
         return (np.zeros(self.n_full), np.zeros(self.n_full), np.zeros(self.n_values), np.zeros(5),
-                np.zeros(n), np.zeros(n), np.zeros((4, n)), np.zeros((4, n)), np.zeros(n),
-                np.zeros(nnz), np.zeros(n), np.zeros(n), np.zeros(nnz))
+                np.zeros((4, n)), np.zeros((4, n)), np.zeros(n), np.zeros(nnz), np.zeros(n),
+                np.zeros(n), np.zeros(nnz))
 
     def describe(self, info):
         """Words for the inadmissible point of a kernel's ``info`` (:mod:`ancf_fem.kernels.system_forces`)."""

@@ -33,6 +33,7 @@ import scipy.sparse as sp
 
 from ..kernels import iteration_matrix, time_loop
 from .scheme import Scheme
+from . import step
 from .step import State
 
 __all__ = ["LOOPS", "CompiledSteps", "compiled_problem"]
@@ -67,7 +68,9 @@ class CompiledSteps:
         self.scheme = np.array(astuple(scheme), dtype=float)
         self.values = np.array([settings.t_end, settings.h, settings.min_step, settings.tol,
                                 settings.max_iterations, mode == "modified", settings.adaptive,
-                                scales.force, scales.length], dtype=float)
+                                scales.force, scales.length, step.DIVERGENCE_FACTOR,
+                                step.CONTRACTION, step.KEPT_SOLVES, step.MAX_BACKTRACKS,
+                                settings.growth_steps], dtype=float)
         self.stops = np.array([settings.store_every, settings.checkpoint_every], dtype=np.int64)
         self.state = np.zeros((4, model.n))
         #: t, step, the last failed step, the step size of the kept factorization (NaN: none)
@@ -83,9 +86,9 @@ class CompiledSteps:
         self.clock[0], self.clock[1] = s.t, run.step
         self.control[:] = (run.streak, run.index, 0, 0, 0, 0)
         counts = np.zeros(4, dtype=np.int64)
-        code = time_loop.advance(self.problem, self.solver, self.scheme, self.values, self.stops,
-                                 self.state, self.clock, self.control, counts, self.factor,
-                                 self.work)
+        code = time_loop.advance(*self.problem[:3], self.problem[3:], self.solver, self.scheme,
+                                 self.values, self.stops, self.state, self.clock, self.control,
+                                 counts, self.factor, self.work)
         run.state = State(float(self.clock[0]), *(row.copy() for row in self.state), np.zeros(0))
         run.step, run.streak, run.index = float(self.clock[1]), int(self.control[0]), int(
             self.control[1])
@@ -110,7 +113,7 @@ class CompiledSteps:
         """(the factorized matrix, its step size) for a checkpoint; (None, None) if none."""
         if np.isnan(self.clock[3]):
             return None, None
-        n, S = self.model.n, self.work[12]
+        n, S = self.model.n, self.work[10]
         return sp.csc_matrix(sp.csr_matrix((S.copy(), self.model.indices, self.model.indptr),
                                            shape=(n, n))), float(self.clock[3])
 
@@ -119,17 +122,17 @@ class CompiledSteps:
         if not self.factor[2]:
             return None
         n = self.model.n
-        return sp.csr_matrix((self.work[9].copy(), self.model.indices, self.model.indptr),
+        return sp.csr_matrix((self.work[7].copy(), self.model.indices, self.model.indptr),
                              shape=(n, n))
 
     def restore(self, matrix, h, tangent):
         """Take a checkpoint's kept ``matrix`` (factorized, of the step ``h``; or None) and
         last ``tangent`` (or None)."""
         if tangent is not None:
-            self.work[9][:] = self._values(tangent, "tangent")
+            self.work[7][:] = self._values(tangent, "tangent")
             self.factor[2] = 1
         if matrix is not None:
-            S = self.work[12]
+            S = self.work[10]
             S[:] = self._values(matrix, "matrix")
             self.counts.factorizations += 1
             if iteration_matrix.factorize(self.solver, S):

@@ -152,6 +152,7 @@ class Settings:
     adaptive: bool
     store_every: int
     checkpoint_every: int  # 0: none
+    growth_steps: int = GROWTH_STEPS
 
     def stop(self, index: int, t: float) -> bool:
         """Whether the state after step ``index``, at ``t``, is stored or checkpointed."""
@@ -193,7 +194,7 @@ class _PythonSteps:
             run.state, run.n_steps, run.index = new, run.n_steps + 1, run.index + 1
             if run.step < settings.h:
                 run.streak += 1
-                if run.streak >= GROWTH_STEPS:
+                if run.streak >= settings.growth_steps:
                     run.step, run.streak = min(2 * run.step, settings.h), 0
             if settings.stop(run.index, run.state.t):
                 return None

@@ -38,6 +38,8 @@ MAX_BACKTRACKS = 10
 #: (SuperLU). Measured on the planar cable cantilever (k = 3, 8 iterations): dense 2.0 against
 #: 3.2 ms at 32 free coordinates, 4.4 against 5.7 ms at 128, 8.2 against 7.5 ms at 192.
 DENSE_LIMIT = 128
+#: The choices of ``solve_static(loop=...)``.
+LOOPS = ("auto", "compiled", "python")
 
 
 @dataclass
@@ -70,7 +72,11 @@ class StaticResult:
         (the LU factorizations and solves of the Newton equations) and
         ``"total"`` (the whole call of :func:`solve_static`); the rest of
         ``"total"`` is input checks, the free blocks ``K_ff``, the
-        convergence tests and the two stability checks.
+        convergence tests and the two stability checks. The compiled loop
+        reports ``"total"`` only (:mod:`ancf_fem.solvers.compiled_static`).
+    loop : str
+        Where the load steps ran: ``"compiled"`` (the compiled static
+        Newton, :mod:`ancf_fem.solvers.compiled_static`) or ``"python"``.
     """
 
     e: np.ndarray
@@ -81,6 +87,7 @@ class StaticResult:
     history: list[np.ndarray] | None = None
     stability: Inertia | None = None
     seconds: dict[str, float] | None = None
+    loop: str = "python"
 
 
 @dataclass
@@ -297,7 +304,8 @@ def solve_static(assemble: Assemble, e_start, free, f_ext, *,
                  desired_iterations: int | None = None, max_growth: float = 2.0,
                  divergence_factor: float = 1e6, keep_history: bool = False,
                  describe_modes: Callable[[np.ndarray], str] | None = None,
-                 require_stable: bool = False, verbose: bool = False) -> StaticResult:
+                 require_stable: bool = False, verbose: bool = False,
+                 loop: str = "auto") -> StaticResult:
     """Solve ``f_int(e) = lam * f_ext`` on the free DOFs for ``lam`` from 0 to 1.
 
     Parameters
@@ -362,6 +370,18 @@ def solve_static(assemble: Assemble, e_start, free, f_ext, *,
         when an inadmissible iterate was cut back, the step length), one
         line per accepted or rejected step and a last line with the
         stability of the result.
+    loop : {"auto", "compiled", "python"}
+        ``"compiled"`` runs the load steps and Newton iterations in compiled
+        code (``assemble`` the ``internal_force_and_tangent`` of a body with
+        compiled kernels, no ``state_load``, not ``verbose``, a narrow band:
+        :mod:`ancf_fem.solvers.compiled_static`) and raises ValueError where
+        they cannot run there; ``"python"`` runs the Python loop, and so does
+        ``"auto"`` (the default) for now: building the compiled model costs
+        more than it saves on small models (the module's measurements).
+        Both make the same steps and iterations
+        and raise the same errors; the states agree to round-off (the linear
+        solves differ: band Cholesky or LU against dense LU or SuperLU).
+        ``StaticResult.loop`` says which ran.
 
     Returns
     -------
@@ -456,7 +476,9 @@ def solve_static(assemble: Assemble, e_start, free, f_ext, *,
     ``max_iterations`` iterations.
     """
     stopwatch = Stopwatch()
-    assemble = stopwatch.wrap("assembly", assemble)
+    if loop not in LOOPS:
+        raise ValueError(f"loop: expected one of {LOOPS}, got {loop!r}")
+    body_method, assemble = assemble, stopwatch.wrap("assembly", assemble)
     e0 = vector("e_start", e_start)
     n = e0.size
     free_idx = _free_indices(free, n)
@@ -476,13 +498,27 @@ def solve_static(assemble: Assemble, e_start, free, f_ext, *,
         raise ValueError("desired_iterations: expected an integer <= max_iterations = "
                          f"{max_iterations}, got {desired_iterations!r}")
 
+    if loop != "python":
+        from .compiled_static import solve_compiled, static_model
+        try:
+            model = static_model(loop, body_method, e0, free_idx, state_load, verbose)
+        except InadmissibleStateError as error:
+            _inadmissible_start(error)
+        if model is not None:
+            return solve_compiled(
+                model, body_method, e0, free_idx, f_ext_free, initial_step=initial_step,
+                min_step=min_step, max_step=max_step, max_iterations=max_iterations,
+                residual_tol=residual_tol, increment_tol=increment_tol,
+                desired_iterations=desired_iterations, max_growth=max_growth,
+                divergence_factor=divergence_factor, keep_history=keep_history,
+                describe_modes=describe_modes, require_stable=require_stable,
+                stopwatch=stopwatch)
+
     e = e0.copy()
     try:
         f_int, K = _assemble_checked(assemble, e)
     except InadmissibleStateError as error:
-        raise ValueError("e_start: expected absolute coordinates of an admissible state (such as "
-                         "the reference coordinates e0; a displacement u enters as e0 + u), got "
-                         f"a state that assemble refuses: {error}") from None
+        _inadmissible_start(error)
     if not np.all(np.isfinite(f_int)):
         raise ValueError("assemble: expected a finite f_int at e_start, got non-finite entries")
     dense = free_idx.size <= DENSE_LIMIT
@@ -532,18 +568,8 @@ def solve_static(assemble: Assemble, e_start, free, f_ext, *,
         if verbose:
             print(f"rejected load {target:.6g} (step {step:.3g}): {attempt.failure}")
         if step / 2 < min_step:
-            summary = (f"no admissible state was found beyond load level {lam:.6g}"
-                       if attempt.failure == "inadmissible state" else
-                       f"load stepping stalled at load level {lam:.6g}")
-            raise ConvergenceError(
-                f"{summary}: step {step:.3g} failed ({attempt.failure}, residual norm "
-                f"{attempt.residual_norm:.3e}) and its half is below min_step={min_step:.3g}"
-                + (f"; the attempts beyond it met inadmissible states: {inadmissible}"
-                   if inadmissible else ""),
-                load_level=lam, failed_step=step,
-                residual_norm=attempt.residual_norm, reason=attempt.failure,
-                accepted_steps=len(result.load_levels), rejected_steps=result.rejected_steps,
-                total_iterations=result.total_iterations)
+            raise _stalled(result, lam, step, attempt.failure, attempt.residual_norm, min_step,
+                           inadmissible)
         step /= 2
         after_rejection = True
     result.e = e
@@ -554,13 +580,43 @@ def solve_static(assemble: Assemble, e_start, free, f_ext, *,
         print(f"stability: {counts.negative} negative and {counts.zero} zero eigenvalue(s) of the "
               f"free tangent ({counts.method}, {counts.seconds:.3g} s)")
     result.seconds = stopwatch.seconds()
-    if require_stable and not result.stability.stable:
-        counts = result.stability
-        raise UnstableEquilibriumError(
-            f"the equilibrium at load level 1 is {'unstable' if counts.negative else 'critical'}: "
-            f"the free tangent has {counts.negative} negative and {counts.zero} zero eigenvalue(s) "
-            f"({counts.method} inertia, {counts.seconds:.3g} s)", result)
+    if require_stable:
+        _check_stable(result)
     return result
+
+
+def _inadmissible_start(error):
+    """Raise the ValueError of an ``e_start`` that assemble refuses with ``error``."""
+    raise ValueError("e_start: expected absolute coordinates of an admissible state (such as "
+                     "the reference coordinates e0; a displacement u enters as e0 + u), got "
+                     f"a state that assemble refuses: {error}") from None
+
+
+def _stalled(result, lam, step, failure, residual_norm, min_step, inadmissible):
+    """The ConvergenceError of a failed ``step`` from ``lam`` whose half is below ``min_step``."""
+    summary = (f"no admissible state was found beyond load level {lam:.6g}"
+               if failure == "inadmissible state" else
+               f"load stepping stalled at load level {lam:.6g}")
+    return ConvergenceError(
+        f"{summary}: step {step:.3g} failed ({failure}, residual norm "
+        f"{residual_norm:.3e}) and its half is below min_step={min_step:.3g}"
+        + (f"; the attempts beyond it met inadmissible states: {inadmissible}"
+           if inadmissible else ""),
+        load_level=lam, failed_step=step,
+        residual_norm=residual_norm, reason=failure,
+        accepted_steps=len(result.load_levels), rejected_steps=result.rejected_steps,
+        total_iterations=result.total_iterations)
+
+
+def _check_stable(result):
+    """Raise UnstableEquilibriumError if ``result.stability`` is not stable."""
+    if result.stability.stable:
+        return
+    counts = result.stability
+    raise UnstableEquilibriumError(
+        f"the equilibrium at load level 1 is {'unstable' if counts.negative else 'critical'}: "
+        f"the free tangent has {counts.negative} negative and {counts.zero} zero eigenvalue(s) "
+        f"({counts.method} inertia, {counts.seconds:.3g} s)", result)
 
 
 def _check_supports(K_ff, free, n, describe_modes):

@@ -9,10 +9,11 @@ integrate it with generalized-alpha (Chung-Hulbert parameters of the same
 spectral radius :data:`RHO_INF` in both) over the same halving fixed steps:
 
 * ours: ``pendulum.build(n_elements, element="2222")`` (a
-  :class:`~ancf_fem.model.cable.Cable`, the pin eliminated before the run),
-  :func:`~ancf_fem.solvers.integrate` with ``Scheme.generalized_alpha(RHO_INF)``
-  (full Newton: force, tangent and sparse LU at every iteration, ``tol``
-  1e-10), storing only the first and last states; the reference is the same
+  :class:`~ancf_fem.model.cable.Cable` with 5 Gauss points for the axial term
+  and 3 for bending, Exudyn's default rule; the pin eliminated before the
+  run), :func:`~ancf_fem.solvers.integrate` with ``Scheme.generalized_alpha(RHO_INF)``
+  and :data:`OUR_NEWTON` Newton in the compiled step loop (band Cholesky,
+  ``tol`` 1e-10), storing only the first and last states; the reference is the same
   model integrated by DOP853 at ``pendulum.REFERENCE_RTOL`` (time-exact to
   its tolerance: the demo measured 2.7e-8 L at rtol 1e-8);
 * Exudyn (the optional extra ``peers``): :func:`build_exudyn_pendulum`, its
@@ -24,9 +25,9 @@ spectral radius :data:`RHO_INF` in both) over the same halving fixed steps:
   1e-8, ``absoluteTolerance`` 1e-10; the Jacobian is kept over steps while
   the iteration contracts) and the sparse LU (``EigenSparse``), for each
   integration variant of ``exudyn_peer.PEER_VARIANTS`` (``"default"``:
-  9th- and 5th-order Gauss rules for the axial and bending terms;
+  5 and 3 Gauss points for the axial and bending terms, our model;
   ``"useReducedOrderIntegration=2"``: 3 Lobatto points axial and 2 Gauss
-  bending, the closest to our 3 Lobatto + 3 Gauss). Its reference is the
+  bending). Its reference is the
   same model at the step ``steps[-1] / REFERENCE_REFINEMENT``: Exudyn's
   explicit integrators (DOPRI5, ODE23, with ``eliminateConstraints``) were
   tried first and converge, as their tolerance tightens, to a tip 2.5e-3 m
@@ -41,9 +42,12 @@ reference, so that it measures the time discretization alone; the two
 references differ by the model difference, reported beside
 (:func:`model_difference`): the strain measures are the same (Exudyn's
 documentation: eps = |r'| - 1, the bending moment EI (kappa - kappa_0)
-with the material curvature), the quadrature rules are not, and at 16
-elements and the 35-50 % axial strains of the whip that is a difference of
-the discrete models.
+with the material curvature), and so are the rules of the default variant:
+the two references then agree to about 1e-7 L, the size of Exudyn's
+reference error. With our cable's default 3 Lobatto axial points (statics
+of slender cables) the 16-element model's upper axial modes are 30-60 %
+too stiff, and its time error stalled between h = 1e-3 and 2.5e-4 at 4 to
+12 times Exudyn's (issue 17, item 6; the pendulum scene's docstring).
 
 Measured (16 elements, 1 s, one BLAS thread, medians of 3; our 1.25e-4 s run once, beside
 the test suite): ours 1.4e-2, 3.4e-3, 2.4e-3, 2.0e-3, 4.0e-4 L at h = 2e-3 ... 1.25e-4 s in
@@ -147,10 +151,10 @@ from .scenes import pendulum
 from .scenes.cantilever import target_key, time_to_error
 from .scenes.exudyn_peer import PEER_ELEMENT, PEER_VARIANTS, load_exudyn, peer_skipped_row
 
-__all__ = ["FULL", "PEER_COMPARISON_COLUMNS", "QUICK", "REFERENCE_REFINEMENT", "RHO_INF", "TARGETS",
-           "build_exudyn_pendulum", "exudyn_pendulum", "main", "model_difference",
+__all__ = ["FULL", "PEER_COMPARISON_COLUMNS", "QUICK", "REFERENCE_REFINEMENT", "RHO_INF", "SERIES",
+           "TARGETS", "build_exudyn_pendulum", "exudyn_pendulum", "main", "model_difference",
            "our_pendulum", "peer_comparison", "pendulum_rows", "profile_ours", "skipped_row",
-           "time_to_error_rows"]
+           "step_series", "time_to_error_rows"]
 
 #: Spectral radius of generalized-alpha at h omega -> inf, both codes (Exudyn needs < 1 with
 #: its index-3 constraints).
@@ -172,9 +176,14 @@ QUICK = {"n_elements": pendulum.QUICK["n_elements"], "t_end": pendulum.QUICK["t_
 EA = pendulum.MATERIAL.E * pendulum.SECTION.area
 EI = pendulum.MATERIAL.E * pendulum.SECTION.second_moments[1]  # I3: bending in the x-y plane
 MASS_PER_LENGTH = pendulum.MATERIAL.rho * pendulum.SECTION.area
+#: Our Newton mode in the comparison (Exudyn's default is a modified Newton too).
+OUR_NEWTON = "modified"
 OUR_SETTINGS = (f"integrate, Scheme.generalized_alpha({RHO_INF}) (index 3, scaled Newton matrix), "
-                f"full Newton (force, tangent and sparse LU every iteration), tol=1e-10; "
+                f"{OUR_NEWTON} Newton, the compiled step loop and band Cholesky, tol=1e-10; "
                 f"pin eliminated")
+#: The step series of :func:`step_series`: every (n_elements, h) at which both codes run.
+SERIES = {"n_elements": (16, 32, 64), "steps": (4e-3, 2e-3, 1e-3, 5e-4), "t_end": 1.0,
+          "repeats": 3}
 PEER_SETTINGS = (f"SolveDynamic GeneralizedAlpha spectralRadius={RHO_INF}, fixed step, "
                  f"modified Newton defaults (relativeTolerance=1e-8, absoluteTolerance=1e-10), "
                  f"EigenSparse; pin by 2 CoordinateConstraints (index 3)")
@@ -243,11 +252,11 @@ def _run_ours(n_elements, h, t_end, n_steps):
     return built - start, solved - built, tip, result, reduced
 
 
-def _integrate_ours(reduced, h, t_end, n_steps):
+def _integrate_ours(reduced, h, t_end, n_steps, newton=OUR_NEWTON, loop="auto"):
     """Our generalized-alpha run of ``reduced`` from its initial state, storing the last state."""
     return integrate(reduced, *reduced.initial_state(), t_end, h,
-                     scheme=Scheme.generalized_alpha(RHO_INF), store_every=n_steps + 1,
-                     progress=False)  # first and last state only
+                     scheme=Scheme.generalized_alpha(RHO_INF), newton=newton, loop=loop,
+                     store_every=n_steps + 1, progress=False)  # first and last state only
 
 
 def _our_reference(n_elements, t_end):
@@ -291,7 +300,7 @@ def our_pendulum(n_elements, t_end, steps, repeats=3) -> list[dict]:
                          success=bool(result.success), message=result.message,
                          **_our_sizes(reduced),
                          newton_iterations=int(result.newton_iterations),
-                         jacobians=int(result.factorizations)))
+                         jacobians=int(result.factorizations), loop=result.loop))
     return _with_errors(_our_reference(n_elements, t_end), runs)
 
 
@@ -475,6 +484,63 @@ def pendulum_rows(n_elements, t_end, steps, repeats=3, targets=TARGETS) -> list[
     return [*everything, *differences, *time_to_error_rows(everything, targets)]
 
 
+def _timed(run, repeats):
+    """(median seconds of ``repeats`` calls of ``run()`` after one more, the first call's
+    seconds, the last result)."""
+    start = time.perf_counter()
+    result = run()
+    first = time.perf_counter() - start
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        result = run()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times), first, result
+
+
+def step_series(n_elements=SERIES["n_elements"], steps=SERIES["steps"], t_end=SERIES["t_end"],
+                repeats=SERIES["repeats"]) -> list[dict]:
+    """Solve times of both codes at the same (n_elements, h), their ratio measured in the same run.
+
+    One row (``kind`` "series") per (n_elements, h, our Newton mode): our
+    ``seconds`` (median of ``repeats``, the model built once; the integration
+    alone, as Exudyn's), ``compile_s`` (our first call's time minus the
+    median: the compilation or the loading of the cached machine code in
+    this process), ``loop``, Exudyn's ``exudyn_seconds`` (default variant,
+    the same model built once per run as in :func:`exudyn_pendulum`: its
+    solve alone) and ``ratio`` = ours / Exudyn's; without Exudyn ``ratio``
+    and ``exudyn_seconds`` are None. ``error`` is None: the errors are those
+    of :func:`pendulum_rows`.
+    """
+    t_end, steps, counts = _check_series(t_end, steps)
+    repeats = positive_int("repeats", repeats, 1)
+    exu = load_exudyn()
+    rows = []
+    for n in n_elements:
+        n = positive_int("n_elements", n, 1)
+        _, reduced = pendulum.build(n, "2222")
+        for h, n_steps in zip(steps, counts):
+            peer = None
+            if exu is not None:
+                _run_exudyn(exu, n, 0, h, t_end, n_steps)  # warm-up
+                peer = statistics.median(_run_exudyn(exu, n, 0, h, t_end, n_steps)[1]
+                                         for _ in range(repeats))
+            for newton in ("modified", "full"):
+                seconds, first, result = _timed(
+                    lambda: _integrate_ours(reduced, h, t_end, n_steps, newton), repeats)
+                rows.append({
+                    "study": "pendulum", "kind": "series", "model": f"ancf_fem {OUR_ELEMENT}",
+                    "n_elements": n, "h": h, "n_steps": n_steps, "t_end": t_end,
+                    "newton": newton, "loop": result.loop, "success": bool(result.success),
+                    "newton_iterations": int(result.newton_iterations),
+                    "jacobians": int(result.factorizations), "seconds": seconds,
+                    "compile_s": max(first - seconds, 0.0),
+                    "us_per_iteration": 1e6 * seconds / max(result.newton_iterations, 1),
+                    "exudyn_seconds": peer, "ratio": None if peer is None else seconds / peer,
+                    "error": None, "repeats": repeats, "blas_threads": blas_threads()})
+    return rows
+
+
 #: The columns of the report's table of :func:`peer_comparison` (peers.csv keeps every key).
 PEER_COMPARISON_COLUMNS = ("kind", "model", "h", "n_steps", "error", "seconds",
                            "newton_iterations", "jacobians", "target", "ratio_ours")
@@ -495,7 +561,8 @@ def _cumulative(stats, file_end, name):
 
 
 def profile_ours(n_elements, t_end, h) -> dict:
-    """cProfile of one of our runs: shares of the integration time by phase, top costs.
+    """cProfile of one of our runs in the Python loop (cProfile does not see into the compiled
+    one): shares of the integration time by phase, top costs.
 
     The phases overlap where one calls the other (``of which`` in the name).
     """
@@ -504,7 +571,7 @@ def profile_ours(n_elements, t_end, h) -> dict:
     _, reduced = pendulum.build(n_elements, "2222")
     profile = cProfile.Profile()
     profile.enable()  # the integration only: the shares are of its time
-    result = _integrate_ours(reduced, h, t_end, n_steps)
+    result = _integrate_ours(reduced, h, t_end, n_steps, loop="python")
     profile.disable()
     stats = pstats.Stats(profile).stats
     total = max(v[3] for v in stats.values())  # the outermost call: integrate under the thread policy
@@ -547,7 +614,14 @@ def main(argv=None):
                              f"steps {QUICK['steps']}, one run each")
     parser.add_argument("--profile", action="store_true",
                         help="profile our run at the second-finest step")
+    parser.add_argument("--series", action="store_true",
+                        help="only the solve times of both codes at the same (n, h), "
+                             f"SERIES: {SERIES}")
     args = parser.parse_args(argv)
+    if args.series:
+        for row in step_series():
+            print(json.dumps(row), flush=True)
+        return
     settings = QUICK if args.quick else FULL
     for row in pendulum_rows(**settings):
         print(json.dumps(row), flush=True)

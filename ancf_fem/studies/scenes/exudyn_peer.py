@@ -5,8 +5,9 @@ the same measures as our cables (Exudyn's documentation: axial strain
 eps = |r'| - 1, curvature K = e3 . r' x r'' / |r'|^2), in two integration
 variants (:data:`PEER_VARIANTS`, name -> ``useReducedOrderIntegration``):
 ``"default"`` (5 Gauss points for the axial term, 3 for bending) and
-``"useReducedOrderIntegration=2"`` (3 Lobatto points axial, 2 Gauss bending;
-the closest to our cable's 3 Lobatto + 3 Gauss).
+``"useReducedOrderIntegration=2"`` (3 Lobatto points axial, 2 Gauss bending).
+The default is the rule of the pendulum scene's cable (``axial_rule="gauss5"``,
+3 Gauss bending), so there the two codes integrate the same discrete model.
 
 * :func:`load_exudyn`: the ``exudyn`` module or None (not installed), and
   :func:`peer_skipped_row`, the row that says so;

@@ -15,10 +15,19 @@ The same pendulum with the planar cable (``element="2222"``): a
 same length, section and material, EA and EI = E I3 as given; engineering
 axial strain, elastica curvature) in the x-y plane, pinned at node 0 by the
 same eliminated spherical joint (16 elements: 68 coordinates, 66 after the
-pin). It runs every integrator but the energy-conserving scheme: the
-cable's strain energy (|r'| and its curvature are not polynomials of e) has
-no exact discrete gradient, and the scheme refuses it with a ValueError
-(:func:`implicit_integrators`).
+pin). Its axial term has 5 Gauss points (:data:`CABLE_AXIAL_RULE`, Exudyn's
+default), not the cable's default 3 Lobatto points: measured here at 16
+elements (L/h ~ 133, 35-50 % axial strain at the whip), the Lobatto rule
+makes the upper axial branch 30-60 % too stiff (largest frequency 1935 rad/s
+against 1431; continuum 750-956), and generalized-alpha's (rho_inf = 0.8) tip
+error at t = 1 s stalls at 1.355e-2, 3.363e-3, 2.391e-3, 2.021e-3, 3.999e-4 L
+for h = 2e-3 ... 1.25e-4 s where 5 Gauss points give 6.288e-3, 7.992e-4,
+4.843e-4, 1.633e-4, 4.147e-5 L (Exudyn's to 4 digits); the spatial error at
+t = 1 s against 128 elements is smaller too (6.80e-3, 1.74e-3, 6.14e-5 L at
+16, 32, 64 elements against 1.22e-2, 4.14e-3, 3.88e-4 L). It runs every
+integrator but the energy-conserving scheme: the cable's strain energy (|r'|
+and its curvature are not polynomials of e) has no exact discrete gradient,
+and the scheme refuses it with a ValueError (:func:`implicit_integrators`).
 
 The implicit schemes (:data:`IMPLICIT`: generalized-alpha with rho_inf = 1,
 the trapezoidal rule, and 0.8; the energy-conserving scheme) run with fixed
@@ -51,6 +60,8 @@ N_ELEMENTS = 16
 T_END = 1.0
 #: The models of the rod (``element``): the 3243 beam and the planar 2222 cable.
 ELEMENTS = ("3243", "2222")
+#: The cable's axial rule (``Cable(axial_rule=...)``): 5 Gauss points (see the module docstring).
+CABLE_AXIAL_RULE = "gauss5"
 #: The implicit integrators, run with the fixed steps STEPS (Newton tolerance 1e-10).
 IMPLICIT = {"generalized-alpha rho_inf=1": Scheme.generalized_alpha(1.0),
             "generalized-alpha rho_inf=0.8": Scheme.generalized_alpha(0.8),
@@ -63,8 +74,10 @@ RTOLS = (1e-6, 1e-8)
 REFERENCE_RTOL = 1e-12
 FULL = {"n_elements": N_ELEMENTS, "t_end": T_END, "steps": STEPS, "rtols": RTOLS,
         "reference_rtol": REFERENCE_RTOL}
-#: The cable's steps in the full run: at 4e-3 s the trapezoidal rule (rho_inf = 1, no
-#: numerical damping) does not resolve the whip and its Newton iteration fails at t = 0.856 s.
+#: The cable's steps in the full run. With the cable's earlier 3 Lobatto axial points the
+#: trapezoidal rule (rho_inf = 1, no numerical damping) did not resolve the whip at 4e-3 s (its
+#: Newton iteration failed at t = 0.856 s); with 5 Gauss points it runs there (tip error 3.6e-3 L
+#: at t_end, 2.0e-2 L at most), and the series is kept (``studies.peers`` starts from its 2e-3 s).
 CABLE_STEPS = (2e-3, 1e-3, 5e-4)
 #: Quick mode: 8 elements, 0.2 s, two steps, one tolerance and a looser reference.
 QUICK = {"n_elements": 8, "t_end": 0.2, "steps": (4e-3, 2e-3), "rtols": (1e-6,),
@@ -79,8 +92,9 @@ def build(n_elements=N_ELEMENTS, element="3243"):
     ``"3243"``: a :class:`~ancf_fem.Beam` (default model) with its section axis
     x2 along +y; ``"2222"``: a planar :class:`~ancf_fem.model.cable.Cable`
     along +x in the x-y plane (default strains: engineering axial strain,
-    elastica curvature; EA and EI = E I3 of the same section). Both are
-    pinned at node 0 by an eliminated spherical joint.
+    elastica curvature; EA and EI = E I3 of the same section; the axial
+    term on 5 Gauss points, :data:`CABLE_AXIAL_RULE`). Both are pinned at
+    node 0 by an eliminated spherical joint.
     """
     if element not in ELEMENTS:
         raise ValueError(f"element: expected one of {ELEMENTS}, got {element!r}")
@@ -90,7 +104,7 @@ def build(n_elements=N_ELEMENTS, element="3243"):
     else:
         body = Cable(mesh, cable_coordinates(mesh, lambda x: (
             np.vstack([x, np.zeros_like(x)]), np.vstack([np.ones_like(x), np.zeros_like(x)]))),
-            SECTION, MATERIAL)
+            SECTION, MATERIAL, axial_rule=CABLE_AXIAL_RULE)
     system = System(gravity=(0.0, -GRAVITY, 0.0))
     system.add(body)
     system.spherical((body, 0), np.zeros(body.dim), name="pin")
