@@ -15,7 +15,8 @@ Prints one JSON object per (code, element, variant, mesh) with ``code``,
 ``element``, ``variant``, ``n_elements``, ``n_dofs`` (all coordinates, the
 clamped ones included), ``error``, ``tip``, ``newton_iterations``,
 ``t_solve_s``, ``t_build_s``, ``converged``, ``converges_to`` (and
-``settings``, ``version``, ``assembler``, ``blas_threads``); then a line per code checking
+``settings``, ``version``, ``assembler``, ``loop``, ``blas_threads``; our planar cable
+once more with ``solve_static(loop="compiled")``, variant ``"loop=compiled"``); then a line per code checking
 its planar cable on BENCHMARKS.md sec. 1 (L = 2, b = h = 0.1, E = 2.07e11,
 k = 3: the 12-digit tip of the extensible rod, at 128 and 256 elements); then one
 summary line (``time_to_error``) with, for each (code, element,
@@ -172,6 +173,10 @@ def main(argv=None):
         for n in meshes:
             rows.append(run_ours(element, n, repeats))
             emit(rows[-1])
+    run_ours("ElementCableANCF2222", meshes[0], 1, loop="compiled")  # warm up, not printed
+    for n in meshes:  # the compiled static Newton, its model built in each solve
+        rows.append(run_ours("ElementCableANCF2222", n, repeats, loop="compiled"))
+        emit(rows[-1])
     emit(check_ours_sec1())
     if exu is None:
         emit(peer_skipped_row())

@@ -49,18 +49,19 @@ of slender cables) the 16-element model's upper axial modes are 30-60 %
 too stiff, and its time error stalled between h = 1e-3 and 2.5e-4 at 4 to
 12 times Exudyn's (issue 17, item 6; the pendulum scene's docstring).
 
-Measured (16 elements, 1 s, one BLAS thread, medians of 3; our 1.25e-4 s run once, beside
-the test suite): ours 1.4e-2, 3.4e-3, 2.4e-3, 2.0e-3, 4.0e-4 L at h = 2e-3 ... 1.25e-4 s in
-5.2, 8.6, 13.4, 21.6, (73) s; Exudyn (default) 6.3e-3, 8.0e-4, 4.8e-4, 1.6e-4 L at 2e-3 ...
-2.5e-4 s in 0.048, 0.088, 0.12, 0.21 s. Time to 1e-2 L: ours 5.8 s, Exudyn 0.048 s (122 x);
-to 1e-3 L: Exudyn 0.082 s, ours about 30-40 s (about 400 x). Both codes leave the asymptotic
-range at t_end after the whip (orders 0.2 to 3), ours longer than Exudyn's. Where the time goes
-(:func:`profile_ours`): 2.5 Newton iterations per step, each with a new tangent and LU, about
-2.7 ms each, of which scipy.sparse object construction and checks (T^T K T, the saddle-point
-matrix, the empty constraint blocks of the eliminated pin) take 30 %, the cable's own force
-and tangent 16 %, SuperLU 3 %: at 66 unknowns the cost is Python and scipy.sparse overhead per
-call. Exudyn runs compiled code and modified Newton: 6 to 3 iterations per step at 14 us each,
-with 1 to 55 Jacobians over the whole run.
+Measured (16 elements, 1 s, one BLAS thread, medians of 3, ``python -m
+ancf_fem.studies.peers``): the same errors in both codes, 6.29e-3, 8.0e-4,
+4.8e-4, 1.6e-4, 4.0e-5 L at h = 2e-3 ... 1.25e-4 s (the two references 1.6e-7 L
+apart, Exudyn's own error estimate), ours in 0.038, 0.062, 0.105, 0.153,
+0.300 s and Exudyn's in 0.039, 0.062, 0.092, 0.144, 0.262 s: to 1e-2 L 0.96
+and to 1e-3 L 1.00 times Exudyn's time (0.59 and 0.42 of its reduced
+integration, whose model stalls near 1e-2 L). Per iteration the two codes
+cost alike (12-13 us at 1.25e-4 s); Exudyn keeps one Jacobian for the whole
+run at the small steps, we renew it 28 times. Before the compiled step loop
+(Python loop on the compiled kernels, 3 Lobatto axial points) the ratios were
+37 and 158. :func:`step_series` times both codes at every (n, h) of
+:data:`SERIES`: ours / Exudyn's 0.56-1.15 with modified Newton and 0.69-2.0
+with full Newton (``python -m ancf_fem.studies.peers --series``).
 
 Times: each (code, step) runs ``repeats`` times after one unprinted warm-up
 run per code; ``seconds`` (``t_solve_s``) is the median time of the

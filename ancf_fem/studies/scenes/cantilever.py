@@ -139,8 +139,13 @@ def result_row(code, element, variant, n_elements, n_dofs, tip, iterations, t_so
             "settings": settings, "version": version, "blas_threads": blas_threads()}
 
 
-def run_ours(element, n_elements, repeats=3):
-    """Build and solve ``repeats`` times; the JSON row (dict) with the median times."""
+def run_ours(element, n_elements, repeats=3, loop="auto"):
+    """Build and solve ``repeats`` times; the JSON row (dict) with the median times.
+
+    ``loop`` is ``solve_static``'s; a row of another loop than the default has
+    the variant ``"loop=<loop>"`` (the solve time includes building the
+    compiled model) and every row records the loop that ran in ``loop``.
+    """
     builds, solves = [], []
     for _ in range(repeats):
         start = time.perf_counter()
@@ -148,7 +153,7 @@ def run_ours(element, n_elements, repeats=3):
         builds.append(time.perf_counter() - start)
         start = time.perf_counter()
         try:
-            result = solve_static(body.internal_force_and_tangent, body.e0, free, load)
+            result = solve_static(body.internal_force_and_tangent, body.e0, free, load, loop=loop)
         except ConvergenceError as error:  # a row that says so, not a crash of the series
             tip, iterations, converged = None, error.total_iterations, False
         else:
@@ -156,10 +161,11 @@ def run_ours(element, n_elements, repeats=3):
         solves.append(time.perf_counter() - start)
         if converged:
             tip = body.position(result.e, LENGTH)
-    row = result_row("ancf_fem", element, "default", n_elements, body.n_dofs, tip, iterations,
-                     statistics.median(solves), statistics.median(builds), converged,
-                     OUR_SETTINGS, package_version())
+    row = result_row("ancf_fem", element, "default" if loop == "auto" else f"loop={loop}",
+                     n_elements, body.n_dofs, tip, iterations, statistics.median(solves),
+                     statistics.median(builds), converged, OUR_SETTINGS, package_version())
     row["assembler"] = type(getattr(body, "assembler", None)).__name__
+    row["loop"] = result.loop if converged else None
     return row
 
 
