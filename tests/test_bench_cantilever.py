@@ -18,7 +18,7 @@ import bench_cantilever  # noqa: E402
 
 KEYS = {"code", "element", "variant", "n_elements", "n_dofs", "error", "tip", "newton_iterations",
         "t_solve_s", "t_build_s", "converged", "converges_to", "settings", "version", "assembler",
-        "blas_threads"}
+        "loop", "blas_threads"}
 
 
 def test_reference_is_the_extensible_elastica_of_the_demo_beam():
@@ -45,6 +45,16 @@ def test_planar_cable_rows_converge_at_fourth_order():
     # Measured 1.014e-4 and 6.28e-6 (log2 ratio 4.01): the O(h^4) tip error of the cable.
     assert 5e-5 < rows[0]["error"] < 2e-4
     assert 3.7 < math.log2(rows[0]["error"] / rows[1]["error"]) < 4.3
+
+
+def test_the_compiled_static_row_is_a_variant_of_ours_with_the_same_error():
+    python, compiled = (cantilever.run_ours("ElementCableANCF2222", 4, repeats=1, loop=loop)
+                        for loop in ("auto", "compiled"))
+    assert (python["variant"], python["loop"]) == ("default", "python")
+    assert (compiled["variant"], compiled["loop"]) == ("loop=compiled", "compiled")
+    # the same iterations to round-off: the linear solves differ (band Cholesky, dense LU)
+    assert compiled["newton_iterations"] == python["newton_iterations"]
+    assert compiled["error"] == pytest.approx(python["error"], rel=1e-9)
 
 
 def test_the_3243_row_says_what_it_converges_to():
@@ -101,14 +111,16 @@ def test_without_the_peer_the_script_says_it_skipped_it(monkeypatch, capsys):
     bench_cantilever.main(["--quick", "--label", "test"])
     lines = [json.loads(line) for line in capsys.readouterr().out.splitlines()]
     assert [line["n_elements"] for line in lines[:2]] == [2, 4]
+    assert [(line["variant"], line["loop"]) for line in lines[:4]] == [
+        ("default", "python")] * 2 + [("loop=compiled", "compiled")] * 2
     # BENCHMARKS.md sec. 1: measured 2.0e-10 m and 1.8e-11 m off the 12-digit tip (O(h^4)).
-    check = lines[2]
+    check = lines[4]
     assert check["code"] == "ancf_fem" and check["check"].startswith("BENCHMARKS.md sec. 1")
     assert [m["n_elements"] for m in check["meshes"]] == [128, 256]
     assert check["meshes"][0]["deviation_m"] < 1e-9 and check["meshes"][1]["deviation_m"] < 1e-10
-    assert lines[3]["peer"] == "exudyn" and lines[3]["skipped"] is True
-    assert lines[4]["summary"] == "time_to_error" and lines[4]["ratios"] == {}
-    assert lines[4]["goal_met"] is None and len(lines) == 5
+    assert lines[5]["peer"] == "exudyn" and lines[5]["skipped"] is True
+    assert lines[6]["summary"] == "time_to_error" and lines[6]["ratios"] == {}
+    assert lines[6]["goal_met"] is None and len(lines) == 7
     assert all(line["label"] == "test" for line in lines)
 
 

@@ -187,6 +187,7 @@ def run_exudyn(exu, n_elements, variant="default", repeats=3):
                      iterations, statistics.median(solves), statistics.median(builds), converged,
                      STATIC_SETTINGS, exu.__version__)
     row["assembler"] = None
+    row["loop"] = None  # not ours
     return row
 
 
