@@ -21,6 +21,7 @@ compiles to the same machine code):
 """
 
 from numba import njit
+from numba.typed import List
 
 from .cable import ADMISSIBLE, planar_cable_forces, spatial_cable_forces
 from .continuum import FORCE, FORCE_AND_TANGENT, internal_forces
@@ -70,3 +71,17 @@ def system_forces(tangent, planar, spatial, continua, indptr, e, f, data, info):
             info[3], info[4] = CONTINUUM, k
             return False
     return True
+
+
+@njit(cache=True)
+def typed_list(entries, keep):
+    """A typed list of the argument tuples ``entries`` (a tuple of one type), or, if not ``keep``,
+    an empty list of their type: one compiled call instead of one dispatch per entry (0.34 ms
+    for a cable's lists from Python, measured)."""
+    items = List()
+    for entry in entries:
+        items.append(entry)
+    if not keep:
+        while len(items):
+            items.pop()
+    return items

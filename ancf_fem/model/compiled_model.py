@@ -29,11 +29,10 @@ map (:class:`~ancf_fem.model.congruence.Congruence`), written straight into
 that pattern.
 """
 
-import numba
 import numpy as np
 import scipy.sparse as sp
-from numba.typed import List
 
+from ..kernels.system_forces import typed_list
 from .cable_assembly import CableAssembler
 from .continuum_assembly import ContinuumAssembler
 from .congruence import Congruence
@@ -61,10 +60,7 @@ def _typed_list(entries, example):
     A list (not a tuple) so that the number of bodies is not part of the
     compiled loop's signature: one compilation serves every system.
     """
-    items = List.empty_list(numba.typeof(example))
-    for entry in entries:
-        items.append(entry)
-    return items
+    return typed_list(tuple(entries) or (example,), bool(entries))
 
 
 def _empty_cable(dtype):

@@ -6,11 +6,13 @@ iterations in compiled code (:mod:`ancf_fem.kernels.static_newton`) with
 now, because building the compiled model costs more than the compiled loop
 saves on the small models where the static solver's own cost shows.
 Measured on the k = 3 planar cable cantilever (a fresh body per solve, one
-BLAS thread, medians of 15, the machine shared): to 1e-3 L the compiled loop
-takes 1.75 ms with the model built in the call (0.37 ms without it), the
-Python loop 0.93 ms; building the model (:func:`~ancf_fem.model.compiled_model.compiled_body`)
-costs 0.8-1.3 ms, of which the typed lists of the kernels' arguments 0.34 ms
-and the maps of the reduced tangent 0.35 ms. It runs when
+BLAS thread, the machine shared; ``python benchmarks/bench_cantilever.py
+--quick``): to 1e-3 L the compiled loop takes 1.25 ms with the model built in
+the call (0.37 ms without it, medians of 15), the Python loop 0.77-0.96 ms;
+building the model (:func:`~ancf_fem.model.compiled_model.compiled_body`)
+costs 0.56 ms at 4 elements, mostly the scipy.sparse maps of the reduced
+tangent (the typed lists of the kernels' arguments are one compiled call;
+one dispatch per entry took 0.34 ms). It runs when
 (:func:`static_model`)
 
 * ``assemble`` is the bound method ``internal_force_and_tangent`` of a body
