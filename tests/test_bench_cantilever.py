@@ -103,6 +103,18 @@ def test_time_to_error_interpolates_log_log_and_divides_by_the_peer():
     assert summary["ratios"]["1e-06"][key] == {"interpolated": None, "first_reached": None}
 
 
+def test_time_to_error_is_at_most_the_first_run_below_the_target():
+    """A coarser run that took longer (modified Newton at a large step, or noise) does not make
+    the target cost more than the first run below it."""
+    rows = [{"code": "ancf_fem", "element": "ElementCableANCF2222", "variant": "default",
+             "n_elements": n, "error": error, "t_solve_s": t}
+            for n, error, t in ((4, 1e-2, 3.0), (8, 1e-4, 2.0))]
+    reach = cantilever.time_to_error(rows, targets=(1e-3,))["entries"][0]["1e-03"]
+    assert reach["t_solve_s"] == reach["t_first_s"] == 2.0
+    assert reach["method"] == ("log-log between 4 and 8 elements, capped at the first below it "
+                               "(faster)")
+
+
 def test_without_the_peer_the_script_says_it_skipped_it(monkeypatch, capsys):
     monkeypatch.setitem(sys.modules, "exudyn", None)  # import exudyn raises ImportError
     monkeypatch.setattr(bench_cantilever, "QUICK_MESHES", (2, 4))

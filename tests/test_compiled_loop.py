@@ -7,7 +7,8 @@ the order of some floating-point sums (the residual M q'' + R and the
 reduced tangent are summed in the iteration pattern's order in compiled
 code, by scipy.sparse in Python). So the states agree to round-off
 amplified by the Newton iterations of a short run: 1e-12 relative to the
-largest coordinate, the counts exactly.
+largest coordinate, the counts exactly; the accelerations, which carry the
+differences of q times 1 / (beta h^2), to 1e-12 of max|q| / (beta h^2).
 """
 
 import numpy as np
@@ -67,10 +68,15 @@ def assert_same_run(compiled, python):
         assert getattr(compiled, name) == getattr(python, name), name
     assert compiled.success and python.success
     np.testing.assert_array_equal(compiled.t, python.t)
-    for name in ("q", "v", "a"):
+    for name in ("q", "v"):
         scale = np.abs(getattr(python, name)).max()
         np.testing.assert_allclose(getattr(compiled, name), getattr(python, name), rtol=0,
                                    atol=1e-12 * scale, err_msg=name)
+    # a = (q - q_predicted) / (beta h^2): it carries the differences of q times 1 / (beta h^2)
+    # (beta >= 1/4 in these schemes)
+    h = np.diff(python.t).min()
+    scale = np.abs(python.a).max() + np.abs(python.q).max() / (0.25 * h * h)
+    np.testing.assert_allclose(compiled.a, python.a, rtol=0, atol=1e-12 * scale, err_msg="a")
 
 
 @pytest.mark.parametrize("scheme", SCHEMES)
@@ -166,10 +172,34 @@ def test_where_the_compiled_loop_does_not_run():
         integrate(reduced, q0, v0, 4e-3, 2e-3, linear_solver="dense", progress=False)
 
 
-def test_a_time_dependent_load_runs_in_python():
+def test_a_time_dependent_load_is_taken_at_each_attempt():
     reduced = cable_pendulum()
-    reduced.system.add_load(lambda t: np.zeros(reduced.system.n_coordinates))
-    assert reduced.compiled_model() == (None, "a load is a function of time")
+    n = reduced.system.n_coordinates
+    force = np.zeros(n)
+    force[-3] = 5.0  # on the tip's y (the last node's r_y: [r, r_x] per node)
+    reduced.system.add_load(lambda t: np.sin(40 * t) * force)
+    assert reduced.compiled_model()[0].rheonomic is not None
+    compiled, python = both_loops(reduced, t_end=0.03, h=2e-3, newton="modified")
+    assert_same_run(compiled, python)
+    still = integrate(cable_pendulum(), *cable_pendulum().initial_state(), 0.03, 2e-3,
+                      newton="modified", progress=False)
+    assert np.abs(compiled.q[-1] - still.q[-1]).max() > 1e-6  # the load moved it
+
+
+@pytest.mark.parametrize("adaptive", [False, True])
+def test_a_prescribed_rotation_is_taken_at_each_attempt(adaptive):
+    """A 3243 beam spun about z at its node 0 (a rheonomic elimination, g(t) and g''(t))."""
+    mesh = MeshLine1.init_tensor(np.linspace(0.0, 1.0, 3))
+    system = System(gravity=(0.0, -9.81, 0.0))
+    body = system.add(Beam(mesh, straight_beam(mesh, section_axis=(0.0, 1.0, 0.0)), SECTION,
+                           MATERIAL))
+    system.prescribed_rotation(body, 0, lambda t: (3.0 * t**2, 6.0 * t, 6.0))
+    reduced = system.reduce()
+    options = {"adaptive": True, "h": 2e-2, "max_iterations": 3} if adaptive else {"h": 2e-3}
+    compiled, python = both_loops(reduced, t_end=0.08 if adaptive else 0.04, **options)
+    if adaptive:
+        assert compiled.rejected_steps > 0
+    assert_same_run(compiled, python)
 
 
 def test_a_temperature_change_after_a_run_is_taken():

@@ -8,27 +8,32 @@ multipliers whose parts are all compiled (:mod:`ancf_fem.model.compiled_model`):
 
     R(q) = T^T (f_int(T q + g) - f_ext),    K = T^T (d f_int / d e) T,
 
-g and f_ext constant. Python calls :func:`advance` once per chunk of steps:
-it returns after an accepted step whose state must be stored or
-checkpointed, at t_end, or when a step fails for good (after the adaptive
-halvings); the driver (:mod:`ancf_fem.solvers.compiled_loop`) stores,
-writes and calls again.
+g and f_ext constant during a call (f_ext includes -M g'' of prescribed
+motions). Python calls :func:`advance` once per chunk of steps: it returns
+after an accepted step whose state must be stored or checkpointed, at t_end,
+or when a step fails for good (after the adaptive halvings); the driver
+(:mod:`ancf_fem.solvers.compiled_loop`) stores, writes and calls again. For a
+model with prescribed motions or time-dependent loads it returns after every
+step attempt, and the driver sets g and f_ext at the next one's time.
 
 Arrays (n the independent coordinates):
 
 * ``problem``: the tuple of :func:`ancf_fem.model.compiled_model.CompiledModel.problem`;
 * ``solver``: the tuple of :mod:`ancf_fem.kernels.iteration_matrix`;
 * ``scheme`` (4,): alpha_m, alpha_f, beta, gamma;
-* ``settings`` (14,): t_end, h, min_step, tol, max_iterations, modified (0/1),
-  adaptive (0/1), force scale F, length scale L, and the constants of the
+* ``settings`` (15,): t_end, h, min_step, tol, max_iterations, modified (0/1),
+  adaptive (0/1), force scale F, length scale L, the constants of the
   Python loop: DIVERGENCE_FACTOR, CONTRACTION, KEPT_SOLVES
-  (:mod:`ancf_fem.solvers.step`), MAX_BACKTRACKS, GROWTH_STEPS;
+  (:mod:`ancf_fem.solvers.step`), MAX_BACKTRACKS, GROWTH_STEPS, and
+  single (0/1): return after each step attempt (accepted, or failed and
+  halved), so that Python can set g and the loads of a rheonomic model at
+  the next attempt's time;
 * ``stops`` (2,) int64: store_every, checkpoint_every (0: none);
 * ``state`` (4, n): q, v, a (algorithmic) and q'' of the current state, in place;
 * ``clock`` (4,): t, the current step size, the size of the last failed
   step, the step size of the kept factorization (NaN: none);
-* ``control`` (6,) int64: streak, step index, accepted steps, rejected
-  steps, failure reason (:data:`REASONS`), Newton attempts;
+* ``control`` (5,) int64: streak, step index, accepted steps, rejected
+  steps, failure reason (:data:`REASONS`);
 * ``counts`` (4,) int64: force evaluations, tangent evaluations, Newton
   iterations, factorizations (added to);
 * ``factor`` (3,) int64: kept solves in the current attempt (negative:
@@ -244,6 +249,7 @@ def advance(planar, spatial, continua, arrays, solver, scheme, settings, stops, 
     """
     problem = (planar, spatial, continua) + arrays
     t_end, h, min_step, adaptive = settings[0], settings[1], settings[2], settings[6] > 0
+    single = settings[14] > 0
     X = work[4]
     while clock[0] < t_end:
         t, step = clock[0], clock[1]
@@ -262,6 +268,8 @@ def advance(planar, spatial, continua, arrays, solver, scheme, settings, stops, 
             control[3] += 1
             if adaptive and d / 2 >= min_step:
                 clock[1], control[0] = d / 2, 0
+                if single:
+                    return STOP
                 continue
             clock[2], control[4] = d, reason
             return FAILED
@@ -274,7 +282,7 @@ def advance(planar, spatial, continua, arrays, solver, scheme, settings, stops, 
             if control[0] >= settings[13]:
                 clock[1], control[0] = min(2 * clock[1], h), 0
         index = control[1]
-        if (index % stops[0] == 0 or clock[0] == t_end
+        if (single or index % stops[0] == 0 or clock[0] == t_end
                 or (stops[1] > 0 and index % stops[1] == 0)):
             return STOP if clock[0] < t_end else DONE
     return DONE

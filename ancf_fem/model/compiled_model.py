@@ -15,12 +15,15 @@ the same kernels instead:
 * no constraint is kept with multipliers (the compiled loop has no
   saddle-point rows: rigid-body orthonormality, distances and linear
   constraints with ``eliminate=False`` run in Python);
-* no damping component, no load given as a function of time, and every
-  eliminated constraint has a constant right-hand side (no prescribed
-  motion): R has no t and no q' in it, and K is symmetric.
+* no damping component: R has no q' in it, and K is symmetric.
 
-The thermal strains and loads are those of the system when the model is built
-(:func:`fingerprint` tells when to build it again).
+Prescribed motions (eliminated constraints with a right-hand side b(t):
+``prescribe``, ``prescribed_rotation``) and loads given as functions of time
+make the model rheonomic (:attr:`CompiledModel.rheonomic`): the driver
+evaluates g(t), g''(t) and the loads in Python once per step attempt, at
+its time, and hands them over (:meth:`CompiledModel.at`). The thermal
+strains and the list of loads are those of the system when the model is
+built (:func:`fingerprint` tells when to build it again).
 
 The iteration matrix c_M M + c_K K lives in one pattern, the union of the
 patterns of M and of T^T K T (:attr:`CompiledModel.indptr`, ``indices``):
@@ -95,10 +98,6 @@ def compiled_model(reduced):
         return None, f"{reduced.n_constraints} constraint rows are kept with multipliers"
     if system.damping:
         return None, "the system has damping components"
-    if any(callable(load) for load in system.loads):
-        return None, "a load is a function of time"
-    if not reduced.elimination.steady:
-        return None, "an eliminated constraint prescribes a motion (a right-hand side b(t))"
     assembly = system._assembly()
     for k in assembly.others:
         if not isinstance(getattr(system.bodies[k], "assembler", None), CableAssembler):
@@ -111,8 +110,26 @@ def compiled_model(reduced):
         families.add_cable(body.assembler, system.block(body).start, f"body {k}")
     for _, assembler, _ in assembly.batches:
         families.add_continuum(assembler)
-    return CompiledModel(families, K, reduced.T, reduced.elimination.particular(reduced.t0)[0],
-                         system.external_force(reduced.t0), reduced.mass_matrix()), ""
+    model = CompiledModel(families, K, reduced.T, reduced.elimination.particular(reduced.t0)[0],
+                          system.external_force(reduced.t0), reduced.mass_matrix())
+    if any(callable(load) for load in system.loads) or not reduced.elimination.steady:
+        model.rheonomic = _Rheonomic(reduced.elimination.particular, system.external_force,
+                                     system.mass_matrix())
+    return model, ""
+
+
+class _Rheonomic:
+    """g(t) and f_ext(t) - M g''(t) of prescribed motions and time-dependent loads, at a time."""
+
+    def __init__(self, particular, external_force, M):
+        self.particular, self.external_force, self.M = particular, external_force, M
+
+    def __call__(self, t, g, f_ext):
+        """Write g(t) into ``g`` and f_ext(t) - M g''(t) into ``f_ext``: the residual
+        T^T (f_int - f_ext + M g'') of :meth:`ReducedSystem.forces` at t."""
+        value, _, acceleration = self.particular(t)
+        g[:] = value
+        f_ext[:] = self.external_force(t) - self.M @ acceleration
 
 
 def compiled_body(body, e, free):
@@ -203,8 +220,16 @@ class CompiledModel:
         self._P = _csr(sp.csr_matrix((P.data, (np.searchsorted(keys, K_keys)[P.row], P.col)),
                                      shape=(keys.size, K.nnz)))
         self._T, self._Tt = _csr(T), _csr(T.T)
-        self._g = np.ascontiguousarray(g, dtype=float)
-        self._f_ext = np.ascontiguousarray(f_ext, dtype=float)
+        self._g = np.array(g, dtype=float)
+        self._f_ext = np.array(f_ext, dtype=float)
+        #: None, or what writes g and the loads at the time of a step (prescribed motions,
+        #: loads as functions of time): the compiled loop then takes one step per call
+        self.rheonomic = None
+
+    def at(self, t):
+        """Take g and the loads at the time ``t`` (a rheonomic model; nothing otherwise)."""
+        if self.rheonomic is not None:
+            self.rheonomic(t, self._g, self._f_ext)
 
     def problem(self):
         """The ``problem`` tuple of :mod:`ancf_fem.kernels.time_loop`."""

@@ -8,8 +8,7 @@ family in compiled code (:mod:`ancf_fem.kernels.time_loop`) when
 * the problem has a method ``compiled_model()`` that returns a model of
   arrays (:class:`~ancf_fem.model.compiled_model.CompiledModel`; a
   :class:`~ancf_fem.model.reduced_system.ReducedSystem` of compiled bodies
-  without multipliers, damping, time-dependent loads or prescribed motions)
-  and not the reason it cannot;
+  without multipliers or damping) and not the reason it cannot;
 * the iteration matrix is banded enough for the compiled banded
   factorization (:func:`ancf_fem.kernels.iteration_matrix.banded_pays`).
 
@@ -21,7 +20,11 @@ steps with the same iterations and the same factorization (see
 (tests/test_compiled_loop.py).
 
 The driver calls :meth:`CompiledSteps.advance` once per chunk of steps: up to
-the next state that it stores (``store_every``), checkpoints, or the end.
+the next state that it stores (``store_every``), checkpoints, or the end. A
+model with prescribed motions or loads given as functions of time takes one
+step attempt per compiled call: Python evaluates g, g'' and the loads once
+per attempt, at its time (not tabulated: the adaptive step control makes the
+times), and the compiled step uses them.
 """
 
 from __future__ import annotations
@@ -34,7 +37,7 @@ import scipy.sparse as sp
 from ..kernels import iteration_matrix, time_loop
 from .scheme import Scheme
 from . import step
-from .step import State
+from .step import State, next_step
 
 __all__ = ["LOOPS", "CompiledSteps", "compiled_problem"]
 
@@ -70,21 +73,39 @@ class CompiledSteps:
                                 settings.max_iterations, mode == "modified", settings.adaptive,
                                 scales.force, scales.length, step.DIVERGENCE_FACTOR,
                                 step.CONTRACTION, step.KEPT_SOLVES, step.MAX_BACKTRACKS,
-                                settings.growth_steps], dtype=float)
+                                settings.growth_steps, model.rheonomic is not None],
+                               dtype=float)
         self.stops = np.array([settings.store_every, settings.checkpoint_every], dtype=np.int64)
         self.state = np.zeros((4, model.n))
         #: t, step, the last failed step, the step size of the kept factorization (NaN: none)
         self.clock = np.full(4, np.nan)
-        self.control = np.zeros(6, dtype=np.int64)
+        self.control = np.zeros(5, dtype=np.int64)
         self.factor = np.zeros(3, dtype=np.int64)
 
     def advance(self, run):
-        """Steps until a state to store (None) or a step that failed for good ((reason, h))."""
+        """Steps until a state to store (None) or a step that failed for good ((reason, h)).
+
+        A rheonomic model takes one step attempt per compiled call, its g and
+        loads set at the attempt's time (:func:`next_step`) before it.
+        """
+        if self.model.rheonomic is None:
+            return self._call(run)
+        while run.state.t < self.settings.t_end:
+            self.model.at(next_step(run.state.t, run.step, self.settings.t_end)[1])
+            index = run.index
+            failure = self._call(run)
+            if failure is not None or (run.index > index and self.settings.stop(
+                    run.index, run.state.t)):
+                return failure
+        return None
+
+    def _call(self, run):
+        """One call of the compiled loop from the ``run``'s state (see :meth:`advance`)."""
         s = run.state
         for row, value in zip(self.state, (s.q, s.v, s.a, s.qdd)):
             row[:] = value
         self.clock[0], self.clock[1] = s.t, run.step
-        self.control[:] = (run.streak, run.index, 0, 0, 0, 0)
+        self.control[:] = (run.streak, run.index, 0, 0, 0)
         counts = np.zeros(4, dtype=np.int64)
         code = time_loop.advance(*self.problem[:3], self.problem[3:], self.solver, self.scheme,
                                  self.values, self.stops, self.state, self.clock, self.control,

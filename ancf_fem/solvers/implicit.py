@@ -34,7 +34,7 @@ from .energy_conserving import EnergyConserving, EnergyConservingStep
 from .generalized_alpha import GeneralizedAlphaStep
 from .problem import DynamicProblem
 from .scheme import Scheme, saddle_matrix
-from .step import Calls, Counts, Factorization, Scales, State, matrix_norm, norm
+from .step import Calls, Counts, Factorization, Scales, State, matrix_norm, next_step, norm
 from .step import newton as newton_attempt
 
 __all__ = ["EnergyConserving", "Scheme", "integrate"]
@@ -175,9 +175,7 @@ class _PythonSteps:
         settings, factorization = self.settings, self.factorization
         equations = STEPS[type(self.scheme)]
         while run.state.t < settings.t_end:
-            rest = settings.t_end - run.state.t
-            d, t_new = ((rest, settings.t_end) if rest <= run.step * (1 + 1e-8)
-                        else (run.step, run.state.t + run.step))
+            d, t_new = next_step(run.state.t, run.step, settings.t_end)
             for full in (False, True):  # a failed modified attempt is repeated by full Newton
                 new, reason = newton_attempt(
                     equations(self.scheme, self.calls, self.M, run.state, d, t_new), self.calls,

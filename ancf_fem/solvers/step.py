@@ -67,6 +67,13 @@ class Counts:
     factorizations: int = 0
 
 
+def next_step(t: float, step: float, t_end: float) -> tuple[float, float]:
+    """(h, t_new) of the next step attempt from ``t``: the step, or the rest to t_end where it
+    is at most ``(1 + 1e-8)`` times the step (the compiled loop decides alike)."""
+    rest = t_end - t
+    return (rest, t_end) if rest <= step * (1 + 1e-8) else (step, t + step)
+
+
 def norm(x) -> float:
     """Max norm (0 for an empty vector) that returns inf instead of warning on overflow."""
     with np.errstate(over="ignore", invalid="ignore"):

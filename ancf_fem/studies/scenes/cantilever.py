@@ -215,8 +215,11 @@ def _reach(rows, target):
     def between(key):
         return math.exp((1 - w) * math.log(prev[key]) + w * math.log(row[key]))
 
-    return {**out, "n_elements": between("n_elements"), "t_solve_s": between("t_solve_s"),
-            "method": f"log-log between {prev['n_elements']} and {row['n_elements']} elements"}
+    seconds = between("t_solve_s")
+    method = f"log-log between {prev['n_elements']} and {row['n_elements']} elements"
+    if seconds > row["t_solve_s"]:  # the coarser run was the slower: the finer one reaches it first
+        seconds, method = row["t_solve_s"], method + ", capped at the first below it (faster)"
+    return {**out, "n_elements": between("n_elements"), "t_solve_s": seconds, "method": method}
 
 
 def time_to_error(rows, targets=TARGETS, ours="ElementCableANCF2222", peer=PEER_ELEMENT):
@@ -224,7 +227,8 @@ def time_to_error(rows, targets=TARGETS, ours="ElementCableANCF2222", peer=PEER_
 
     ``t_solve_s`` is log(t) interpolated linearly in log(error) between the
     last mesh above the target and the first below it (``t_first_s``: that
-    first mesh's own time); ``ratios`` divide the time of our planar cable
+    first mesh's own time), and at most ``t_first_s`` (where the coarser run
+    took longer); ``ratios`` divide the time of our planar cable
     (variant "default") by each Exudyn variant's, interpolated and first-reached.
     """
     groups = {}
