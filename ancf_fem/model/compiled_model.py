@@ -51,6 +51,16 @@ def _csr(A):
             np.ascontiguousarray(A.data, dtype=float))
 
 
+def _union(a, b):
+    """The sorted union of two sorted key arrays (M's pattern is within K's for these bodies:
+    then ``a`` itself; numpy's hashing ``union1d`` took 0.7 s on 3.5e6 keys)."""
+    where = np.minimum(np.searchsorted(a, b), max(a.size - 1, 0))
+    if a.size and np.array_equal(a[where], b):
+        return a
+    keys = np.sort(np.concatenate([a, b]), kind="stable")
+    return keys[np.concatenate([[True], keys[1:] != keys[:-1]])]
+
+
 def _keys(indptr, indices, n):
     """row * n + column of every stored entry of a CSR pattern."""
     rows = np.repeat(np.arange(indptr.size - 1, dtype=np.int64), np.diff(indptr))
@@ -211,7 +221,7 @@ class CompiledModel:
         M.sort_indices()
         K_keys = _keys(K_indptr.astype(np.int64), K_indices.astype(np.int64), n)
         M_keys = _keys(M.indptr.astype(np.int64), M.indices.astype(np.int64), n)
-        keys = np.union1d(K_keys, M_keys)
+        keys = _union(K_keys, M_keys)
         self.indices = keys % n
         self.indptr = np.searchsorted(keys // n, np.arange(n + 1)).astype(np.int64)
         self.mass = np.zeros(keys.size)

@@ -302,14 +302,16 @@ def integrate(problem: DynamicProblem, q0, v0, t_end: float, h: float, *,
         iteration; modified Newton keeps the LU factorization across
         iterations and steps and renews it only when the residual contracts
         poorly, the step size changes or a step fails (see Notes). Both solve
-        each step to the same tests. Measured on the 16-element pendulums
-        (3243 and 2222, h = 2e-3 ... 5e-4) the modified one needs about 1.5
-        times the iterations and, because the round-off floor of the residual
-        test needs the tangents at nearly every iterate, no fewer tangent
-        evaluations: it pays where a factorization costs more than a
-        force and tangent evaluation, as on large solids (a Hex2 cantilever
-        of 60 x 3 x 3 bricks, 17640 unknowns, 20 steps: 54 s against 129 s;
-        ``python benchmarks/bench_dynamics.py --newton``).
+        each step to the same tests. The modified one needs about 1.5 times
+        the iterations, but its kept iterations evaluate no tangents (the
+        round-off floor takes the last one): on the planar cable pendulum
+        (16-64 elements, h = 4e-3 ... 5e-4, compiled loop) it takes 0.5-0.8
+        of the full Newton's time (``python -m ancf_fem.studies.peers
+        --series``); on the 3243 pendulum (16 elements, h = 1e-3) 0.96, the
+        continuum kernel's force costing a third of force and tangent; on a
+        Hex2 cantilever of 60 x 3 x 3 bricks (17640 unknowns, 20 steps),
+        where a factorization costs more than an evaluation, 54 s against
+        129 s (``python benchmarks/bench_dynamics.py --newton``).
     loop : {"auto", "compiled", "python"}
         Where the steps run. ``"auto"`` (default) runs them in compiled code
         where the scheme and the problem allow it (the generalized-alpha
