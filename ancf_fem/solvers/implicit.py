@@ -309,9 +309,11 @@ def integrate(problem: DynamicProblem, q0, v0, t_end: float, h: float, *,
         of the full Newton's time (``python -m ancf_fem.studies.peers
         --series``); on the 3243 pendulum (16 elements, h = 1e-3) 0.96, the
         continuum kernel's force costing a third of force and tangent; on a
-        Hex2 cantilever of 60 x 3 x 3 bricks (17640 unknowns, 20 steps),
-        where a factorization costs more than an evaluation, 54 s against
-        129 s (``python benchmarks/bench_dynamics.py --newton``).
+        Hex2 cantilever of 60 x 3 x 3 bricks (17640 unknowns, 20 steps of
+        1e-3 s under 100 g, the Python loop with SuperLU: its band is too
+        wide), where a factorization costs more than an evaluation, 12.2 s
+        (20 factorizations) against 23.4 s (67) (the rows of ``python
+        benchmarks/bench_dynamics.py --newton``).
     loop : {"auto", "compiled", "python"}
         Where the steps run. ``"auto"`` (default) runs them in compiled code
         where the scheme and the problem allow it (the generalized-alpha
