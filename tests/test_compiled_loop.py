@@ -13,11 +13,12 @@ differences of q times 1 / (beta h^2), to 1e-12 of max|q| / (beta h^2).
 
 import numpy as np
 import pytest
-from skfem import MeshLine1
+from skfem import ElementHex1, ElementVector, MeshHex, MeshLine1
 
 from ancf_fem import Beam, Material, RectangularSection, System, straight_beam
 from ancf_fem.elements import cable_coordinates
 from ancf_fem.model.cable import Cable
+from ancf_fem.model.solid import SolidBody
 from ancf_fem.solvers import EnergyConserving, Scheme, integrate
 from dynamics_problems import Pendulum
 
@@ -124,6 +125,35 @@ def test_a_failed_step_reports_as_the_python_loop():
     assert not compiled.success and not python.success
     assert compiled.message == python.message
     assert "no convergence in max_iterations=1 iterations" in compiled.message
+
+
+def crushed_solid():
+    """Two Hex1 bricks clamped at x = 0 under 1e5 m/s^2: steps of 1e-2 s invert them."""
+    mesh = MeshHex.init_tensor(np.linspace(0, 1, 3), np.linspace(0, 0.2, 2), np.linspace(0, 0.2, 2))
+    body = SolidBody(mesh, Material(E=1e5, nu=0.3, rho=1e3), element=ElementVector(ElementHex1()))
+    system = System(gravity=(0.0, -1e5, 0.0))
+    system.add(body)
+    nodes = np.flatnonzero(np.isclose(body.e0.reshape(-1, 3)[:, 0], 0.0))
+    system.fix(body, (3 * nodes[:, None] + np.arange(3)).ravel())
+    return system.reduce()
+
+
+@pytest.mark.parametrize("adaptive", [False, True])
+def test_an_inverted_solid_fails_or_backtracks_as_in_the_python_loop(adaptive):
+    compiled, python = (integrate(crushed_solid(), *crushed_solid().initial_state(), 0.03, 1e-2,
+                                  adaptive=adaptive, progress=False, loop=loop)
+                        for loop in ("compiled", "python"))
+    assert (compiled.loop, python.loop) == ("compiled", "python")
+    assert compiled.success == python.success
+    assert compiled.message == python.message
+    for name in COUNTS:
+        assert getattr(compiled, name) == getattr(python, name), name
+    if not adaptive:
+        assert "inadmissible state: e: not an admissible state: det F" in compiled.message
+    else:
+        assert compiled.rejected_steps > 0
+        np.testing.assert_allclose(compiled.q, python.q, rtol=0,
+                                   atol=1e-12 * np.abs(python.q).max())
 
 
 H = 2.0**-9  # dyadic: the checkpoint time 16 H is reached exactly, as in the uninterrupted run
