@@ -26,10 +26,11 @@ from .banded import (GENERAL, SYMMETRIC, band_positions, band_shape, cholesky_ba
 
 CHOLESKY, LU = 1, 2
 #: The largest half-bandwidth for which :func:`banded_pays` chooses the band. Measured (one
-#: thread): random bands (benchmarks/bench_banded.py) factorize 17-77 times faster than by
-#: SuperLU up to kd = 150; the iteration matrices of Hex2 cantilevers (RCM order) 24 times at
-#: 20 x 1 x 1 bricks (n = 1080, kd = 80: 0.52 against 12.7 ms), 1.4 times at 40 x 2 x 2 (6000,
-#: 272: 80 against 112 ms) and alike at 60 x 3 x 3 (17640, 584: 1.12 against 1.14 s).
+#: thread, a fresh process per solver): random bands (benchmarks/bench_banded.py) factorize
+#: 17-77 times faster than by SuperLU up to kd = 150; the iteration matrices of Hex2
+#: cantilevers (RCM order), refactorized with the pattern kept, 8 times faster at 20 x 1 x 1
+#: bricks (n = 1080, kd = 80: 0.6 against 4.8 ms), 1.4 times at 40 x 2 x 2 (6000, 272: 28
+#: against 38 ms), and 1.8 times slower at 60 x 3 x 3 (17640, 584: 411 against 226 ms).
 MAX_BANDWIDTH = 300
 
 
