@@ -67,6 +67,7 @@ class Elimination:
     A: sp.csr_matrix
     _coefficients: np.ndarray = field(repr=False)  # maps b to the dependent coordinates
     _rhs: list = field(repr=False)
+    _steady_values: tuple | None = field(default=None, init=False, repr=False)
 
     @property
     def steady(self):
@@ -74,7 +75,21 @@ class Elimination:
         return all(isinstance(rhs, Constant) for rhs in self._rhs)
 
     def particular(self, t):
-        """(g, g', g'') at time ``t``: zero on the independent coordinates."""
+        """(g, g', g'') at time ``t``: zero on the independent coordinates.
+
+        A :attr:`steady` elimination computes them once and returns the same
+        read-only arrays at every t (the stored states' energies call this
+        twice per state).
+        """
+        if not self.steady:
+            return self._particular(t)
+        if self._steady_values is None:
+            self._steady_values = self._particular(t)
+            for g in self._steady_values:
+                g.flags.writeable = False
+        return self._steady_values
+
+    def _particular(self, t):
         values = [rhs(t) for rhs in self._rhs]
         out = []
         for k in range(3):  # value, first and second derivative
