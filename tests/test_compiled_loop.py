@@ -181,14 +181,26 @@ def test_a_restart_continues_the_modified_newton_run_exactly(tmp_path, loops):
                                    atol=1e-12 * np.abs(whole.q).max())
 
 
+@pytest.mark.parametrize("newton", ["full", "modified"])
+def test_energy_conserving_steps_same_in_both_loops(newton):
+    """The discrete gradient of a 3243 beam: a tangent at every iterate, band LU (unsymmetric)."""
+    compiled, python = both_loops(beam_pendulum(), t_end=0.02, h=2e-3,
+                                  scheme=EnergyConserving(), newton=newton)
+    assert compiled.n_steps == 10
+    assert compiled.tangent_evaluations == compiled.force_evaluations
+    assert_same_run(compiled, python)
+
+
 def test_where_the_compiled_loop_does_not_run():
     reduced = beam_pendulum()
     q0, v0 = reduced.initial_state()
-    energy = integrate(reduced, q0, v0, 4e-3, 2e-3, scheme=EnergyConserving(), progress=False)
+    spun = spun_beam()
+    energy = integrate(spun, *spun.initial_state(), 4e-3, 2e-3, scheme=EnergyConserving(),
+                       progress=False)
     assert energy.loop == "python"
-    with pytest.raises(ValueError, match="energy-conserving scheme has no compiled loop"):
-        integrate(reduced, q0, v0, 4e-3, 2e-3, scheme=EnergyConserving(), loop="compiled",
-                  progress=False)
+    with pytest.raises(ValueError, match="energy-conserving scheme run in Python"):
+        integrate(spun, *spun.initial_state(), 4e-3, 2e-3, scheme=EnergyConserving(),
+                  loop="compiled", progress=False)
     with pytest.raises(ValueError, match="linear_solver='sparse'"):
         integrate(reduced, q0, v0, 4e-3, 2e-3, linear_solver="sparse", loop="compiled",
                   progress=False)
@@ -216,15 +228,19 @@ def test_a_time_dependent_load_is_taken_at_each_attempt():
     assert np.abs(compiled.q[-1] - still.q[-1]).max() > 1e-6  # the load moved it
 
 
-@pytest.mark.parametrize("adaptive", [False, True])
-def test_a_prescribed_rotation_is_taken_at_each_attempt(adaptive):
+def spun_beam():
     """A 3243 beam spun about z at its node 0 (a rheonomic elimination, g(t) and g''(t))."""
     mesh = MeshLine1.init_tensor(np.linspace(0.0, 1.0, 3))
     system = System(gravity=(0.0, -9.81, 0.0))
     body = system.add(Beam(mesh, straight_beam(mesh, section_axis=(0.0, 1.0, 0.0)), SECTION,
                            MATERIAL))
     system.prescribed_rotation(body, 0, lambda t: (3.0 * t**2, 6.0 * t, 6.0))
-    reduced = system.reduce()
+    return system.reduce()
+
+
+@pytest.mark.parametrize("adaptive", [False, True])
+def test_a_prescribed_rotation_is_taken_at_each_attempt(adaptive):
+    reduced = spun_beam()
     options = {"adaptive": True, "h": 2e-2, "max_iterations": 3} if adaptive else {"h": 2e-3}
     compiled, python = both_loops(reduced, t_end=0.08 if adaptive else 0.04, **options)
     if adaptive:

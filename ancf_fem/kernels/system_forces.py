@@ -24,7 +24,7 @@ from numba import njit
 from numba.typed import List
 
 from .cable import ADMISSIBLE, planar_cable_forces, spatial_cable_forces
-from .continuum import FORCE, FORCE_AND_TANGENT, internal_forces
+from .continuum import DISCRETE_GRADIENT, FORCE, FORCE_AND_TANGENT, internal_forces
 
 #: The family codes of the status ``info[3]``.
 PLANAR_CABLE, SPATIAL_CABLE, CONTINUUM = 0, 1, 2
@@ -40,8 +40,12 @@ def _admissible(term, element, point, aa, info, family, number):
 
 
 @njit(cache=True, error_model="numpy")
-def system_forces(tangent, planar, spatial, continua, indptr, e, f, data, info):
+def system_forces(tangent, planar, spatial, continua, indptr, e, f, data, info, previous):
     """Add the internal force (and, if ``tangent``, the tangent values) of every body into f, data.
+
+    With coordinates ``previous`` e_n (not empty) the continuum terms give
+    the discrete gradient f(e_n, e) and its tangent instead (the
+    energy-conserving scheme; the caller makes sure there are no cables).
 
     Returns True for an admissible state. Else False with ``info`` (5,) =
     (the offending value: |r'|^2 of a cable or det F of a continuum term,
@@ -62,10 +66,11 @@ def system_forces(tangent, planar, spatial, continua, indptr, e, f, data, info):
             c[11], c[12], f, data)
         if not _admissible(term, element, point, aa, info, SPATIAL_CABLE, k):
             return False
-    mode = FORCE_AND_TANGENT if tangent else FORCE
+    discrete = previous.size > 0
+    mode = DISCRETE_GRADIENT if discrete else (FORCE_AND_TANGENT if tangent else FORCE)
     for k in range(len(continua)):
         c = continua[k]
-        internal_forces(mode, e, e, c[0], indptr, c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8],
+        internal_forces(mode, e, previous if discrete else e, c[0], indptr, c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8],
                         c[9], c[10], f, data, info)
         if info[1] >= 0:
             info[3], info[4] = CONTINUUM, k

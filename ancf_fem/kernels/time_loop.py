@@ -1,8 +1,10 @@
-"""The compiled step loop of the generalized-alpha family (generalized-alpha, HHT, Newmark).
+"""The compiled step loop of the generalized-alpha family (generalized-alpha, HHT, Newmark) and of
+the energy-conserving scheme.
 
 The same steps, Newton iterations and convergence tests as the Python loop
-(:func:`ancf_fem.solvers.integrate` with :mod:`ancf_fem.solvers.step` and
-:mod:`ancf_fem.solvers.generalized_alpha`; their docstrings are the
+(:func:`ancf_fem.solvers.integrate` with :mod:`ancf_fem.solvers.step`,
+:mod:`ancf_fem.solvers.generalized_alpha` and
+:mod:`ancf_fem.solvers.energy_conserving`; their docstrings are the
 specification), for a reduced system without constraints kept with
 multipliers whose parts are all compiled (:mod:`ancf_fem.model.compiled_model`):
 
@@ -21,13 +23,15 @@ Arrays (n the independent coordinates):
 * ``problem``: the tuple of :func:`ancf_fem.model.compiled_model.CompiledModel.problem`;
 * ``solver``: the tuple of :mod:`ancf_fem.kernels.iteration_matrix`;
 * ``scheme`` (4,): alpha_m, alpha_f, beta, gamma;
-* ``settings`` (15,): t_end, h, min_step, tol, max_iterations, modified (0/1),
+* ``settings`` (16,): t_end, h, min_step, tol, max_iterations, modified (0/1),
   adaptive (0/1), force scale F, length scale L, the constants of the
   Python loop: DIVERGENCE_FACTOR, CONTRACTION, KEPT_SOLVES
   (:mod:`ancf_fem.solvers.step`), MAX_BACKTRACKS, GROWTH_STEPS, and
   single (0/1): return after each step attempt (accepted, or failed and
   halved), so that Python can set g and the loads of a rheonomic model at
-  the next attempt's time;
+  the next attempt's time, and energy-conserving (0/1): the steps of
+  :mod:`ancf_fem.solvers.energy_conserving` (the discrete gradient of the
+  continuum kernel, a tangent at every iterate as there, ``scheme`` unused);
 * ``stops`` (2,) int64: store_every, checkpoint_every (0: none);
 * ``state`` (4, n): q, v, a (algorithmic) and q'' of the current state, in place;
 * ``clock`` (4,): t, the current step size, the size of the last failed
@@ -84,7 +88,10 @@ def max_norm(x):
 def reduced_forces(problem, tangent, q, R, K, work):
     """R(q) into ``R`` and, if ``tangent``, the values of T^T K T in the iteration pattern into ``K``.
 
-    Returns False for an inadmissible state (``work``'s info holds where).
+    With the coordinates e_n of the step's start in ``work``'s e_previous
+    (not empty: the energy-conserving scheme) R and K are those of the
+    discrete gradient f(e_n, e). Returns False for an inadmissible state
+    (``work``'s info holds where).
     """
     (planar, spatial, continua, indptr, T_indptr, T_indices, T_data, g, Tt_indptr, Tt_indices,
      Tt_data, f_ext, P_indptr, P_indices, P_data, _, _, _) = problem
@@ -94,7 +101,7 @@ def reduced_forces(problem, tangent, q, R, K, work):
     f[:] = 0.0
     if tangent:
         data[:] = 0.0
-    if not system_forces(tangent, planar, spatial, continua, indptr, e, f, data, info):
+    if not system_forces(tangent, planar, spatial, continua, indptr, e, f, data, info, work[11]):
         return False
     f -= f_ext
     csr_product(Tt_indptr, Tt_indices, Tt_data, f, R)
@@ -150,25 +157,38 @@ def attempt(problem, solver, scheme, settings, state, clock, counts, factor, h, 
     force_scale, length = settings[7], settings[8]
     divergence, contraction, kept_solves, backtrack_limit = (settings[9], settings[10],
                                                              settings[11], settings[12])
+    energy_conserving = settings[15] > 0
     X, X_last, R, K, r, x, S = work[4], work[5], work[6], work[7], work[8], work[9], work[10]
-    scale = beta * h * h
-    rates = (1.0, gamma / (beta * h), 1 / scale, (1 - am) / (scale * (1 - af)))
-    mass_factor = (1 - am) / (1 - af)
     q, v, a, qdd = state[0], state[1], state[2], state[3]
-    for i in range(q.size):  # the predictor: q''_{n+1} = q''_n
-        a_new = (qdd[i] - am * a[i]) / (1 - am)
-        X[0, i] = q[i] + h * v[i] + h * h * ((0.5 - beta) * a[i] + beta * a_new)
-        X[1, i] = v[i] + h * ((1 - gamma) * a[i] + gamma * a_new)
-        X[2, i] = a_new
-        X[3, i] = qdd[i]
+    if energy_conserving:  # EnergyConservingStep: X = (q, v, acc, acc), rows times h^2/2
+        scale = h * h / 2
+        rates = (1.0, 2 / h, 1 / scale, 1 / scale)
+        mass_factor = 1.0
+        csr_product(problem[4], problem[5], problem[6], q, work[11])  # e_n = T q_n + g
+        work[11][:] += problem[7]
+        for i in range(q.size):  # the predictor: the last step's acceleration
+            X[0, i] = q[i] + h * v[i] + scale * qdd[i]
+            X[1, i] = v[i] + h * qdd[i]
+            X[2, i] = qdd[i]
+            X[3, i] = qdd[i]
+    else:  # GeneralizedAlphaStep
+        scale = beta * h * h
+        rates = (1.0, gamma / (beta * h), 1 / scale, (1 - am) / (scale * (1 - af)))
+        mass_factor = (1 - am) / (1 - af)
+        for i in range(q.size):  # the predictor: q''_{n+1} = q''_n
+            a_new = (qdd[i] - am * a[i]) / (1 - am)
+            X[0, i] = q[i] + h * v[i] + h * h * ((0.5 - beta) * a[i] + beta * a_new)
+            X[1, i] = v[i] + h * ((1 - gamma) * a[i] + gamma * a_new)
+            X[2, i] = a_new
+            X[3, i] = qdd[i]
     dq_norm, start, previous = np.inf, -1.0, -1.0
     have_last, backtracks = False, 0
     factor[0], factor[1] = 0, 0
     for iteration in range(max_iterations + 1):
         # the tangents only where a matrix will be factorized, and not at an iterate that the
         # increment test already accepts (the residual test then rarely fails)
-        tangent = (full or _stale(modified, kept_solves, clock, factor, h)) and not (
-            dq_norm <= tol * max(max_norm(X[0]), length))
+        tangent = energy_conserving or (full or _stale(modified, kept_solves, clock, factor, h)
+                                        ) and not (dq_norm <= tol * max(max_norm(X[0]), length))
         if not _evaluate(problem, tangent, X, R, K, r, counts, work):
             if not have_last or backtracks == backtrack_limit:
                 return INADMISSIBLE

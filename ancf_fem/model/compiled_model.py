@@ -125,6 +125,13 @@ def compiled_model(reduced):
     if any(callable(load) for load in system.loads) or not reduced.elimination.steady:
         model.rheonomic = _Rheonomic(reduced.elimination.particular, system.external_force,
                                      system.mass_matrix())
+    if assembly.others:
+        model.no_discrete_gradient = "the cables have no discrete gradient"
+    elif not all(assembler.linear for _, assembler, _ in assembly.batches):
+        model.no_discrete_gradient = "a law is not linear in E (no exact discrete gradient)"
+    elif model.rheonomic is not None:
+        model.no_discrete_gradient = ("prescribed motions and time-dependent loads of the "
+                                      "energy-conserving scheme run in Python")
     return model, ""
 
 
@@ -235,6 +242,8 @@ class CompiledModel:
         #: None, or what writes g and the loads at the time of a step (prescribed motions,
         #: loads as functions of time): the compiled loop then takes one step per call
         self.rheonomic = None
+        #: why the energy-conserving scheme cannot run compiled ("" where it can)
+        self.no_discrete_gradient = ""
 
     def at(self, t):
         """Take g and the loads at the time ``t`` (a rheonomic model; nothing otherwise)."""
@@ -246,13 +255,14 @@ class CompiledModel:
         return (*self.families, self.system_indptr, *self._T, self._g, *self._Tt, self._f_ext,
                 *self._P, self.indptr, self.indices, self.mass)
 
-    def work(self):
+    def work(self, energy_conserving=False):
         """Scratch arrays of :mod:`ancf_fem.kernels.time_loop`: e, f, data, info, X and X_last
-        (4, n), R, K (pattern), r, x (n), S (pattern)."""
+        (4, n), R, K (pattern), r, x (n), S (pattern), and e_n of the step's start (N; empty
+        but for the energy-conserving scheme)."""
         n, nnz = self.n, self.indices.size
         return (np.zeros(self.n_full), np.zeros(self.n_full), np.zeros(self.n_values), np.zeros(5),
                 np.zeros((4, n)), np.zeros((4, n)), np.zeros(n), np.zeros(nnz), np.zeros(n),
-                np.zeros(n), np.zeros(nnz))
+                np.zeros(n), np.zeros(nnz), np.zeros(self.n_full if energy_conserving else 0))
 
     def describe(self, info):
         """Words for the inadmissible point of a kernel's ``info`` (:mod:`ancf_fem.kernels.system_forces`)."""

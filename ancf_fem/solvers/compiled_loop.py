@@ -4,7 +4,9 @@
 family in compiled code (:mod:`ancf_fem.kernels.time_loop`) when
 
 * the scheme is a :class:`~ancf_fem.solvers.scheme.Scheme` (generalized-alpha,
-  HHT, Newmark; the energy-conserving scheme runs in Python);
+  HHT, Newmark), or the energy-conserving scheme on continuum bodies with
+  laws linear in E (the discrete gradient; not with prescribed motions or
+  time-dependent loads, which run in Python);
 * the problem has a method ``compiled_model()`` that returns a model of
   arrays (:class:`~ancf_fem.model.compiled_model.CompiledModel`; a
   :class:`~ancf_fem.model.reduced_system.ReducedSystem` of compiled bodies
@@ -35,6 +37,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from ..kernels import iteration_matrix, time_loop
+from .energy_conserving import EnergyConserving
 from .scheme import Scheme
 from . import step
 from .step import State, next_step
@@ -51,12 +54,15 @@ def compiled_problem(problem, scheme):
     The band of the iteration matrix is checked by the caller (``integrate``),
     which knows the linear solver asked for.
     """
-    if not isinstance(scheme, Scheme):
+    if not isinstance(scheme, (Scheme, EnergyConserving)):
         return None, f"the {scheme.name} scheme has no compiled loop"
     build = getattr(problem, "compiled_model", None)
     if not callable(build):
         return None, f"a {type(problem).__name__} has no compiled model (no method compiled_model)"
-    return build()
+    model, why = build()
+    if model is not None and isinstance(scheme, EnergyConserving) and model.no_discrete_gradient:
+        return None, model.no_discrete_gradient
+    return model, why
 
 
 class CompiledSteps:
@@ -66,15 +72,18 @@ class CompiledSteps:
 
     def __init__(self, model, scheme, counts, scales, mode, settings):
         self.model, self.counts, self.settings = model, counts, settings
-        self.problem, self.work = model.problem(), model.work()
-        self.solver = iteration_matrix.band_solver(model.indptr, model.indices, symmetric=True)
-        self.scheme = np.array(astuple(scheme), dtype=float)
+        energy_conserving = isinstance(scheme, EnergyConserving)
+        self.problem, self.work = model.problem(), model.work(energy_conserving)
+        # the energy-conserving tangent is not symmetric: band LU
+        self.solver = iteration_matrix.band_solver(model.indptr, model.indices,
+                                                   symmetric=not energy_conserving)
+        self.scheme = np.array(astuple(scheme) or (0.0,) * 4, dtype=float)
         self.values = np.array([settings.t_end, settings.h, settings.min_step, settings.tol,
                                 settings.max_iterations, mode == "modified", settings.adaptive,
                                 scales.force, scales.length, step.DIVERGENCE_FACTOR,
                                 step.CONTRACTION, step.KEPT_SOLVES, step.MAX_BACKTRACKS,
-                                settings.growth_steps, model.rheonomic is not None],
-                               dtype=float)
+                                settings.growth_steps, model.rheonomic is not None,
+                                energy_conserving], dtype=float)
         self.stops = np.array([settings.store_every, settings.checkpoint_every], dtype=np.int64)
         self.state = np.zeros((4, model.n))
         #: t, step, the last failed step, the step size of the kept factorization (NaN: none)

@@ -317,8 +317,9 @@ def integrate(problem: DynamicProblem, q0, v0, t_end: float, h: float, *,
     loop : {"auto", "compiled", "python"}
         Where the steps run. ``"auto"`` (default) runs them in compiled code
         where the scheme and the problem allow it (the generalized-alpha
-        family on a problem with a compiled model and a banded iteration
-        matrix, :mod:`ancf_fem.solvers.compiled_loop`), else in Python;
+        family or the energy-conserving scheme on a problem with a compiled
+        model and a banded iteration matrix,
+        :mod:`ancf_fem.solvers.compiled_loop`), else in Python;
         ``"compiled"`` raises ValueError with the reason where it cannot.
         Both take the same steps, iterations and factorizations; the result's
         ``loop`` says which ran. Callbacks, checkpoints, storage and the
@@ -453,8 +454,10 @@ def integrate(problem: DynamicProblem, q0, v0, t_end: float, h: float, *,
     if loop not in LOOPS:
         raise ValueError(f"loop: expected one of {LOOPS}, got {loop!r}")
     model, why = compiled_problem(problem, scheme)
-    # the compiled model's matrices are symmetric by construction (no damping, no multipliers)
-    factorization = Factorization(newton, counts, linear_solver, symmetric=model is not None)
+    # a compiled model's generalized-alpha matrices are symmetric by construction (no damping,
+    # no multipliers); the energy-conserving tangent is not
+    factorization = Factorization(newton, counts, linear_solver, symmetric=model is not None
+                                  and isinstance(scheme, Scheme))
     min_step = h / 1024 if min_step is None else number_in("min_step", min_step, 0.0, h)
     max_iterations = positive_int("max_iterations", max_iterations)
     tol = positive("tol", tol)
