@@ -12,6 +12,7 @@ import pytest
 from skfem import MeshHex
 
 from ancf_fem import Material
+from ancf_fem.errors import InadmissibleStateError
 from ancf_fem.model.cable import Cable
 from ancf_fem.model.solid import SolidBody
 from ancf_fem.solvers import compiled_static
@@ -92,7 +93,17 @@ def block(law="neo-hookean"):
 def test_inadmissible_trials_are_cut_back_alike():
     """Neo-Hookean compression whose first Newton trials invert the cube (det F <= 0)."""
     body, free, load = block()
-    both_loops(body.internal_force_and_tangent, body.e0, free, 600 * load)
+    compiled, _ = both_loops(body.internal_force_and_tangent, body.e0, free, 600 * load)
+    refused = []
+
+    def counting(e):  # a plain function: the Python loop, counting the refused trials
+        try:
+            return body.internal_force_and_tangent(e)
+        except InadmissibleStateError:
+            refused.append(e)
+            raise
+    counted = solve_static(counting, body.e0, free, 600 * load)
+    assert refused and counted.total_iterations == compiled.total_iterations
 
 
 def test_no_admissible_state_beyond_a_limit_load_is_reported_alike():
@@ -115,15 +126,21 @@ def test_inadmissible_start_is_refused_alike():
     body, free, load = block()
     e = body.e0.copy()
     e[2::3] *= -1.0  # mirrored: det F < 0 everywhere
-    both_raise(ValueError, body.internal_force_and_tangent, e, free, load)
+    error = both_raise(ValueError, body.internal_force_and_tangent, e, free, load)[0]
+    assert str(error).startswith("e_start: expected absolute coordinates of an admissible state")
+    assert "det F" in str(error)
 
 
 def test_free_floating_cable_is_refused_alike():
     body, _, load = build("ElementCableANCF2222", 3)
     free = np.arange(body.n_dofs)
-    both_raise(UnconstrainedModesError, body.internal_force_and_tangent, body.e0, free, load)
-    both_raise(UnconstrainedModesError, body.internal_force_and_tangent, body.e0, free, load,
-               describe_modes=lambda modes: f"{modes.shape[1]} modes")
+    plain = both_raise(UnconstrainedModesError, body.internal_force_and_tangent, body.e0, free,
+                       load)[0]
+    described = both_raise(UnconstrainedModesError, body.internal_force_and_tangent, body.e0,
+                           free, load, describe_modes=lambda modes: f"{modes.shape[1]} modes")[0]
+    # a free planar cable has 3 rigid-body modes (two translations, one rotation)
+    assert "leave 3 (largest at coordinates" in str(plain)
+    assert "leave 3 (3 modes)" in str(described)
 
 
 def test_unstable_straight_column_is_counted_by_inertia():
