@@ -31,12 +31,21 @@ PLANAR_CABLE, SPATIAL_CABLE, CONTINUUM = 0, 1, 2
 
 
 @njit(cache=True, error_model="numpy")
-def _admissible(term, element, point, aa, info, family, number):
-    """Whether a cable kernel's status is admissible; else fill ``info``."""
-    if term == ADMISSIBLE:
-        return True
-    info[0], info[1], info[2], info[3], info[4] = aa, element, point, family, number
-    return False
+def _add_cables(tangent, family, cables, indptr, e, f, data, info):
+    """The force (and tangent) of every cable of ``cables``, of the ``family`` PLANAR_CABLE or
+    SPATIAL_CABLE; False (with ``info``) at the first inadmissible point."""
+    for k in range(len(cables)):
+        c = cables[k]
+        if family == PLANAR_CABLE:
+            _, term, element, point, aa = planar_cable_forces(tangent, e, c[0], indptr, *c[1:],
+                                                              f, data)
+        else:
+            _, term, element, point, aa = spatial_cable_forces(tangent, e, c[0], indptr, *c[1:],
+                                                               f, data)
+        if term != ADMISSIBLE:
+            info[0], info[1], info[2], info[3], info[4] = aa, element, point, family, k
+            return False
+    return True
 
 
 @njit(cache=True, error_model="numpy")
@@ -52,26 +61,14 @@ def system_forces(tangent, planar, spatial, continua, indptr, e, f, data, info, 
     element, point, family code, entry number in its family); ``f`` and
     ``data`` are then partly written.
     """
-    for k in range(len(planar)):
-        c = planar[k]
-        _, term, element, point, aa = planar_cable_forces(
-            tangent, e, c[0], indptr, c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8], c[9], c[10],
-            c[11], c[12], f, data)
-        if not _admissible(term, element, point, aa, info, PLANAR_CABLE, k):
-            return False
-    for k in range(len(spatial)):
-        c = spatial[k]
-        _, term, element, point, aa = spatial_cable_forces(
-            tangent, e, c[0], indptr, c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8], c[9], c[10],
-            c[11], c[12], f, data)
-        if not _admissible(term, element, point, aa, info, SPATIAL_CABLE, k):
-            return False
+    if not (_add_cables(tangent, PLANAR_CABLE, planar, indptr, e, f, data, info)
+            and _add_cables(tangent, SPATIAL_CABLE, spatial, indptr, e, f, data, info)):
+        return False
     discrete = previous.size > 0
     mode = DISCRETE_GRADIENT if discrete else (FORCE_AND_TANGENT if tangent else FORCE)
     for k in range(len(continua)):
         c = continua[k]
-        internal_forces(mode, e, previous if discrete else e, c[0], indptr, c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8],
-                        c[9], c[10], f, data, info)
+        internal_forces(mode, e, previous if discrete else e, c[0], indptr, *c[1:], f, data, info)
         if info[1] >= 0:
             info[3], info[4] = CONTINUUM, k
             return False
