@@ -13,6 +13,8 @@ def test_solid_newton_rows():
     for row in (full, modified):
         json.dumps(row)
     assert (full["newton"], modified["newton"]) == ("full", "modified")
+    assert {full["loop"], modified["loop"]} == {"compiled"}  # a narrow band at 4 x 1 x 1
+    assert full["compile_s"] >= 0 and modified["compile_s"] >= 0
     # One factorization per Newton iteration and one for the start accelerations; the
     # modified Newton keeps its factorization across iterations and steps.
     assert full["factorizations"] == full["newton_iterations"] + 1

@@ -4,8 +4,12 @@ import json
 import sys
 from pathlib import Path
 
+import pytest
+
 sys.path.insert(0, str(Path(__file__).parents[1] / "benchmarks"))
 import bench_assembly  # noqa: E402
+
+from ancf_fem.threads import get_blas_threads, set_blas_threads  # noqa: E402
 
 
 def test_assembly_benchmark_rows():
@@ -48,6 +52,7 @@ def test_dynamics_benchmark_rows():
         # 17 nodes x 12 coordinates minus the 3 of the eliminated pin.
         assert row["n_dofs"] == 201 and row["t_end"] == 0.05 and row["t_s"] > 0
     assert implicit.keys() == explicit.keys()
+    assert (implicit["loop"], explicit["loop"]) == ("compiled", "python")
     assert implicit["dt"] == 4e-3 and implicit["tolerance"] == 1e-10
     # One factorization per Newton iteration and one for the start accelerations.
     assert implicit["factorizations"] == implicit["newton_iterations"] + 1
@@ -57,3 +62,21 @@ def test_dynamics_benchmark_rows():
     assert implicit["tip_error"] < 1e-7 and implicit["energy_error"] < 1e-12
     assert explicit["newton_iterations"] == 0 and explicit["factorizations"] == 1
     assert explicit["tolerance"] == 1e-6 and explicit["tip_error"] < 1e-7
+
+
+def test_band_benchmark_rows(monkeypatch, capsys):
+    import bench_banded
+    monkeypatch.setattr(sys, "argv", ["bench_banded.py", "--quick"])
+    threads = get_blas_threads()
+    try:
+        bench_banded.main()  # it sets one BLAS thread
+    finally:
+        set_blas_threads(threads)
+    rows = [json.loads(line) for line in capsys.readouterr().out.splitlines()]
+    assert rows and all(row["ours_cholesky_us"] > 0 and row["scipy_splu_us"] > 0 for row in rows)
+    for row in rows:
+        assert row["scipy_splu_over_ours_cholesky"] == pytest.approx(
+            row["scipy_splu_us"] / row["ours_cholesky_us"], rel=1e-12)
+        # well-conditioned SPD bands (measured 3e-16 to 6e-16 between the solvers' solutions):
+        # backward-stable solves differ by a few n eps at most
+        assert row["max_solution_difference"] < 1e-12

@@ -248,6 +248,19 @@ def test_a_prescribed_rotation_is_taken_at_each_attempt(adaptive):
     assert_same_run(compiled, python)
 
 
+def test_a_load_added_after_a_run_is_taken():
+    reduced = cable_pendulum()
+    q0, v0 = reduced.initial_state()
+    before = integrate(reduced, q0, v0, 4e-3, 2e-3, progress=False)
+    force = np.zeros(reduced.system.n_coordinates)
+    force[-3] = 5.0  # on the tip's y
+    reduced.system.add_load(force)  # a constant load: the model is built again, still steady
+    compiled, python = both_loops(reduced, t_end=4e-3, h=2e-3)
+    assert reduced.compiled_model()[0].rheonomic is None
+    assert_same_run(compiled, python)
+    assert np.abs(compiled.q[-1] - before.q[-1]).max() > 1e-8  # the load moved it
+
+
 def test_a_temperature_change_after_a_run_is_taken():
     reduced = cable_pendulum()
     q0, v0 = reduced.initial_state()

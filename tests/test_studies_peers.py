@@ -114,6 +114,22 @@ def test_series_are_checked():
         peers.model_difference({"kind": "run"}, {"kind": "reference"})
 
 
+def test_step_series_times_both_codes_at_each_step():
+    rows = peers.step_series(n_elements=(2,), steps=(1e-2,), t_end=0.02, repeats=1)
+    assert [row["newton"] for row in rows] == ["modified", "full"]
+    for row in rows:
+        json.dumps(row)
+        assert row["kind"] == "series" and row["loop"] == "compiled" and row["success"]
+        assert row["n_steps"] == 2 and row["seconds"] > 0 and row["compile_s"] >= 0
+        assert row["us_per_iteration"] == pytest.approx(
+            1e6 * row["seconds"] / row["newton_iterations"], rel=1e-12)
+        if row["exudyn_seconds"] is None:
+            assert row["ratio"] is None
+        else:
+            assert row["ratio"] == pytest.approx(row["seconds"] / row["exudyn_seconds"],
+                                                 rel=1e-12)
+
+
 def test_profile_shares_our_run_by_phase():
     profile = peers.profile_ours(2, 0.02, 5e-3)
     assert profile["n_steps"] == 4 and profile["newton_iterations"] >= 4
