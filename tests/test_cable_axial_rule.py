@@ -9,7 +9,6 @@ import numpy as np
 import pytest
 from skfem import MeshLine1
 
-from ancf_fem import Material, RectangularSection
 from ancf_fem.elements import cable_coordinates, cable_quadrature
 from ancf_fem.elements.hermite_cubic import AXIAL_RULES
 from ancf_fem.forms.cable import AXIAL_STRAINS

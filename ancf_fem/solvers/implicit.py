@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import os
 import time
-from dataclasses import asdict, astuple, dataclass
+from dataclasses import asdict, astuple
 from typing import Callable
 
 import numpy as np
@@ -25,17 +25,16 @@ from scipy.sparse.linalg import LinearOperator, onenormest, splu
 from tqdm import tqdm
 
 from ..errors import InadmissibleStateError
+from ..kernels.iteration_matrix import banded_pays
 from ..threads import with_blas_thread_policy
 from ..validation import instance, number_in, positive, positive_int, real, vector
-from ..kernels.iteration_matrix import banded_pays
 from .compiled_loop import LOOPS, CompiledSteps, compiled_problem
 from .dynamics_result import Checkpoint, DynamicsResult
-from .energy_conserving import EnergyConserving, EnergyConservingStep
-from .generalized_alpha import GeneralizedAlphaStep
+from .energy_conserving import EnergyConserving
 from .problem import DynamicProblem
+from .python_loop import STEPS, PythonSteps, Run, Settings
 from .scheme import Scheme, saddle_matrix
-from .step import Calls, Counts, Factorization, Scales, State, matrix_norm, next_step, norm
-from .step import newton as newton_attempt
+from .step import Calls, Counts, Factorization, Scales, State, matrix_norm, norm
 
 __all__ = ["EnergyConserving", "Scheme", "integrate"]
 
@@ -45,10 +44,7 @@ CONSISTENCY_TOL = 1e-8
 #: number is singular: rounding of a rank-deficient C_q leaves pivots near eps, which
 #: gives condition numbers of 1e15 and more; well-posed models stay far below.
 SINGULAR_CONDITION = 1e12
-#: Accepted steps at a reduced step size after which the step doubles (towards h).
-GROWTH_STEPS = 4
-#: The step equations of each scheme type, and the scheme type of each checkpoint name.
-STEPS = {Scheme: GeneralizedAlphaStep, EnergyConserving: EnergyConservingStep}
+#: The scheme type of each checkpoint name.
 SCHEMES = {scheme.name: scheme for scheme in STEPS}
 
 
@@ -128,96 +124,9 @@ def _from_checkpoint(calls: Calls, restart, scheme, t0):
     return restart, scheme
 
 
-@dataclass
-class _Run:
-    """Where a run is: the state, the step size and its growth streak, the step index, the counts."""
-
-    state: State
-    step: float
-    streak: int
-    index: int
-    n_steps: int = 0
-    rejected: int = 0
-
-
-@dataclass(frozen=True)
-class Settings:
-    """The settings of :func:`integrate` that the steppers need."""
-
-    t_end: float
-    h: float
-    min_step: float
-    tol: float
-    max_iterations: int
-    adaptive: bool
-    store_every: int
-    checkpoint_every: int  # 0: none
-    growth_steps: int = GROWTH_STEPS
-
-    def stop(self, index: int, t: float) -> bool:
-        """Whether the state after step ``index``, at ``t``, is stored or checkpointed."""
-        return (index % self.store_every == 0 or t == self.t_end
-                or (self.checkpoint_every > 0 and index % self.checkpoint_every == 0))
-
-
-class _PythonSteps:
-    """The step loop in Python on the problem's callbacks (any problem, any scheme)."""
-
-    name = "python"
-
-    def __init__(self, scheme, calls: Calls, M, scales: Scales, factorization: Factorization,
-                 settings: Settings):
-        self.scheme, self.calls, self.M, self.scales = scheme, calls, M, scales
-        self.factorization, self.settings = factorization, settings
-
-    def advance(self, run: _Run):
-        """Steps until a state to store (None) or a step that failed for good ((reason, h))."""
-        settings, factorization = self.settings, self.factorization
-        equations = STEPS[type(self.scheme)]
-        while run.state.t < settings.t_end:
-            d, t_new = next_step(run.state.t, run.step, settings.t_end)
-            for full in (False, True):  # a failed modified attempt is repeated by full Newton
-                new, reason = newton_attempt(
-                    equations(self.scheme, self.calls, self.M, run.state, d, t_new), self.calls,
-                    self.scales, settings.max_iterations, settings.tol, factorization, full)
-                if new is not None or not factorization.reused:
-                    break
-            if new is None:
-                factorization.discard()
-                run.rejected += 1
-                if settings.adaptive and d / 2 >= settings.min_step:
-                    run.step, run.streak = d / 2, 0
-                    continue
-                return reason, d
-            run.state, run.n_steps, run.index = new, run.n_steps + 1, run.index + 1
-            if run.step < settings.h:
-                run.streak += 1
-                if run.streak >= settings.growth_steps:
-                    run.step, run.streak = min(2 * run.step, settings.h), 0
-            if settings.stop(run.index, run.state.t):
-                return None
-        return None
-
-    def kept_matrix(self):
-        """(the factorized matrix, its step size) for a checkpoint; (None, None) if none."""
-        return self.factorization.matrix, self.factorization.h
-
-    def kept_tangent(self):
-        """The last tangent evaluated (the round-off floor's) for a checkpoint; None if none."""
-        return self.calls.last_tangent
-
-    def restore(self, matrix, h, tangent):
-        """Take a checkpoint's kept ``matrix`` (factorized, of the step ``h``; or None) and
-        last ``tangent`` (or None)."""
-        if tangent is not None:
-            self.calls.last_tangent = sp.csr_matrix(tangent)
-        if matrix is not None:
-            self.factorization.restore(matrix, h)
-
-
 def _stepper(loop, compiled, scheme, calls, M, scales, factorization, settings):
     """:class:`~ancf_fem.solvers.compiled_loop.CompiledSteps` where ``loop``, the ``compiled``
-    model (model or None, why) and the linear solver allow them, else :class:`_PythonSteps`."""
+    model (model or None, why) and the linear solver allow them, else :class:`~ancf_fem.solvers.python_loop.PythonSteps`."""
     model, why = compiled
     if model is not None and factorization.linear_solver == "sparse":
         model, why = None, "linear_solver='sparse' factorizes in Python"
@@ -229,7 +138,7 @@ def _stepper(loop, compiled, scheme, calls, M, scales, factorization, settings):
         if loop == "compiled":
             raise ValueError(f"loop: expected 'auto' or 'python' for this run, got 'compiled': "
                              f"{why}")
-        return _PythonSteps(scheme, calls, M, scales, factorization, settings)
+        return PythonSteps(scheme, calls, M, scales, factorization, settings)
     return CompiledSteps(model, scheme, calls.counts, scales, factorization.mode, settings)
 
 
@@ -424,8 +333,8 @@ def integrate(problem: DynamicProblem, q0, v0, t_end: float, h: float, *,
 
     Step control with ``adaptive``: a failed step d is retried from the same
     state with d/2; when d/2 < ``min_step`` the run ends with success=False.
-    After ``GROWTH_STEPS`` accepted steps at a size below h the step doubles
-    (at most to h). A step is shortened to end at t_end when the rest is at
+    After ``GROWTH_STEPS`` (:mod:`ancf_fem.solvers.python_loop`) accepted
+    steps at a size below h the step doubles (at most to h). A step is shortened to end at t_end when the rest is at
     most ``(1 + 1e-8)`` times the step.
     """
     if scheme is not None:
@@ -487,7 +396,7 @@ def integrate(problem: DynamicProblem, q0, v0, t_end: float, h: float, *,
         scales = Scales(*saved.scales)
         step, streak = (saved.step, saved.streak) if saved.h == h else (h, 0)
         index = saved.index
-    run = _Run(state, step, streak, index)
+    run = Run(state, step, streak, index)
     stepper = _stepper(loop, (model, why), scheme, calls, M, scales, factorization,
                        Settings(t_end, h, min_step, tol, max_iterations, adaptive, store_every,
                                 checkpoint_every or 0))
