@@ -35,7 +35,7 @@ that pattern.
 import numpy as np
 import scipy.sparse as sp
 
-from ..kernels.system_forces import typed_list
+from ..kernels.system_forces import CONTINUUM, PLANAR_CABLE, SPATIAL_CABLE, typed_list
 from .cable_assembly import CableAssembler
 from .continuum_assembly import ContinuumAssembler
 from .congruence import Congruence
@@ -186,15 +186,16 @@ class _Families:
 
     def add_cable(self, assembler, offset, name):
         args = assembler.force_arguments(np.zeros(0), np.zeros(0), np.zeros(0))
-        family = self.planar if assembler.dim == 2 else self.spatial
-        self.labels[(0 if assembler.dim == 2 else 1, len(family))] = (name, None)
+        code, family = ((PLANAR_CABLE, self.planar) if assembler.dim == 2
+                        else (SPATIAL_CABLE, self.spatial))
+        self.labels[(code, len(family))] = (name, None)
         family.append((np.ascontiguousarray(args[1] + offset, dtype=self.index_type),
                        args[3].astype(self.index_type), *args[4:15]))
 
     def add_continuum(self, assembler):
         for term in assembler.terms:
             dofs, offsets, *rest = assembler.term_arguments(term)
-            self.labels[(2, len(self.continua))] = (None, assembler)
+            self.labels[(CONTINUUM, len(self.continua))] = (None, assembler)
             self.continua.append((dofs.astype(self.index_type),
                                   offsets.astype(self.index_type), *rest))
 
