@@ -7,8 +7,9 @@ the order of some floating-point sums (the residual M q'' + R and the
 reduced tangent are summed in the iteration pattern's order in compiled
 code, by scipy.sparse in Python). So the states agree to round-off
 amplified by the Newton iterations of a short run: 1e-12 relative to the
-largest coordinate, the counts exactly; the accelerations, which carry the
-differences of q times 1 / (beta h^2), to 1e-12 of max|q| / (beta h^2).
+largest coordinate, the counts exactly; the velocities and accelerations,
+which carry the differences of q times gamma / (beta h) and 1 / (beta h^2), to
+1e-12 of max|q| times these rates.
 """
 
 import numpy as np
@@ -69,15 +70,16 @@ def assert_same_run(compiled, python):
         assert getattr(compiled, name) == getattr(python, name), name
     assert compiled.success and python.success
     np.testing.assert_array_equal(compiled.t, python.t)
-    for name in ("q", "v"):
-        scale = np.abs(getattr(python, name)).max()
+    q = np.abs(python.q).max()
+    np.testing.assert_allclose(compiled.q, python.q, rtol=0, atol=1e-12 * q, err_msg="q")
+    # v and a change by gamma / (beta h) and 1 / (beta h^2) times the increments of q, so they
+    # carry the round-off of q times these rates (gamma / beta <= 2.1, beta >= 1/4 in these
+    # schemes; the energy-conserving scheme's are 2 / h and 2 / h^2)
+    h = np.diff(python.t).min()
+    for name, rate in (("v", 2.1 / h), ("a", 1 / (0.25 * h * h))):
+        scale = np.abs(getattr(python, name)).max() + q * rate
         np.testing.assert_allclose(getattr(compiled, name), getattr(python, name), rtol=0,
                                    atol=1e-12 * scale, err_msg=name)
-    # a = (q - q_predicted) / (beta h^2): it carries the differences of q times 1 / (beta h^2)
-    # (beta >= 1/4 in these schemes)
-    h = np.diff(python.t).min()
-    scale = np.abs(python.a).max() + np.abs(python.q).max() / (0.25 * h * h)
-    np.testing.assert_allclose(compiled.a, python.a, rtol=0, atol=1e-12 * scale, err_msg="a")
 
 
 @pytest.mark.parametrize("scheme", SCHEMES)

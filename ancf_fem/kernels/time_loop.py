@@ -5,13 +5,15 @@ The same steps, Newton iterations and convergence tests as the Python loop
 (:func:`ancf_fem.solvers.integrate` with :mod:`ancf_fem.solvers.step`,
 :mod:`ancf_fem.solvers.generalized_alpha` and
 :mod:`ancf_fem.solvers.energy_conserving`; their docstrings are the
-specification), for a reduced system without constraints kept with
-multipliers whose parts are all compiled (:mod:`ancf_fem.model.compiled_model`):
+specification), for a reduced system whose parts are all compiled
+(:mod:`ancf_fem.model.compiled_model`):
 
+    M q'' + R(q) + C_q^T lambda = 0,    C(q) = 0,
     R(q) = T^T (f_int(T q + g) - f_ext),    K = T^T (d f_int / d e) T,
 
-g and f_ext constant during a call (f_ext includes -M g'' of prescribed
-motions). Python calls :func:`advance` once per chunk of steps: it returns
+with the built-in constraints kept with multipliers
+(:mod:`ancf_fem.kernels.constraints`), g, f_ext and the constraints' c
+constant during a call (f_ext includes -M g'' of prescribed motions). Python calls :func:`advance` once per chunk of steps: it returns
 after an accepted step whose state must be stored or checkpointed, at t_end,
 or when a step fails for good (after the adaptive halvings); the driver
 (:mod:`ancf_fem.solvers.compiled_loop`) stores, writes and calls again. For a
@@ -23,7 +25,7 @@ Arrays (n the independent coordinates):
 * ``problem``: the tuple of :func:`ancf_fem.model.compiled_model.CompiledModel.problem`;
 * ``solver``: the tuple of :mod:`ancf_fem.kernels.iteration_matrix`;
 * ``scheme`` (4,): alpha_m, alpha_f, beta, gamma;
-* ``settings`` (16,): t_end, h, min_step, tol, max_iterations, modified (0/1),
+* ``settings`` (17,): t_end, h, min_step, tol, max_iterations, modified (0/1),
   adaptive (0/1), force scale F, length scale L, the constants of the
   Python loop: DIVERGENCE_FACTOR, CONTRACTION, KEPT_SOLVES
   (:mod:`ancf_fem.solvers.step`), MAX_BACKTRACKS, GROWTH_STEPS, and
@@ -31,9 +33,11 @@ Arrays (n the independent coordinates):
   halved), so that Python can set g and the loads of a rheonomic model at
   the next attempt's time, and energy-conserving (0/1): the steps of
   :mod:`ancf_fem.solvers.energy_conserving` (the discrete gradient of the
-  continuum kernel, a tangent at every iterate as there, ``scheme`` unused);
+  continuum kernel, a tangent at every iterate as there, ``scheme`` unused),
+  and the constraint scale G of the test max|C| <= tol G;
 * ``stops`` (2,) int64: store_every, checkpoint_every (0: none);
-* ``state`` (4, n): q, v, a (algorithmic) and q'' of the current state, in place;
+* ``state`` (4, n): q, v, a (algorithmic) and q'' of the current state, and
+  ``multipliers`` (m,) its lambda, in place;
 * ``clock`` (4,): t, the current step size, the size of the last failed
   step, the step size of the kept factorization (NaN: none);
 * ``control`` (5,) int64: streak, step index, accepted steps, rejected
@@ -50,6 +54,7 @@ Arrays (n the independent coordinates):
 import numpy as np
 from numba import njit
 
+from .constraints import constraint_hessian, constraint_rows
 from .iteration_matrix import factorize, solve
 from .system_forces import system_forces
 
@@ -94,7 +99,7 @@ def reduced_forces(problem, tangent, q, R, K, work):
     (``work``'s info holds where).
     """
     (planar, spatial, continua, indptr, T_indptr, T_indices, T_data, g, Tt_indptr, Tt_indices,
-     Tt_data, f_ext, P_indptr, P_indices, P_data, _, _, _) = problem
+     Tt_data, f_ext, P_indptr, P_indices, P_data, _, _, _) = problem[:18]
     e, f, data, info = work[0], work[1], work[2], work[3]
     csr_product(T_indptr, T_indices, T_data, q, e)
     e += g
@@ -111,30 +116,64 @@ def reduced_forces(problem, tangent, q, R, K, work):
 
 
 @njit(cache=True, error_model="numpy")
-def _evaluate(problem, tangent, X, R, K, r, counts, work):
-    """r = M q'' + R at the iterate X, counted as the Python loop counts it."""
+def _evaluate(problem, tangent, energy_conserving, X, lam, R, K, r, counts, work):
+    """r = M q'' + R + C_q^T lambda and C (``work``'s C[0]) at the iterate (X, lambda), counted as
+    the Python loop counts it.
+
+    ``work``'s C_q values hold those at the iterate (row 0) and at the
+    coordinates where the multipliers act (row 1): the iterate, or the
+    midpoint of the energy-conserving step.
+    """
     counts[0] += 1
     if tangent:
         counts[1] += 1
     if not reduced_forces(problem, tangent, X[0], R, K, work):
         return False
-    U_indptr, U_indices, M = problem[15], problem[16], problem[17]
-    csr_product(U_indptr, U_indices, M, X[3], r)
+    indptr, indices, M = problem[15], problem[16], problem[17]
+    n, qdd = r.size, X[3]
+    for i in range(n):  # M q'' (the pattern's rows and columns of q)
+        s = 0.0
+        for k in range(indptr[i], indptr[i + 1]):
+            j = indices[k]
+            if j < n:
+                s += M[k] * qdd[j]
+        r[i] = s
     r += R
+    if lam.size:
+        constraints, C, J = problem[18], work[14], work[15]
+        constraint_rows(constraints, work[0], C[0], J[0])
+        if energy_conserving:  # C_q(q_m)^T lambda
+            e_mid = work[17]
+            for i in range(e_mid.size):
+                e_mid[i] = 0.5 * (work[11][i] + work[0][i])
+            constraint_rows(constraints, e_mid, C[1], J[1])
+        else:
+            J[1, :] = J[0]
+        rows, columns = problem[19], problem[20]
+        for k in range(rows.size):
+            r[columns[k]] += J[1, k] * lam[rows[k]]
     return True
 
 
 @njit(cache=True, error_model="numpy")
-def _floor(problem, X, K):
-    """eps max(|K| |q| + |M| |q''|): the round-off floor of r (``GeneralizedAlphaStep.floor``)."""
+def _floor(problem, X, K, lam, work):
+    """eps max(|K| |q| + |M| |q''| + |C_q^T| |lambda|): the round-off floor of r
+    (``GeneralizedAlphaStep.floor``)."""
     indptr, indices, M = problem[15], problem[16], problem[17]
     q, qdd = X[0], X[3]
+    n = q.size
+    multiplier_forces = work[6]  # R, not needed again at this iterate
+    multiplier_forces[:] = 0.0
+    rows, columns, J = problem[19], problem[20], work[15][1]
+    for k in range(rows.size):
+        multiplier_forces[columns[k]] += abs(J[k]) * abs(lam[rows[k]])
     largest = 0.0
-    for i in range(indptr.size - 1):
-        s = 0.0
+    for i in range(n):
+        s = multiplier_forces[i]
         for k in range(indptr[i], indptr[i + 1]):
             j = indices[k]
-            s += abs(K[k]) * abs(q[j]) + abs(M[k]) * abs(qdd[j])
+            if j < n:
+                s += abs(K[k]) * abs(q[j]) + abs(M[k]) * abs(qdd[j])
         largest = max(largest, s)
     return EPS * largest
 
@@ -146,27 +185,40 @@ def _stale(modified, kept_solves, clock, factor, h):
 
 
 @njit(cache=True, error_model="numpy")
-def attempt(problem, solver, scheme, settings, state, clock, counts, factor, h, t_new, full,
-            work):
+def _advance_unknowns(X, lam, X_last, lam_last, rates, scale, x):
+    """(X, lambda) = (X_last, lambda_last) after the scaled increment x = (dq, scale dlambda)."""
+    n = X.shape[1]
+    for k in range(4):
+        for i in range(n):
+            X[k, i] = X_last[k, i] + rates[k] * x[i]
+    for i in range(lam.size):
+        lam[i] = lam_last[i] + x[n + i] / scale
+
+
+@njit(cache=True, error_model="numpy")
+def attempt(problem, solver, scheme, settings, state, multipliers, clock, counts, factor, h,
+            t_new, full, work):
     """One Newton attempt of the step h from ``state`` to ``t_new``: 0 or a failure reason.
 
-    The converged (q, v, a, q'') are left in ``work``'s X.
+    The converged (q, v, a, q'') are left in ``work``'s X, lambda in its lambda.
     """
     am, af, beta, gamma = scheme[0], scheme[1], scheme[2], scheme[3]
     tol, max_iterations, modified = settings[3], int(settings[4]), settings[5] > 0
-    force_scale, length = settings[7], settings[8]
+    force_scale, length, constraint_scale = settings[7], settings[8], settings[16]
     divergence, contraction, kept_solves, backtrack_limit = (settings[9], settings[10],
                                                              settings[11], settings[12])
     energy_conserving = settings[15] > 0
     X, X_last, R, K, r, x, S = work[4], work[5], work[6], work[7], work[8], work[9], work[10]
+    lam, lam_last, C, J = work[12], work[13], work[14], work[15]
     q, v, a, qdd = state[0], state[1], state[2], state[3]
+    n, m = q.size, lam.size
     if energy_conserving:  # EnergyConservingStep: X = (q, v, acc, acc), rows times h^2/2
         scale = h * h / 2
         rates = (1.0, 2 / h, 1 / scale, 1 / scale)
-        mass_factor = 1.0
+        mass_factor, hessian_factor = 1.0, scale / 2  # d(C_q(q_m)^T lambda)/dq = H / 2
         csr_product(problem[4], problem[5], problem[6], q, work[11])  # e_n = T q_n + g
         work[11][:] += problem[7]
-        for i in range(q.size):  # the predictor: the last step's acceleration
+        for i in range(n):  # the predictor: the last step's acceleration
             X[0, i] = q[i] + h * v[i] + scale * qdd[i]
             X[1, i] = v[i] + h * qdd[i]
             X[2, i] = qdd[i]
@@ -174,13 +226,14 @@ def attempt(problem, solver, scheme, settings, state, clock, counts, factor, h, 
     else:  # GeneralizedAlphaStep
         scale = beta * h * h
         rates = (1.0, gamma / (beta * h), 1 / scale, (1 - am) / (scale * (1 - af)))
-        mass_factor = (1 - am) / (1 - af)
-        for i in range(q.size):  # the predictor: q''_{n+1} = q''_n
+        mass_factor, hessian_factor = (1 - am) / (1 - af), scale
+        for i in range(n):  # the predictor: q''_{n+1} = q''_n
             a_new = (qdd[i] - am * a[i]) / (1 - am)
             X[0, i] = q[i] + h * v[i] + h * h * ((0.5 - beta) * a[i] + beta * a_new)
             X[1, i] = v[i] + h * ((1 - gamma) * a[i] + gamma * a_new)
             X[2, i] = a_new
             X[3, i] = qdd[i]
+    lam[:] = multipliers  # lambda_{n+1} = lambda_n
     dq_norm, start, previous = np.inf, -1.0, -1.0
     have_last, backtracks = False, 0
     factor[0], factor[1] = 0, 0
@@ -189,32 +242,31 @@ def attempt(problem, solver, scheme, settings, state, clock, counts, factor, h, 
         # increment test already accepts (the residual test then rarely fails)
         tangent = energy_conserving or (full or _stale(modified, kept_solves, clock, factor, h)
                                         ) and not (dq_norm <= tol * max(max_norm(X[0]), length))
-        if not _evaluate(problem, tangent, X, R, K, r, counts, work):
+        if not _evaluate(problem, tangent, energy_conserving, X, lam, R, K, r, counts, work):
             if not have_last or backtracks == backtrack_limit:
                 return INADMISSIBLE
             backtracks += 1
             x *= 0.5  # halve the last increment (det F is continuous: the last iterate was fine)
-            for k in range(4):
-                for i in range(q.size):
-                    X[k, i] = X_last[k, i] + rates[k] * x[i]
+            _advance_unknowns(X, lam, X_last, lam_last, rates, scale, x)
             dq_norm = np.inf
             continue
         at_X = tangent  # whether K holds the tangent at X
         if tangent:
             factor[2] = 1
-        r_norm = max_norm(r)
-        size = r_norm / force_scale
+        r_norm, C_norm = max_norm(r), max_norm(C[0])
+        size = max(r_norm / force_scale, C_norm / constraint_scale)
         if not np.isfinite(size):
             return NONFINITE_RESIDUAL
-        residual_converged = r_norm <= tol * force_scale
-        if not residual_converged:
+        constraints_hold = C_norm <= tol * constraint_scale
+        residual_converged = constraints_hold and r_norm <= tol * force_scale
+        if constraints_hold and not residual_converged:
             if not at_X and factor[2] == 0:  # no tangent in this run yet (a restart)
                 counts[0] += 1
                 counts[1] += 1
                 reduced_forces(problem, True, X[0], R, K, work)
                 at_X = True
             factor[2] = 1
-            residual_converged = r_norm <= _floor(problem, X, K)  # the last tangent
+            residual_converged = r_norm <= _floor(problem, X, K, lam, work)  # the last tangent
         if residual_converged and dq_norm <= tol * max(max_norm(X[0]), length):
             return 0
         if iteration == max_iterations:
@@ -234,6 +286,15 @@ def attempt(problem, solver, scheme, settings, state, clock, counts, factor, h, 
             M = problem[17]
             for k in range(S.size):
                 S[k] = mass_factor * M[k] + scale * K[k]
+            if m:  # [[..., C_q^T], [C_q, 0]] with the Hessian term at lambda
+                hessian = work[16]
+                constraint_hessian(problem[18], lam, hessian)
+                below, right, positions = problem[21], problem[22], problem[23]
+                for k in range(positions.size):
+                    S[positions[k]] += hessian_factor * hessian[k]
+                for k in range(below.size):
+                    S[below[k]] += J[0, k]
+                    S[right[k]] += J[1, k]
             counts[3] += 1
             if not factorize(solver, S):
                 return SINGULAR
@@ -242,25 +303,26 @@ def attempt(problem, solver, scheme, settings, state, clock, counts, factor, h, 
         else:
             factor[1] = 1
             factor[0] += 1
-        for i in range(q.size):
+        for i in range(n):
             x[i] = -scale * r[i]
+        for i in range(m):
+            x[n + i] = -C[0, i]
         solve(solver, x)
         counts[2] += 1
         if not np.isfinite(max_norm(x)):
             return NONFINITE_INCREMENT
         previous = size
-        dq_norm = max_norm(x)
+        dq_norm = max_norm(x[:n])
         have_last = True
-        for k in range(4):
-            for i in range(q.size):
-                X_last[k, i] = X[k, i]
-                X[k, i] += rates[k] * x[i]
+        X_last[:, :] = X
+        lam_last[:] = lam
+        _advance_unknowns(X, lam, X_last, lam_last, rates, scale, x)
     return NO_CONVERGENCE
 
 
 @njit(cache=True, error_model="numpy")
-def advance(planar, spatial, continua, arrays, solver, scheme, settings, stops, state, clock,
-            control, counts, factor, work):
+def advance(planar, spatial, continua, arrays, solver, scheme, settings, stops, state,
+            multipliers, clock, control, counts, factor, work):
     """Steps from ``state`` until a stop (module docstring): :data:`DONE`, :data:`STOP` or :data:`FAILED`.
 
     The ``problem`` tuple comes in two parts, its three typed lists and the
@@ -278,11 +340,11 @@ def advance(planar, spatial, continua, arrays, solver, scheme, settings, stops, 
             d, t_new = rest, t_end
         else:
             d, t_new = step, t + step
-        reason = attempt(problem, solver, scheme, settings, state, clock, counts, factor, d,
-                         t_new, False, work)
+        reason = attempt(problem, solver, scheme, settings, state, multipliers, clock, counts,
+                         factor, d, t_new, False, work)
         if reason != 0 and factor[1] == 1:  # a failed modified attempt is repeated by full Newton
-            reason = attempt(problem, solver, scheme, settings, state, clock, counts, factor, d,
-                             t_new, True, work)
+            reason = attempt(problem, solver, scheme, settings, state, multipliers, clock, counts,
+                             factor, d, t_new, True, work)
         if reason != 0:
             clock[3] = np.nan  # discard the factorization
             control[3] += 1
@@ -294,6 +356,7 @@ def advance(planar, spatial, continua, arrays, solver, scheme, settings, stops, 
             clock[2], control[4] = d, reason
             return FAILED
         state[:, :] = X
+        multipliers[:] = work[12]
         clock[0] = t_new
         control[1] += 1
         control[2] += 1

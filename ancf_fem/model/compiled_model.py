@@ -10,12 +10,12 @@ builds these arrays once (:class:`CompiledModel`) where the system allows
 it, and otherwise says why, so that the integrators run their Python loop on
 the same kernels instead:
 
-* every body is a cable or a continuum body (beam, planar beam, Lagrange
-  solid) of a kernel batch; rigid bodies are not (yet) compiled;
-* no constraint is kept with multipliers (the compiled loop has no
-  saddle-point rows: rigid-body orthonormality, distances and linear
-  constraints with ``eliminate=False`` run in Python);
-* no damping component: R has no q' in it, and K is symmetric.
+* every body is a cable, a continuum body (beam, planar beam, Lagrange
+  solid) of a kernel batch, or a rigid body (no internal force);
+* every constraint kept with multipliers is a built-in one: quadratic
+  (rigid-body orthonormality, distances) or linear with ``eliminate=False``
+  (:mod:`ancf_fem.kernels.constraints`); a user's constraint runs in Python;
+* no damping component: R has no q' in it.
 
 Prescribed motions (eliminated constraints with a right-hand side b(t):
 ``prescribe``, ``prescribed_rotation``) and loads given as functions of time
@@ -25,11 +25,14 @@ its time, and hands them over (:meth:`CompiledModel.at`). The thermal
 strains and the list of loads are those of the system when the model is
 built (:func:`fingerprint` tells when to build it again).
 
-The iteration matrix c_M M + c_K K lives in one pattern, the union of the
-patterns of M and of T^T K T (:attr:`CompiledModel.indptr`, ``indices``):
-the reduced tangent's values come from the system's by a constant sparse
-map (:class:`~ancf_fem.model.congruence.Congruence`), written straight into
-that pattern.
+The iteration matrix [[c_M M + c_K (K + H), C_q^T], [C_q, 0]] of the n
+coordinates and m multipliers lives in one pattern, the union of the patterns
+of M, T^T K T, the constraints' Hessian term H and C_q of
+:class:`~ancf_fem.model.constraint_blocks.ConstraintBlocks`
+(:attr:`CompiledModel.indptr`, ``indices``): the reduced tangent's values
+come from the system's by a constant sparse map
+(:class:`~ancf_fem.model.congruence.Congruence`), written straight into that
+pattern, and the constraints' values are added at their positions.
 """
 
 import numpy as np
@@ -37,8 +40,12 @@ import scipy.sparse as sp
 
 from ..kernels.system_forces import CONTINUUM, PLANAR_CABLE, SPATIAL_CABLE, typed_list
 from .cable_assembly import CableAssembler
+from .constraint_blocks import ConstraintBlocks
 from .continuum_assembly import ContinuumAssembler
 from .congruence import Congruence
+from .linear_constraints import Constant
+from .nonlinear_constraints import LinearRows, QuadraticConstraint
+from .rigid_body import RigidBody
 
 __all__ = ["CompiledModel", "compiled_body", "compiled_model", "fingerprint"]
 
@@ -59,6 +66,12 @@ def _union(a, b):
         return a
     keys = np.sort(np.concatenate([a, b]), kind="stable")
     return keys[np.concatenate([[True], keys[1:] != keys[:-1]])]
+
+
+def _joined(parts, dtype=float):
+    """The arrays ``parts`` end to end, as ``dtype`` (empty for none)."""
+    return np.concatenate([np.asarray(part, dtype=dtype) for part in parts]
+                          or [np.zeros(0, dtype=dtype)])
 
 
 def _keys(indptr, indices, n):
@@ -104,28 +117,35 @@ def fingerprint(system):
 def compiled_model(reduced):
     """(:class:`CompiledModel`, "") of ``reduced``, or (None, the reason it is not compiled)."""
     system = reduced.system
-    if reduced.n_constraints:
-        return None, f"{reduced.n_constraints} constraint rows are kept with multipliers"
+    for constraint, _ in reduced.kept_rows:
+        if not isinstance(constraint, LinearRows) and type(constraint) is not QuadraticConstraint:
+            return None, (f"the constraint {constraint.name!r} ({type(constraint).__name__}) "
+                          "has no compiled form")
     if system.damping:
         return None, "the system has damping components"
     assembly = system._assembly()
     for k in assembly.others:
-        if not isinstance(getattr(system.bodies[k], "assembler", None), CableAssembler):
-            return None, f"body {k} ({type(system.bodies[k]).__name__}) has no compiled kernel"
+        body = system.bodies[k]
+        if not isinstance(body, RigidBody) and not isinstance(
+                getattr(body, "assembler", None), CableAssembler):
+            return None, f"body {k} ({type(body).__name__}) has no compiled kernel"
     _, K = system.internal_force_and_tangent(system.e0)  # the system's fixed pattern
     K = sp.csr_matrix(K)
     families = _Families(K.indptr.dtype)
     for k in assembly.others:
         body = system.bodies[k]
-        families.add_cable(body.assembler, system.block(body).start, f"body {k}")
+        if not isinstance(body, RigidBody):  # a rigid body has no internal force
+            families.add_cable(body.assembler, system.block(body).start, f"body {k}")
     for _, assembler, _ in assembly.batches:
         families.add_continuum(assembler)
+    constraints = _Constraints(reduced.kept_rows, reduced.constraint_blocks, reduced.t0)
     model = CompiledModel(families, K, reduced.T, reduced.elimination.particular(reduced.t0)[0],
-                          system.external_force(reduced.t0), reduced.mass_matrix())
-    if any(callable(load) for load in system.loads) or not reduced.elimination.steady:
+                          system.external_force(reduced.t0), reduced.mass_matrix(), constraints)
+    if (any(callable(load) for load in system.loads) or not reduced.elimination.steady
+            or constraints.rheonomic):
         model.rheonomic = _Rheonomic(reduced.elimination.particular, system.external_force,
-                                     system.mass_matrix())
-    if assembly.others:
+                                     system.mass_matrix(), constraints)
+    if any(not isinstance(system.bodies[k], RigidBody) for k in assembly.others):
         model.no_discrete_gradient = "the cables have no discrete gradient"
     elif not all(assembler.linear for _, assembler, _ in assembly.batches):
         model.no_discrete_gradient = "a law is not linear in E (no exact discrete gradient)"
@@ -136,17 +156,64 @@ def compiled_model(reduced):
 
 
 class _Rheonomic:
-    """g(t) and f_ext(t) - M g''(t) of prescribed motions and time-dependent loads, at a time."""
+    """g(t), f_ext(t) - M g''(t) and the constraints' c(t) of prescribed motions, time-dependent
+    loads and kept linear rows with a right-hand side b(t), at a time."""
 
-    def __init__(self, particular, external_force, M):
+    def __init__(self, particular, external_force, M, constraints):
         self.particular, self.external_force, self.M = particular, external_force, M
+        self.constraints = constraints
 
     def __call__(self, t, g, f_ext):
-        """Write g(t) into ``g`` and f_ext(t) - M g''(t) into ``f_ext``: the residual
-        T^T (f_int - f_ext + M g'') of :meth:`ReducedSystem.forces` at t."""
+        """Write g(t) into ``g``, f_ext(t) - M g''(t) into ``f_ext`` (the residual
+        T^T (f_int - f_ext + M g'') of :meth:`ReducedSystem.forces` at t) and c(t)."""
         value, _, acceleration = self.particular(t)
         g[:] = value
         f_ext[:] = self.external_force(t) - self.M @ acceleration
+        self.constraints.at(t)
+
+
+class _Constraints:
+    """The arrays of :mod:`ancf_fem.kernels.constraints` for the kept ``rows`` (constraint, mask)
+    of a reduced system and their ``blocks`` (:class:`ConstraintBlocks`), c at ``t0``."""
+
+    def __init__(self, rows, blocks, t0):
+        self.blocks, self.m = blocks, blocks.m
+        table, indices, T_blocks, H, b, c = [], [], [], [], [], []
+        self._moving = []  # (first row, mask, rhs) of linear rows with a right-hand side b(t)
+        sizes = np.zeros(6, dtype=np.int64)  # starts: indices, T, rows, H, b, C_q values
+        hessian = 0
+        for (constraint, mask), columns, T_c in zip(rows, blocks.columns, blocks.T_blocks):
+            p, n_c, k = constraint.indices.size, columns.size, int(mask.sum())
+            linear = isinstance(constraint, LinearRows)
+            table.append((p, n_c, sizes[0], sizes[1], sizes[2], k, -1 if linear else sizes[3],
+                          sizes[4], sizes[5], -1 if linear else hessian))
+            indices.append(constraint.indices)
+            T_blocks.append(T_c.ravel())
+            if linear:
+                b.append(constraint.A[mask].ravel())
+                c.append(-constraint.rhs(t0)[0][mask])
+                if not isinstance(constraint.rhs, Constant):
+                    self._moving.append((int(sizes[2]), mask, constraint.rhs))
+            else:
+                H.append(constraint.H[mask].ravel())
+                b.append(constraint.b[mask].ravel())
+                c.append(constraint.c[mask])
+                hessian += n_c * n_c
+            sizes += (p, p * n_c, k, 0 if linear else k * p * p, k * p, k * n_c)
+        self.rheonomic = bool(self._moving)
+        scratch = max([p * p + p * n_c for p, n_c, *_ in table], default=0)
+        #: the ``constraints`` tuple of :mod:`ancf_fem.kernels.constraints`
+        self.arrays = (np.array(table, dtype=np.int64).reshape(-1, 10),
+                       _joined(indices, np.int64), _joined(T_blocks), _joined(H), _joined(b),
+                       _joined(c), np.zeros(scratch))
+        #: the number of C_q values and of Hessian-term values
+        self.n_values, self.n_hessian = int(sizes[5]), hessian
+
+    def at(self, t):
+        """Take c = -b(t) of the kept linear rows with a right-hand side b(t)."""
+        c = self.arrays[5]
+        for start, mask, rhs in self._moving:
+            c[start:start + int(mask.sum())] = -rhs(t)[0][mask]
 
 
 def compiled_body(body, e, free):
@@ -172,7 +239,8 @@ def compiled_body(body, e, free):
     g = np.array(e, dtype=float)
     g[free] = 0.0
     return CompiledModel(families, K, T, g, np.zeros(n_full),
-                         sp.csr_matrix((free.size, free.size))), ""
+                         sp.csr_matrix((free.size, free.size)),
+                         _Constraints([], ConstraintBlocks([], T, []), 0.0)), ""
 
 
 class _Families:
@@ -207,19 +275,23 @@ class _Families:
 
 
 class CompiledModel:
-    """The arrays of :mod:`ancf_fem.kernels.time_loop`: R(q) = T^T (f_int(T q + g) - f_ext) and M.
+    """The arrays of :mod:`ancf_fem.kernels.time_loop`: R(q) = T^T (f_int(T q + g) - f_ext), M
+    and the constraints kept with multipliers.
 
     Built from the bodies' ``families``, the system tangent ``K`` (its fixed
-    pattern), ``T``, ``g``, ``f_ext`` and the reduced mass matrix ``M``.
-    Attributes: ``n`` independent coordinates; ``indptr``, ``indices`` the
-    iteration pattern (n, n), the union of those of M and T^T K T; ``mass``
-    M's values in it; ``labels`` (family, number) -> a description of the
-    body for messages.
+    pattern), ``T``, ``g``, ``f_ext``, the reduced mass matrix ``M`` and the
+    ``constraints`` (:class:`_Constraints`). Attributes: ``n`` independent
+    coordinates, ``m`` multipliers; ``indptr``, ``indices`` the iteration
+    pattern (n + m, n + m), the union of those of M, T^T K T, the Hessian
+    term and C_q with C_q^T; ``mass`` M's values in it; ``labels``
+    (family, number) -> a description of the body for messages.
     """
 
-    def __init__(self, families, K, T, g, f_ext, M):
+    def __init__(self, families, K, T, g, f_ext, M, constraints):
         T = sp.csr_matrix(T)
         self.n_full, self.n = n_full, n = T.shape
+        self.m = m = constraints.m
+        size = n + m
         self.families, self.labels = families.typed(), families.labels
         self.system_indptr = K.indptr
         self.n_values = K.nnz
@@ -227,11 +299,20 @@ class CompiledModel:
         M = sp.csr_matrix(M)
         M.sum_duplicates()
         M.sort_indices()
-        K_keys = _keys(K_indptr.astype(np.int64), K_indices.astype(np.int64), n)
-        M_keys = _keys(M.indptr.astype(np.int64), M.indices.astype(np.int64), n)
+        K_keys = _keys(K_indptr.astype(np.int64), K_indices.astype(np.int64), size)
+        M_keys = _keys(M.indptr.astype(np.int64), M.indices.astype(np.int64), size)
+        blocks = constraints.blocks
+        rows = np.repeat(np.arange(m, dtype=np.int64), np.diff(blocks.jacobian_pattern[0]))
+        columns = blocks.jacobian_pattern[1]
+        below, right = (n + rows) * size + columns, columns * size + n + rows  # C_q, C_q^T
+        hessian = _joined([(c[:, None] * size + c[None, :]).ravel()
+                           for c, nonlinear in zip(blocks.columns, blocks.nonlinear) if nonlinear],
+                          np.int64)
         keys = _union(K_keys, M_keys)
-        self.indices = keys % n
-        self.indptr = np.searchsorted(keys // n, np.arange(n + 1)).astype(np.int64)
+        if m:
+            keys = np.unique(np.concatenate([keys, hessian, below, right]))
+        self.indices = keys % size
+        self.indptr = np.searchsorted(keys // size, np.arange(size + 1)).astype(np.int64)
         self.mass = np.zeros(keys.size)
         self.mass[np.searchsorted(keys, M_keys)] = M.data
         P = P.tocoo()
@@ -240,8 +321,15 @@ class CompiledModel:
         self._T, self._Tt = _csr(T), _csr(T.T)
         self._g = np.array(g, dtype=float)
         self._f_ext = np.array(f_ext, dtype=float)
-        #: None, or what writes g and the loads at the time of a step (prescribed motions,
-        #: loads as functions of time): the compiled loop then takes one step per call
+        # the constraints, with the rows and columns of the C_q values and their positions
+        # (and those of the Hessian term) in the iteration pattern
+        self.constraints = constraints
+        self._constraint_arrays = (constraints.arrays, rows, columns,
+                                   np.searchsorted(keys, below), np.searchsorted(keys, right),
+                                   np.searchsorted(keys, hessian))
+        #: None, or what writes g, the loads and the constraints' c at the time of a step
+        #: (prescribed motions, loads as functions of time, linear rows with b(t)): the
+        #: compiled loop then takes one step per call
         self.rheonomic = None
         #: why the energy-conserving scheme cannot run compiled ("" where it can)
         self.no_discrete_gradient = ""
@@ -254,16 +342,22 @@ class CompiledModel:
     def problem(self):
         """The ``problem`` tuple of :mod:`ancf_fem.kernels.time_loop`."""
         return (*self.families, self.system_indptr, *self._T, self._g, *self._Tt, self._f_ext,
-                *self._P, self.indptr, self.indices, self.mass)
+                *self._P, self.indptr, self.indices, self.mass, *self._constraint_arrays)
 
     def work(self, energy_conserving=False):
         """Scratch arrays of :mod:`ancf_fem.kernels.time_loop`: e, f, data, info, X and X_last
-        (4, n), R, K (pattern), r, x (n), S (pattern), and e_n of the step's start (N; empty
-        but for the energy-conserving scheme)."""
-        n, nnz = self.n, self.indices.size
-        return (np.zeros(self.n_full), np.zeros(self.n_full), np.zeros(self.n_values), np.zeros(5),
+        (4, n), R, K (pattern), r (n), x (n + m), S (pattern), e_n of the step's start (N;
+        empty but for the energy-conserving scheme), lambda and lambda_last (m), C (2, m)
+        and the C_q values (2, values) at the iterate and where the multipliers act (the
+        iterate; the energy-conserving scheme: the midpoint), the Hessian term's values,
+        and a vector of N (the midpoint's coordinates)."""
+        n, m, nnz, N = self.n, self.m, self.indices.size, self.n_full
+        values = self.constraints.n_values
+        return (np.zeros(N), np.zeros(N), np.zeros(self.n_values), np.zeros(5),
                 np.zeros((4, n)), np.zeros((4, n)), np.zeros(n), np.zeros(nnz), np.zeros(n),
-                np.zeros(n), np.zeros(nnz), np.zeros(self.n_full if energy_conserving else 0))
+                np.zeros(n + m), np.zeros(nnz), np.zeros(N if energy_conserving else 0),
+                np.zeros(m), np.zeros(m), np.zeros((2, m)), np.zeros((2, values)),
+                np.zeros(self.constraints.n_hessian), np.zeros(N if m else 0))
 
     def describe(self, info):
         """Words for the inadmissible point of a kernel's ``info`` (:mod:`ancf_fem.kernels.system_forces`)."""

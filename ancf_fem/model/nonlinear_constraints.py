@@ -5,7 +5,9 @@ gives its residuals, Jacobian, the multiplier term of the tangent and the
 time derivatives an integrator needs; the :class:`~ancf_fem.model.system.System`
 maps them to the independent coordinates. Quadratic constraints (rigid-body
 orthonormality, squared distances) are written once in
-:class:`QuadraticConstraint`.
+:class:`QuadraticConstraint`, linear ones kept with multipliers in
+:class:`LinearRows`; the compiled loop evaluates these two
+(:mod:`ancf_fem.kernels.constraints`), and only these.
 """
 
 from abc import ABC, abstractmethod
@@ -79,3 +81,29 @@ class QuadraticConstraint(NonlinearConstraint):
 
     def gamma(self, x, xdot, t):
         return -np.einsum('i,kij,j->k', xdot, self.H, xdot)
+
+
+class LinearRows(NonlinearConstraint):
+    """A linear constraint A e = b(t) kept with multipliers: C = A x - b(t) on the coordinates it
+    touches (``linear`` a :class:`~ancf_fem.model.linear_constraints.LinearConstraint`)."""
+
+    def __init__(self, linear):
+        A = linear.A.tocsr()
+        indices = np.unique(A.indices)
+        super().__init__(indices, A.shape[0], linear.name, linear.kind)
+        self.A, self.rhs = A[:, indices].toarray(), linear.rhs
+
+    def residual(self, x, t):
+        return self.A @ x - self.rhs(t)[0]
+
+    def jacobian(self, x, t):
+        return self.A
+
+    def hessian(self, x, multipliers, t):
+        return np.zeros((x.size, x.size))
+
+    def rate(self, x, t):
+        return -self.rhs(t)[1]
+
+    def gamma(self, x, xdot, t):
+        return self.rhs(t)[2]

@@ -19,36 +19,12 @@ from scipy.linalg import qr
 
 from .compiled_model import compiled_model, fingerprint
 from .congruence import Congruence
+from .constraint_blocks import ConstraintBlocks
 from .linear_constraints import RANK_TOL, LinearConstraint, eliminate
-from .nonlinear_constraints import NonlinearConstraint
+from .nonlinear_constraints import LinearRows
 
 #: Residual below which a constraint row counts as satisfied (relative to the coordinates).
 CONSISTENCY_TOL = 1e-10
-
-
-class _LinearRows(NonlinearConstraint):
-    """A linear constraint A e = b(t) kept with multipliers: C = A x - b(t)."""
-
-    def __init__(self, linear):
-        A = linear.A.tocsr()
-        indices = np.unique(A.indices)
-        super().__init__(indices, A.shape[0], linear.name, linear.kind)
-        self.A, self.rhs = A[:, indices].toarray(), linear.rhs
-
-    def residual(self, x, t):
-        return self.A @ x - self.rhs(t)[0]
-
-    def jacobian(self, x, t):
-        return self.A
-
-    def hessian(self, x, multipliers, t):
-        return np.zeros((x.size, x.size))
-
-    def rate(self, x, t):
-        return -self.rhs(t)[1]
-
-    def gamma(self, x, xdot, t):
-        return self.rhs(t)[2]
 
 
 class ReducedSystem:
@@ -56,8 +32,10 @@ class ReducedSystem:
 
     Attributes: ``T`` (N, n) and ``elimination`` (the map), ``n_coordinates``
     (n independent coordinates), ``n_constraints`` (rows kept with
-    multipliers), ``report`` (coordinate counts and what was eliminated,
-    kept or dropped, per constraint kind).
+    multipliers), ``kept_rows`` and ``constraint_blocks`` (those rows, and
+    their Jacobian and Hessian term in fixed patterns), ``report``
+    (coordinate counts and what was eliminated, kept or dropped, per
+    constraint kind).
     """
 
     def __init__(self, system, t0=0.0):
@@ -73,17 +51,21 @@ class ReducedSystem:
         self._Tt = self.T.T.tocsr()
         self._M = system.mass_matrix()
         self._mass = (self._Tt @ self._M @ self.T).tocsr()
-        # T^T A T of the tangent, damping, energy-conserving tangent and constraint Hessian
-        self._tangent, self._damping, self._discrete, self._hessian = (
-            Congruence(self.T) for _ in range(4))
+        # T^T A T of the tangent, damping and energy-conserving tangent
+        self._tangent, self._damping, self._discrete = (Congruence(self.T) for _ in range(3))
         self._gravity = system.gravity_force()
         self._compiled = None  # (CompiledModel or None, reason), built on demand
         self.n_coordinates = self.T.shape[1]
         self.q0 = e0[self.elimination.independent]
-        kept = [_LinearRows(c) for c in system.linear if not c.eliminate] + system.nonlinear
+        kept = [LinearRows(c) for c in system.linear if not c.eliminate] + system.nonlinear
         _check_satisfied(kept, e0, self.t0)
         dropped = self._prune(kept)
         self.n_constraints = sum(int(mask.sum()) for _, mask in self._rows)
+        #: (constraint, mask of its kept rows) of the constraints with kept rows, in the order
+        #: of the multipliers, and their reduction in fixed patterns
+        self.kept_rows = [(c, mask) for c, mask in self._rows if mask.any()]
+        self.constraint_blocks = ConstraintBlocks(
+            self.kept_rows, self.T, [not isinstance(c, LinearRows) for c, _ in self.kept_rows])
         self._no_constraints = (np.zeros(0), sp.csr_matrix((0, self.n_coordinates)))
         self.report = self._report(dropped)
 
@@ -187,14 +169,15 @@ class ReducedSystem:
 
         Linear rows have a constant Jacobian: built once and kept.
         """
-        linear = isinstance(constraint, _LinearRows)
-        if linear and id(constraint) in self._constant_jacobians:
-            return self._constant_jacobians[id(constraint)]
+        linear = isinstance(constraint, LinearRows)
+        key = (id(constraint), mask.tobytes())  # the kept rows change once, in _prune
+        if linear and key in self._constant_jacobians:
+            return self._constant_jacobians[key]
         J = sp.csr_matrix(constraint.jacobian(x, t)[mask])
         rows = sp.csr_matrix((J.data, constraint.indices[J.indices], J.indptr),
                              shape=(J.shape[0], self.system.n_coordinates))
         if linear:
-            self._constant_jacobians[id(constraint)] = rows
+            self._constant_jacobians[key] = rows
         return rows
 
     def _evaluate(self, e, t):
@@ -209,31 +192,31 @@ class ReducedSystem:
         return np.concatenate(values), sp.vstack(blocks).tocsr()
 
     def constraints(self, q, t):
+        """(C, C_q) of the kept rows at (q, t); C_q in a fixed pattern (:class:`ConstraintBlocks`)."""
         if not self.n_constraints:
             return self._no_constraints
-        C, C_e = self._evaluate(self.coordinates(q, t), t)
-        return C, (C_e @ self.T).tocsr()
+        e = self.coordinates(q, t)
+        values, jacobians = [], []
+        for constraint, mask in self.kept_rows:
+            x = e[constraint.indices]
+            values.append(constraint.residual(x, t)[mask])
+            jacobians.append(np.asarray(constraint.jacobian(x, t))[mask])
+        return np.concatenate(values), self.constraint_blocks.jacobian(jacobians)
 
     def constraint_hessian(self, q, multipliers, t):
+        """d(C_q^T lambda)/dq at (q, t) in a fixed pattern (:class:`ConstraintBlocks`)."""
         if not self.n_constraints:
             return sp.csr_matrix((self.n_coordinates, self.n_coordinates))
         e = self.coordinates(q, t)
-        rows, cols, data = [], [], []
-        start = 0
-        for constraint, mask in self._rows:
+        blocks, start = [], 0
+        for constraint, mask in self.kept_rows:
             count, start = mask.sum(), start + mask.sum()
-            if isinstance(constraint, _LinearRows):  # a linear constraint: zero
+            if isinstance(constraint, LinearRows):  # a linear constraint: zero
                 continue
             lam = np.zeros(constraint.n_equations)
             lam[mask] = multipliers[start - count:start]
-            block = sp.coo_matrix(constraint.hessian(e[constraint.indices], lam, t))
-            rows.append(constraint.indices[block.row])
-            cols.append(constraint.indices[block.col])
-            data.append(block.data)
-        H = sp.csr_matrix((np.concatenate(data or [np.zeros(0)]),
-                           (np.concatenate(rows or [np.zeros(0, int)]),
-                            np.concatenate(cols or [np.zeros(0, int)]))), shape=(e.size, e.size))
-        return self._hessian(H)
+            blocks.append(constraint.hessian(e[constraint.indices], lam, t))
+        return self.constraint_blocks.hessian(blocks)
 
     def constraint_rates(self, q, v, t):
         if not self.n_constraints:

@@ -10,7 +10,7 @@ family in compiled code (:mod:`ancf_fem.kernels.time_loop`) when
 * the problem has a method ``compiled_model()`` that returns a model of
   arrays (:class:`~ancf_fem.model.compiled_model.CompiledModel`; a
   :class:`~ancf_fem.model.reduced_system.ReducedSystem` of compiled bodies
-  without multipliers or damping) and not the reason it cannot;
+  and built-in constraints, without damping) and not the reason it cannot;
 * the iteration matrix is banded enough for the compiled banded
   factorization (:func:`ancf_fem.kernels.iteration_matrix.banded_pays`).
 
@@ -74,18 +74,19 @@ class CompiledSteps:
         self.model, self.counts, self.settings = model, counts, settings
         energy_conserving = isinstance(scheme, EnergyConserving)
         self.problem, self.work = model.problem(), model.work(energy_conserving)
-        # the energy-conserving tangent is not symmetric: band LU
-        self.solver = iteration_matrix.band_solver(model.indptr, model.indices,
-                                                   symmetric=not energy_conserving)
+        # the energy-conserving tangent is not symmetric and a saddle matrix not definite:
+        # band LU
+        self.solver = iteration_matrix.band_solver(
+            model.indptr, model.indices, symmetric=not energy_conserving and not model.m)
         self.scheme = np.array(astuple(scheme) or (0.0,) * 4, dtype=float)
         self.values = np.array([settings.t_end, settings.h, settings.min_step, settings.tol,
                                 settings.max_iterations, mode == "modified", settings.adaptive,
                                 scales.force, scales.length, step.DIVERGENCE_FACTOR,
                                 step.CONTRACTION, step.KEPT_SOLVES, step.MAX_BACKTRACKS,
                                 settings.growth_steps, model.rheonomic is not None,
-                                energy_conserving], dtype=float)
+                                energy_conserving, scales.constraint], dtype=float)
         self.stops = np.array([settings.store_every, settings.checkpoint_every], dtype=np.int64)
-        self.state = np.zeros((4, model.n))
+        self.state, self.multipliers = np.zeros((4, model.n)), np.zeros(model.m)
         #: t, step, the last failed step, the step size of the kept factorization (NaN: none)
         self.clock = np.full(4, np.nan)
         self.control = np.zeros(5, dtype=np.int64)
@@ -113,13 +114,15 @@ class CompiledSteps:
         s = run.state
         for row, value in zip(self.state, (s.q, s.v, s.a, s.qdd)):
             row[:] = value
+        self.multipliers[:] = s.lam
         self.clock[0], self.clock[1] = s.t, run.step
         self.control[:] = (run.streak, run.index, 0, 0, 0)
         counts = np.zeros(4, dtype=np.int64)
         code = time_loop.advance(*self.problem[:3], self.problem[3:], self.solver, self.scheme,
-                                 self.values, self.stops, self.state, self.clock, self.control,
-                                 counts, self.factor, self.work)
-        run.state = State(float(self.clock[0]), *(row.copy() for row in self.state), np.zeros(0))
+                                 self.values, self.stops, self.state, self.multipliers, self.clock,
+                                 self.control, counts, self.factor, self.work)
+        run.state = State(float(self.clock[0]), *(row.copy() for row in self.state),
+                          self.multipliers.copy())
         run.step, run.streak, run.index = float(self.clock[1]), int(self.control[0]), int(
             self.control[1])
         run.n_steps += int(self.control[2])
@@ -143,17 +146,17 @@ class CompiledSteps:
         """(the factorized matrix, its step size) for a checkpoint; (None, None) if none."""
         if np.isnan(self.clock[3]):
             return None, None
-        n, S = self.model.n, self.work[10]
+        size, S = self.model.n + self.model.m, self.work[10]
         return sp.csc_matrix(sp.csr_matrix((S.copy(), self.model.indices, self.model.indptr),
-                                           shape=(n, n))), float(self.clock[3])
+                                           shape=(size, size))), float(self.clock[3])
 
     def kept_tangent(self):
         """The last tangent evaluated (the round-off floor's) for a checkpoint; None if none."""
         if not self.factor[2]:
             return None
-        n = self.model.n
+        n, size = self.model.n, self.model.n + self.model.m
         return sp.csr_matrix((self.work[7].copy(), self.model.indices, self.model.indptr),
-                             shape=(n, n))
+                             shape=(size, size))[:n, :n]
 
     def restore(self, matrix, h, tangent):
         """Take a checkpoint's kept ``matrix`` (factorized, of the step ``h``; or None) and
@@ -172,10 +175,11 @@ class CompiledSteps:
         """The values of the sparse matrix A in the iteration pattern (zero where A has none)."""
         A = sp.csr_matrix(A)
         A.sum_duplicates()
-        n = self.model.n
-        keys = np.repeat(np.arange(n, dtype=np.int64), np.diff(self.model.indptr)) * n + \
+        size = self.model.n + self.model.m
+        keys = np.repeat(np.arange(size, dtype=np.int64), np.diff(self.model.indptr)) * size + \
             self.model.indices
-        A_keys = np.repeat(np.arange(n, dtype=np.int64), np.diff(A.indptr)) * n + A.indices
+        A_keys = np.repeat(np.arange(A.shape[0], dtype=np.int64), np.diff(A.indptr)) * size + \
+            A.indices
         where = np.minimum(np.searchsorted(keys, A_keys), keys.size - 1)
         if np.any(keys[where] != A_keys):
             raise ValueError(f"restart: expected a kept {name} with the pattern of the iteration "
