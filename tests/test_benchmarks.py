@@ -80,3 +80,18 @@ def test_band_benchmark_rows(monkeypatch, capsys):
         # well-conditioned SPD bands (measured 3e-16 to 6e-16 between the solvers' solutions):
         # backward-stable solves differ by a few n eps at most
         assert row["max_solution_difference"] < 1e-12
+
+
+def test_multipliers_benchmark_rows():
+    import bench_multipliers
+    rows = bench_multipliers.rows(2, eliminate=False, repeats=1)
+    assert [row["loop"] for row in rows] == ["compiled", "python"]
+    compiled, python = rows
+    # two boxes (24 coordinates), all kept: 2 x 6 orthonormality rows and 2 x 6 revolute rows,
+    # of which one per joint duplicates the orthonormality of the axis and is dropped
+    assert compiled["n_dofs"] == 24 and compiled["multipliers"] == 22
+    assert compiled["newton_iterations"] == python["newton_iterations"]
+    assert python["ratio_to_python"] == 1.0
+    assert compiled["ratio_to_python"] == pytest.approx(compiled["t_s"] / python["t_s"])
+    # the loops agree to round-off (tests/test_compiled_multipliers.py)
+    assert compiled["max_q_difference"] < 1e-12
