@@ -31,15 +31,16 @@ h = 5e-3 s a Newton iteration fails at t = 1.17 s, where the free end whips).
 Measured (full mode: 12 links, 3 m, over 1 s, 400 steps, repeats alternating
 between the variants, median of 3): 432 coordinates, 360 independent ones
 after eliminating the 72 joint rows, against 432 coordinates and 72
-multiplier rows kept; the same 1321 Newton iterations; 0.0095 s per step
-eliminated and 0.0117 s per step with multipliers (x 1.23; about 25 s for
-the demo; with the numpy fast path before the compiled kernels 0.0384 and
-0.0405 s). The internal forces of the 12 links are one batch, one kernel
-call per elastic term (:mod:`ancf_fem.model.system_assembly`), which both
-variants pay alike; the multipliers add the constraint values of the kept
-rows (their constant Jacobians are built once) and a larger saddle-point
-factorization, now a larger share of the step. The node positions of the
-two runs differ by at most 6.9e-14 m (2.3e-14 of the chain length), far
+multiplier rows kept; the same 1321 Newton iterations; 0.0072 s per step
+eliminated and 0.0079 s per step with multipliers (x 1.11; about 21 s for
+the demo). Both variants run the compiled step loop (the multipliers on the
+saddle matrix, by band LU); before it 0.0095 and 0.0117 s, and with the
+numpy fast path before the compiled kernels 0.0384 and 0.0405 s. The
+internal forces of the 12 links are one batch, one kernel call per elastic
+term (:mod:`ancf_fem.model.system_assembly`), which both variants pay alike
+and which is most of the step; the multipliers add the constraint values of
+the kept rows and a larger saddle-point factorization. The node positions of
+the two runs differ by at most 1.0e-14 m (3.4e-15 of the chain length), far
 below the Newton tolerance. The joints hold exactly when
 eliminated (measured 0: the dependent coordinates are copies) and to 7e-27 m
 with multipliers (linear rows: one Newton iteration solves them). rho_inf = 0.8 dissipates 1.1e-3 of
