@@ -47,7 +47,7 @@ def reduced(request):
 def kernel_values(model, q, lam, t):
     """(C, C_q, Hessian term) of the compiled constraints of ``model`` at (q, lambda, t)."""
     model.at(t)
-    constraints, rows, columns, _, _, hessian_positions = model.problem()[18:]
+    constraints, rows, columns, _, _, hessian_positions = model.problem()[18:24]
     e = model.problem()[4:8]
     coordinates = sp.csr_matrix((e[2], e[1], e[0]), shape=(model.n_full, model.n)) @ q + e[3]
     C, J = np.zeros(model.m), np.zeros(model.constraints.n_values)

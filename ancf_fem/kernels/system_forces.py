@@ -18,16 +18,25 @@ compiles to the same machine code):
 * an elastic term: (dofs, offsets, dN, W, powers, lengths, x0, local, theta,
   kind, params) of
   :meth:`ancf_fem.model.continuum_assembly.ContinuumAssembler.term_arguments`.
+
+:func:`system_damping` does the same for the Kelvin-Voigt components
+(:class:`~ancf_fem.model.damping.KelvinVoigt`), from two more lists:
+
+* a damped planar cable: (dofs, offsets, axial_rates, axial_dx, EA, green,
+  bending_rates, bending_dx, EI, power, alpha);
+* a damped elastic term: (dofs, offsets, dN, W, powers, lengths, x0, local,
+  D, alpha), D the law's Voigt matrix.
 """
 
 from numba import njit
 from numba.typed import List
 
-from .cable import ADMISSIBLE, planar_cable_forces, spatial_cable_forces
-from .continuum import DISCRETE_GRADIENT, FORCE, FORCE_AND_TANGENT, internal_forces
+from .cable import ADMISSIBLE, planar_cable_damping, planar_cable_forces, spatial_cable_forces
+from .continuum import (DISCRETE_GRADIENT, FORCE, FORCE_AND_TANGENT, damping_forces,
+                        internal_forces)
 
 #: The family codes of the status ``info[3]``.
-PLANAR_CABLE, SPATIAL_CABLE, CONTINUUM = 0, 1, 2
+PLANAR_CABLE, SPATIAL_CABLE, CONTINUUM, DAMPED_CABLE = 0, 1, 2, 3
 
 
 @njit(cache=True, error_model="numpy")
@@ -72,6 +81,27 @@ def system_forces(tangent, planar, spatial, continua, indptr, e, f, data, info, 
         if info[1] >= 0:
             info[3], info[4] = CONTINUUM, k
             return False
+    return True
+
+
+@njit(cache=True, error_model="numpy")
+def system_damping(tangent, cables, terms, indptr, e, edot, f, data_K, data_C, info):
+    """Add the Kelvin-Voigt force f_d(e, e') of every damped body into f and, if ``tangent``, its
+    Jacobians d f_d / d e and d f_d / d e' into the CSR values data_K and data_C.
+
+    Returns True, or False with ``info`` as :func:`system_forces` at a
+    collapsed point of a cable.
+    """
+    for k in range(len(cables)):
+        c = cables[k]
+        term, element, point, aa = planar_cable_damping(tangent, e, edot, c[0], indptr, *c[1:],
+                                                        f, data_K, data_C)
+        if term != ADMISSIBLE:
+            info[0], info[1], info[2], info[3], info[4] = aa, element, point, DAMPED_CABLE, k
+            return False
+    for k in range(len(terms)):
+        c = terms[k]
+        damping_forces(tangent, c[9], e, edot, c[0], indptr, *c[1:9], f, data_K, data_C)
     return True
 
 

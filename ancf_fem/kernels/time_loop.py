@@ -12,8 +12,11 @@ specification), for a reduced system whose parts are all compiled
     R(q) = T^T (f_int(T q + g) - f_ext),    K = T^T (d f_int / d e) T,
 
 with the built-in constraints kept with multipliers
-(:mod:`ancf_fem.kernels.constraints`), g, f_ext and the constraints' c
-constant during a call (f_ext includes -M g'' of prescribed motions). Python calls :func:`advance` once per chunk of steps: it returns
+(:mod:`ancf_fem.kernels.constraints`) and, with Kelvin-Voigt damping, its
+force f_d(T q + g, T q' + g') in R, its position Jacobian in K and
+D = T^T (d f_d / d e') T in the iteration matrix; g, g', f_ext and the
+constraints' c constant during a call (f_ext includes -M g'' of prescribed
+motions). Python calls :func:`advance` once per chunk of steps: it returns
 after an accepted step whose state must be stored or checkpointed, at t_end,
 or when a step fails for good (after the adaptive halvings); the driver
 (:mod:`ancf_fem.solvers.compiled_loop`) stores, writes and calls again. For a
@@ -56,7 +59,7 @@ from numba import njit
 
 from .constraints import constraint_hessian, constraint_rows
 from .iteration_matrix import factorize, solve
-from .system_forces import system_forces
+from .system_forces import system_damping, system_forces
 
 #: Return codes of :func:`advance`.
 DONE, STOP, FAILED = 0, 1, 2
@@ -98,25 +101,86 @@ def reduced_forces(problem, tangent, q, R, K, work):
     discrete gradient f(e_n, e). Returns False for an inadmissible state
     (``work``'s info holds where).
     """
-    (planar, spatial, continua, indptr, T_indptr, T_indices, T_data, g, Tt_indptr, Tt_indices,
-     Tt_data, f_ext, P_indptr, P_indices, P_data, _, _, _) = problem[:18]
-    e, f, data, info = work[0], work[1], work[2], work[3]
-    csr_product(T_indptr, T_indices, T_data, q, e)
-    e += g
-    f[:] = 0.0
-    if tangent:
-        data[:] = 0.0
-    if not system_forces(tangent, planar, spatial, continua, indptr, e, f, data, info, work[11]):
+    if not _system_forces(problem, tangent, q, work):
         return False
-    f -= f_ext
-    csr_product(Tt_indptr, Tt_indices, Tt_data, f, R)
-    if tangent:
-        csr_product(P_indptr, P_indices, P_data, data, K)
+    _reduce(problem, tangent, R, K, work)
     return True
 
 
 @njit(cache=True, error_model="numpy")
-def _evaluate(problem, tangent, energy_conserving, X, lam, R, K, r, counts, work):
+def _system_forces(problem, tangent, q, work):
+    """e = T q + g into ``work``'s e, the bodies' internal force into its f (and tangent values
+    into its data); False for an inadmissible state."""
+    planar, spatial, continua, indptr = problem[0], problem[1], problem[2], problem[3]
+    e, f, data, info = work[0], work[1], work[2], work[3]
+    csr_product(problem[4], problem[5], problem[6], q, e)
+    e += problem[7]
+    f[:] = 0.0
+    if tangent:
+        data[:] = 0.0
+    return system_forces(tangent, planar, spatial, continua, indptr, e, f, data, info, work[11])
+
+
+@njit(cache=True, error_model="numpy")
+def _reduce(problem, tangent, R, K, work):
+    """R = T^T (f - f_ext) and, if ``tangent``, K = T^T K T (its values) of ``work``'s f and data."""
+    f = work[1]
+    f -= problem[11]
+    csr_product(problem[8], problem[9], problem[10], f, R)
+    if tangent:
+        csr_product(problem[12], problem[13], problem[14], work[2], K)
+
+
+@njit(cache=True, error_model="numpy")
+def _forces(problem, tangent, X, h, R, K, work):
+    """:func:`reduced_forces` at the iterate X of the step h, with the Kelvin-Voigt force of the
+    damped bodies (:func:`_add_damping`) in R and K."""
+    if not _system_forces(problem, tangent, X[0], work):
+        return False
+    if len(problem[25]) + len(problem[26]) and not _add_damping(problem, tangent, X[1], h, work):
+        return False
+    _reduce(problem, tangent, R, K, work)
+    return True
+
+
+@njit(cache=True, error_model="numpy")
+def _add_damping(problem, tangent, v, h, work):
+    """Add the Kelvin-Voigt force f_d into ``work``'s f and its position Jacobian into its data;
+    the velocity Jacobian D = T^T (d f_d / d e') T into its D (iteration pattern).
+
+    Generalized-alpha: f_d(e, e') with e' = T v + g'. The energy-conserving
+    step (e_n in ``work``): f_d(e_m, (e - e_n) / h) at the midpoint, whose
+    derivative in e is K_d / 2 + C / h (``ReducedSystem.discrete_gradient_forces``).
+    """
+    e, e_n, e_mid, edot = work[0], work[11], work[17], work[18]
+    dK, dC = work[19], work[20]
+    energy_conserving = e_n.size > 0
+    if energy_conserving:
+        for i in range(e.size):
+            e_mid[i] = 0.5 * (e_n[i] + e[i])
+            edot[i] = (e[i] - e_n[i]) / h
+    else:
+        csr_product(problem[4], problem[5], problem[6], v, edot)
+        edot += problem[24]
+    if tangent:
+        dK[:] = 0.0
+        dC[:] = 0.0
+    if not system_damping(tangent, problem[25], problem[26], problem[3],
+                          e_mid if energy_conserving else e, edot, work[1], dK, dC, work[3]):
+        return False
+    if tangent:
+        data = work[2]
+        if energy_conserving:
+            for k in range(data.size):
+                data[k] += 0.5 * dK[k] + dC[k] / h
+        else:
+            data += dK
+            csr_product(problem[12], problem[13], problem[14], dC, work[21])
+    return True
+
+
+@njit(cache=True, error_model="numpy")
+def _evaluate(problem, tangent, energy_conserving, h, X, lam, R, K, r, counts, work):
     """r = M q'' + R + C_q^T lambda and C (``work``'s C[0]) at the iterate (X, lambda), counted as
     the Python loop counts it.
 
@@ -127,7 +191,7 @@ def _evaluate(problem, tangent, energy_conserving, X, lam, R, K, r, counts, work
     counts[0] += 1
     if tangent:
         counts[1] += 1
-    if not reduced_forces(problem, tangent, X[0], R, K, work):
+    if not _forces(problem, tangent, X, h, R, K, work):
         return False
     indptr, indices, M = problem[15], problem[16], problem[17]
     n, qdd = r.size, X[3]
@@ -242,7 +306,7 @@ def attempt(problem, solver, scheme, settings, state, multipliers, clock, counts
         # increment test already accepts (the residual test then rarely fails)
         tangent = energy_conserving or (full or _stale(modified, kept_solves, clock, factor, h)
                                         ) and not (dq_norm <= tol * max(max_norm(X[0]), length))
-        if not _evaluate(problem, tangent, energy_conserving, X, lam, R, K, r, counts, work):
+        if not _evaluate(problem, tangent, energy_conserving, h, X, lam, R, K, r, counts, work):
             if not have_last or backtracks == backtrack_limit:
                 return INADMISSIBLE
             backtracks += 1
@@ -263,7 +327,7 @@ def attempt(problem, solver, scheme, settings, state, multipliers, clock, counts
             if not at_X and factor[2] == 0:  # no tangent in this run yet (a restart)
                 counts[0] += 1
                 counts[1] += 1
-                reduced_forces(problem, True, X[0], R, K, work)
+                _forces(problem, True, X, h, R, K, work)
                 at_X = True
             factor[2] = 1
             residual_converged = r_norm <= _floor(problem, X, K, lam, work)  # the last tangent
@@ -282,16 +346,22 @@ def attempt(problem, solver, scheme, settings, state, multipliers, clock, counts
             if not at_X:
                 counts[0] += 1
                 counts[1] += 1
-                reduced_forces(problem, True, X[0], R, K, work)
+                _forces(problem, True, X, h, R, K, work)
             M = problem[17]
             for k in range(S.size):
                 S[k] = mass_factor * M[k] + scale * K[k]
-            if m:  # [[..., C_q^T], [C_q, 0]] with the Hessian term at lambda
+            if m:  # the Hessian term at lambda
                 hessian = work[16]
                 constraint_hessian(problem[18], lam, hessian)
-                below, right, positions = problem[21], problem[22], problem[23]
+                positions = problem[23]
                 for k in range(positions.size):
                     S[positions[k]] += hessian_factor * hessian[k]
+            if not energy_conserving and len(problem[25]) + len(problem[26]):
+                D = work[21]
+                for k in range(S.size):
+                    S[k] += gamma * h * D[k]
+            if m:  # [[..., C_q^T], [C_q, 0]]
+                below, right = problem[21], problem[22]
                 for k in range(below.size):
                     S[below[k]] += J[0, k]
                     S[right[k]] += J[1, k]
@@ -321,15 +391,16 @@ def attempt(problem, solver, scheme, settings, state, multipliers, clock, counts
 
 
 @njit(cache=True, error_model="numpy")
-def advance(planar, spatial, continua, arrays, solver, scheme, settings, stops, state,
-            multipliers, clock, control, counts, factor, work):
+def advance(planar, spatial, continua, damped_cables, damped_terms, arrays, solver, scheme,
+            settings, stops, state, multipliers, clock, control, counts, factor, work):
     """Steps from ``state`` until a stop (module docstring): :data:`DONE`, :data:`STOP` or :data:`FAILED`.
 
-    The ``problem`` tuple comes in two parts, its three typed lists and the
-    arrays after them: numba unboxes a tuple that holds typed lists 50-100
-    times slower (150-260 us per call, measured) than the lists alone.
+    The ``problem`` tuple comes in parts, its typed lists (the three families
+    of bodies and the two of damped bodies) and the arrays: numba unboxes a
+    tuple that holds typed lists 50-100 times slower (150-260 us per call,
+    measured) than the lists alone.
     """
-    problem = (planar, spatial, continua) + arrays
+    problem = (planar, spatial, continua) + arrays + (damped_cables, damped_terms)
     t_end, h, min_step, adaptive = settings[0], settings[1], settings[2], settings[6] > 0
     single = settings[14] > 0
     X = work[4]

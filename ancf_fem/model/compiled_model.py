@@ -15,7 +15,9 @@ the same kernels instead:
 * every constraint kept with multipliers is a built-in one: quadratic
   (rigid-body orthonormality, distances) or linear with ``eliminate=False``
   (:mod:`ancf_fem.kernels.constraints`); a user's constraint runs in Python;
-* no damping component: R has no q' in it.
+* damping components are Kelvin-Voigt ones (:class:`~ancf_fem.model.damping.KelvinVoigt`,
+  compiled kernels); R(q, q') then has the damping force in it, and the
+  iteration matrix the velocity Jacobian D.
 
 Prescribed motions (eliminated constraints with a right-hand side b(t):
 ``prescribe``, ``prescribed_rotation``) and loads given as functions of time
@@ -38,10 +40,13 @@ pattern, and the constraints' values are added at their positions.
 import numpy as np
 import scipy.sparse as sp
 
-from ..kernels.system_forces import CONTINUUM, PLANAR_CABLE, SPATIAL_CABLE, typed_list
+from ..forms.strain import voigt_pairs
+from ..kernels.system_forces import (CONTINUUM, DAMPED_CABLE, PLANAR_CABLE, SPATIAL_CABLE,
+                                     typed_list)
 from .cable_assembly import CableAssembler
 from .constraint_blocks import ConstraintBlocks
 from .continuum_assembly import ContinuumAssembler
+from .damping import KelvinVoigt
 from .congruence import Congruence
 from .linear_constraints import Constant
 from .nonlinear_constraints import LinearRows, QuadraticConstraint
@@ -121,8 +126,9 @@ def compiled_model(reduced):
         if not isinstance(constraint, LinearRows) and type(constraint) is not QuadraticConstraint:
             return None, (f"the constraint {constraint.name!r} ({type(constraint).__name__}) "
                           "has no compiled form")
-    if system.damping:
-        return None, "the system has damping components"
+    for component in system.damping:
+        if type(component) is not KelvinVoigt:
+            return None, f"the damping component {type(component).__name__} has no compiled kernel"
     assembly = system._assembly()
     for k in assembly.others:
         body = system.bodies[k]
@@ -138,9 +144,12 @@ def compiled_model(reduced):
             families.add_cable(body.assembler, system.block(body).start, f"body {k}")
     for _, assembler, _ in assembly.batches:
         families.add_continuum(assembler)
+    for component in system.damping:
+        families.add_damping(component, system.block(component.body).start)
     constraints = _Constraints(reduced.kept_rows, reduced.constraint_blocks, reduced.t0)
     model = CompiledModel(families, K, reduced.T, reduced.elimination.particular(reduced.t0)[0],
-                          system.external_force(reduced.t0), reduced.mass_matrix(), constraints)
+                          system.external_force(reduced.t0), reduced.mass_matrix(), constraints,
+                          reduced.elimination.particular(reduced.t0)[1])
     if (any(callable(load) for load in system.loads) or not reduced.elimination.steady
             or constraints.rheonomic):
         model.rheonomic = _Rheonomic(reduced.elimination.particular, system.external_force,
@@ -163,11 +172,12 @@ class _Rheonomic:
         self.particular, self.external_force, self.M = particular, external_force, M
         self.constraints = constraints
 
-    def __call__(self, t, g, f_ext):
-        """Write g(t) into ``g``, f_ext(t) - M g''(t) into ``f_ext`` (the residual
-        T^T (f_int - f_ext + M g'') of :meth:`ReducedSystem.forces` at t) and c(t)."""
-        value, _, acceleration = self.particular(t)
+    def __call__(self, t, g, g_rate, f_ext):
+        """Write g(t) into ``g``, g'(t) into ``g_rate``, f_ext(t) - M g''(t) into ``f_ext`` (the
+        residual T^T (f_int - f_ext + M g'') of :meth:`ReducedSystem.forces` at t) and c(t)."""
+        value, rate, acceleration = self.particular(t)
         g[:] = value
+        g_rate[:] = rate
         f_ext[:] = self.external_force(t) - self.M @ acceleration
         self.constraints.at(t)
 
@@ -249,6 +259,7 @@ class _Families:
     def __init__(self, index_type):
         self.index_type = index_type
         self.planar, self.spatial, self.continua = [], [], []
+        self.damped_cables, self.damped_terms = [], []
         #: (family code, number) -> (a body's name, or the batch's assembler) for messages
         self.labels = {}
 
@@ -260,6 +271,26 @@ class _Families:
         family.append((np.ascontiguousarray(args[1] + offset, dtype=self.index_type),
                        args[3].astype(self.index_type), *args[4:15]))
 
+    def add_damping(self, component, offset):
+        """A Kelvin-Voigt component on the body whose coordinates start at ``offset``."""
+        assembler, alpha, index = component._assembler, component.alpha, self.index_type
+        if isinstance(assembler, CableAssembler):
+            args = assembler.force_arguments(np.zeros(0), np.zeros(0), np.zeros(0))
+            self.labels[(DAMPED_CABLE, len(self.damped_cables))] = (
+                f"the damped {type(component.body).__name__}", None)
+            self.damped_cables.append((np.ascontiguousarray(args[1] + offset, dtype=index),
+                                       args[3].astype(index), args[4], args[5], args[8], args[9],
+                                       args[10], args[11], args[13], args[14], alpha))
+            return
+        n_voigt = len(voigt_pairs(assembler.dim))
+        for term in assembler.terms:  # a linear law's params are its Voigt matrix, row by row
+            dofs, offsets, dN, W, powers, lengths, x0, local, _, _, params = (
+                assembler.term_arguments(term))
+            self.damped_terms.append((np.ascontiguousarray(dofs + offset, dtype=index),
+                                      offsets.astype(index), dN, W, powers, lengths, x0, local,
+                                      np.ascontiguousarray(params).reshape(n_voigt, n_voigt),
+                                      alpha))
+
     def add_continuum(self, assembler):
         for term in assembler.terms:
             dofs, offsets, *rest = assembler.term_arguments(term)
@@ -268,10 +299,14 @@ class _Families:
                                   offsets.astype(self.index_type), *rest))
 
     def typed(self):
-        """The three typed lists."""
-        return (_typed_list(self.planar, _empty_cable(self.index_type)),
-                _typed_list(self.spatial, _empty_cable(self.index_type)),
-                _typed_list(self.continua, _empty_term(self.index_type)))
+        """The three typed lists of the bodies and the two of the damped bodies."""
+        index = self.index_type
+        cable, term = _empty_cable(index), _empty_term(index)
+        return (_typed_list(self.planar, cable), _typed_list(self.spatial, cable),
+                _typed_list(self.continua, term),
+                _typed_list(self.damped_cables, (*cable[:4], *cable[6:8], *cable[8:10],
+                                                 *cable[11:13], 0.0)),
+                _typed_list(self.damped_terms, (*term[:8], np.zeros((0, 0)), 0.0)))
 
 
 class CompiledModel:
@@ -287,12 +322,16 @@ class CompiledModel:
     (family, number) -> a description of the body for messages.
     """
 
-    def __init__(self, families, K, T, g, f_ext, M, constraints):
+    def __init__(self, families, K, T, g, f_ext, M, constraints, g_rate=None):
         T = sp.csr_matrix(T)
         self.n_full, self.n = n_full, n = T.shape
         self.m = m = constraints.m
         size = n + m
-        self.families, self.labels = families.typed(), families.labels
+        lists, self.labels = families.typed(), families.labels
+        #: the typed lists of the bodies' families, and of the damped bodies
+        self.families, self.damped = lists[:3], lists[3:]
+        #: whether the model has damping (R depends on q', the tangent is not symmetric)
+        self.damping = bool(families.damped_cables or families.damped_terms)
         self.system_indptr = K.indptr
         self.n_values = K.nnz
         P, K_indptr, K_indices = Congruence(T).linear_map(K)
@@ -320,6 +359,7 @@ class CompiledModel:
                                      shape=(keys.size, K.nnz)))
         self._T, self._Tt = _csr(T), _csr(T.T)
         self._g = np.array(g, dtype=float)
+        self._g_rate = np.zeros(n_full) if g_rate is None else np.array(g_rate, dtype=float)
         self._f_ext = np.array(f_ext, dtype=float)
         # the constraints, with the rows and columns of the C_q values and their positions
         # (and those of the Hessian term) in the iteration pattern
@@ -337,12 +377,19 @@ class CompiledModel:
     def at(self, t):
         """Take g and the loads at the time ``t`` (a rheonomic model; nothing otherwise)."""
         if self.rheonomic is not None:
-            self.rheonomic(t, self._g, self._f_ext)
+            self.rheonomic(t, self._g, self._g_rate, self._f_ext)
 
     def problem(self):
         """The ``problem`` tuple of :mod:`ancf_fem.kernels.time_loop`."""
         return (*self.families, self.system_indptr, *self._T, self._g, *self._Tt, self._f_ext,
-                *self._P, self.indptr, self.indices, self.mass, *self._constraint_arrays)
+                *self._P, self.indptr, self.indices, self.mass, *self._constraint_arrays,
+                self._g_rate)
+
+    @property
+    def symmetric(self):
+        """Whether the generalized-alpha iteration matrix is symmetric and definite by
+        construction: no multipliers (a saddle matrix) and no damping (K_d is not symmetric)."""
+        return not self.m and not self.damping
 
     def work(self, energy_conserving=False):
         """Scratch arrays of :mod:`ancf_fem.kernels.time_loop`: e, f, data, info, X and X_last
@@ -350,14 +397,18 @@ class CompiledModel:
         empty but for the energy-conserving scheme), lambda and lambda_last (m), C (2, m)
         and the C_q values (2, values) at the iterate and where the multipliers act (the
         iterate; the energy-conserving scheme: the midpoint), the Hessian term's values,
-        and a vector of N (the midpoint's coordinates)."""
+        the midpoint's coordinates (N), and for damping e' (N), the damping Jacobians in
+        the system's pattern (2 x its values) and D (pattern)."""
         n, m, nnz, N = self.n, self.m, self.indices.size, self.n_full
         values = self.constraints.n_values
+        damped = self.damping
         return (np.zeros(N), np.zeros(N), np.zeros(self.n_values), np.zeros(5),
                 np.zeros((4, n)), np.zeros((4, n)), np.zeros(n), np.zeros(nnz), np.zeros(n),
                 np.zeros(n + m), np.zeros(nnz), np.zeros(N if energy_conserving else 0),
                 np.zeros(m), np.zeros(m), np.zeros((2, m)), np.zeros((2, values)),
-                np.zeros(self.constraints.n_hessian), np.zeros(N if m else 0))
+                np.zeros(self.constraints.n_hessian), np.zeros(N if m or damped else 0),
+                np.zeros(N if damped else 0), *(np.zeros(self.n_values if damped else 0) for _ in range(2)),
+                np.zeros(nnz if damped else 0))
 
     def describe(self, info):
         """Words for the inadmissible point of a kernel's ``info`` (:mod:`ancf_fem.kernels.system_forces`)."""

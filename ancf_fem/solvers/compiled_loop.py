@@ -10,7 +10,8 @@ family in compiled code (:mod:`ancf_fem.kernels.time_loop`) when
 * the problem has a method ``compiled_model()`` that returns a model of
   arrays (:class:`~ancf_fem.model.compiled_model.CompiledModel`; a
   :class:`~ancf_fem.model.reduced_system.ReducedSystem` of compiled bodies
-  and built-in constraints, without damping) and not the reason it cannot;
+  and built-in constraints, with Kelvin-Voigt damping or none) and not the
+  reason it cannot;
 * the iteration matrix is banded enough for the compiled banded
   factorization (:func:`ancf_fem.kernels.iteration_matrix.banded_pays`).
 
@@ -74,10 +75,10 @@ class CompiledSteps:
         self.model, self.counts, self.settings = model, counts, settings
         energy_conserving = isinstance(scheme, EnergyConserving)
         self.problem, self.work = model.problem(), model.work(energy_conserving)
-        # the energy-conserving tangent is not symmetric and a saddle matrix not definite:
-        # band LU
+        # the energy-conserving tangent is not symmetric, nor are the damping Jacobians, and a
+        # saddle matrix is not definite: band LU
         self.solver = iteration_matrix.band_solver(
-            model.indptr, model.indices, symmetric=not energy_conserving and not model.m)
+            model.indptr, model.indices, symmetric=not energy_conserving and model.symmetric)
         self.scheme = np.array(astuple(scheme) or (0.0,) * 4, dtype=float)
         self.values = np.array([settings.t_end, settings.h, settings.min_step, settings.tol,
                                 settings.max_iterations, mode == "modified", settings.adaptive,
@@ -118,9 +119,10 @@ class CompiledSteps:
         self.clock[0], self.clock[1] = s.t, run.step
         self.control[:] = (run.streak, run.index, 0, 0, 0)
         counts = np.zeros(4, dtype=np.int64)
-        code = time_loop.advance(*self.problem[:3], self.problem[3:], self.solver, self.scheme,
-                                 self.values, self.stops, self.state, self.multipliers, self.clock,
-                                 self.control, counts, self.factor, self.work)
+        code = time_loop.advance(*self.problem[:3], *self.model.damped, self.problem[3:],
+                                 self.solver, self.scheme, self.values, self.stops, self.state,
+                                 self.multipliers, self.clock, self.control, counts, self.factor,
+                                 self.work)
         run.state = State(float(self.clock[0]), *(row.copy() for row in self.state),
                           self.multipliers.copy())
         run.step, run.streak, run.index = float(self.clock[1]), int(self.control[0]), int(

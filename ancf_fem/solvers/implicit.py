@@ -364,9 +364,9 @@ def integrate(problem: DynamicProblem, q0, v0, t_end: float, h: float, *,
         raise ValueError(f"loop: expected one of {LOOPS}, got {loop!r}")
     model, why = compiled_problem(problem, scheme)
     # a compiled model's generalized-alpha matrices are symmetric and definite by construction
-    # without multipliers (and it has no damping); the energy-conserving tangent is not symmetric
+    # without multipliers and damping; the energy-conserving tangent is not symmetric
     factorization = Factorization(newton, counts, linear_solver, symmetric=model is not None
-                                  and not model.m and isinstance(scheme, Scheme))
+                                  and model.symmetric and isinstance(scheme, Scheme))
     min_step = h / 1024 if min_step is None else number_in("min_step", min_step, 0.0, h)
     max_iterations = positive_int("max_iterations", max_iterations)
     tol = positive("tol", tol)
