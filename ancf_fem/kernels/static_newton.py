@@ -72,7 +72,8 @@ TINY = np.finfo(np.float64).tiny
 @njit(cache=True, error_model="numpy")
 def free_forces(planar, spatial, continua, arrays, tangent, q, R, K, work):
     """f_int at q into R (and the tangent values into K); False for an inadmissible state."""
-    return reduced_forces((planar, spatial, continua) + arrays, tangent, q, R, K, work)
+    return reduced_forces((planar, spatial, continua) + arrays[:12], tangent, q, R, K,
+                          (work[0], work[1], work[2], work[3], work[11]))
 
 
 @njit(cache=True, error_model="numpy")

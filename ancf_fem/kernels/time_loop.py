@@ -93,147 +93,129 @@ def max_norm(x):
 
 
 @njit(cache=True, error_model="numpy")
-def reduced_forces(problem, tangent, q, R, K, work):
-    """R(q) into ``R`` and, if ``tangent``, the values of T^T K T in the iteration pattern into ``K``.
-
-    With the coordinates e_n of the step's start in ``work``'s e_previous
-    (not empty: the energy-conserving scheme) R and K are those of the
-    discrete gradient f(e_n, e). Returns False for an inadmissible state
-    (``work``'s info holds where).
-    """
-    if not _system_forces(problem, tangent, q, work):
-        return False
-    _reduce(problem, tangent, R, K, work)
-    return True
+def _add_product(indptr, indices, data, x, y):
+    """y += A x for the CSR matrix (indptr, indices, data)."""
+    for i in range(indptr.size - 1):
+        s = 0.0
+        for k in range(indptr[i], indptr[i + 1]):
+            s += data[k] * x[indices[k]]
+        y[i] += s
 
 
 @njit(cache=True, error_model="numpy")
-def _system_forces(problem, tangent, q, work):
-    """e = T q + g into ``work``'s e, the bodies' internal force into its f (and tangent values
-    into its data); False for an inadmissible state."""
-    planar, spatial, continua, indptr = problem[0], problem[1], problem[2], problem[3]
-    e, f, data, info = work[0], work[1], work[2], work[3]
-    csr_product(problem[4], problem[5], problem[6], q, e)
-    e += problem[7]
+def reduced_forces(forces, tangent, q, R, K, scratch):
+    """R(q) into ``R`` and, if ``tangent``, the values of T^T K T in the iteration pattern into ``K``.
+
+    ``forces`` is ``problem[:15]`` (the bodies, T, g, T^T, f_ext, the map
+    P); ``scratch`` (e, f, data, info, e_n) of ``work``. Without damping
+    (:func:`add_damping` adds it). With the coordinates e_n of the step's
+    start (not empty: the energy-conserving scheme) R and K are those of the
+    discrete gradient f(e_n, e). Returns False for an inadmissible state
+    (info holds where).
+
+    The functions called at every Newton iteration take these small tuples
+    and arrays, not the ``problem`` and ``work`` tuples: numba counts a
+    reference to every array of a tuple that a function binds, and that cost
+    4.4 us of a 16.7 us iteration (measured) with the whole tuples.
+    """
+    e, f, data, info, e_n = scratch
+    csr_product(forces[4], forces[5], forces[6], q, e)
+    e += forces[7]
     f[:] = 0.0
     if tangent:
         data[:] = 0.0
-    return system_forces(tangent, planar, spatial, continua, indptr, e, f, data, info, work[11])
-
-
-@njit(cache=True, error_model="numpy")
-def _reduce(problem, tangent, R, K, work):
-    """R = T^T (f - f_ext) and, if ``tangent``, K = T^T K T (its values) of ``work``'s f and data."""
-    f = work[1]
-    f -= problem[11]
-    csr_product(problem[8], problem[9], problem[10], f, R)
+    if not system_forces(tangent, forces[0], forces[1], forces[2], forces[3], e, f, data, info,
+                         e_n):
+        return False
+    f -= forces[11]
+    csr_product(forces[8], forces[9], forces[10], f, R)
     if tangent:
-        csr_product(problem[12], problem[13], problem[14], work[2], K)
-
-
-@njit(cache=True, error_model="numpy")
-def _forces(problem, tangent, X, h, R, K, work):
-    """:func:`reduced_forces` at the iterate X of the step h, with the Kelvin-Voigt force of the
-    damped bodies (:func:`_add_damping`) in R and K."""
-    if not _system_forces(problem, tangent, X[0], work):
-        return False
-    if len(problem[25]) + len(problem[26]) and not _add_damping(problem, tangent, X[1], h, work):
-        return False
-    _reduce(problem, tangent, R, K, work)
+        csr_product(forces[12], forces[13], forces[14], data, K)
     return True
 
 
 @njit(cache=True, error_model="numpy")
-def _add_damping(problem, tangent, v, h, work):
-    """Add the Kelvin-Voigt force f_d into ``work``'s f and its position Jacobian into its data;
-    the velocity Jacobian D = T^T (d f_d / d e') T into its D (iteration pattern).
+def add_damping(damping, tangent, v, h, R, K, scratch):
+    """Add T^T f_d of the Kelvin-Voigt force to R and, if ``tangent``, its position Jacobian to
+    K, and write D = T^T (d f_d / d e') T into D (iteration pattern).
 
-    Generalized-alpha: f_d(e, e') with e' = T v + g'. The energy-conserving
-    step (e_n in ``work``): f_d(e_m, (e - e_n) / h) at the midpoint, whose
-    derivative in e is K_d / 2 + C / h (``ReducedSystem.discrete_gradient_forces``).
+    ``damping``: the damped cables and terms, the system tangent's indptr,
+    T, T^T, P (CSR each) and g'; ``scratch``: e, e_n, e_mid, e', f_d, the
+    two Jacobians' system values, D, info. Generalized-alpha: f_d(e, e')
+    with e' = T v + g'. The energy-conserving step (e_n not empty):
+    f_d(e_m, (e - e_n) / h) at the midpoint, whose derivative in e is
+    K_d / 2 + C / h (``ReducedSystem.discrete_gradient_forces``).
     """
-    e, e_n, e_mid, edot = work[0], work[11], work[17], work[18]
-    dK, dC = work[19], work[20]
+    cables, terms, indptr = damping[0], damping[1], damping[2]
+    e, e_n, e_mid, edot, f_d, dK, dC, D, info = scratch
     energy_conserving = e_n.size > 0
     if energy_conserving:
         for i in range(e.size):
             e_mid[i] = 0.5 * (e_n[i] + e[i])
             edot[i] = (e[i] - e_n[i]) / h
     else:
-        csr_product(problem[4], problem[5], problem[6], v, edot)
-        edot += problem[24]
+        csr_product(damping[3], damping[4], damping[5], v, edot)
+        edot += damping[12]
+    f_d[:] = 0.0
     if tangent:
         dK[:] = 0.0
         dC[:] = 0.0
-    if not system_damping(tangent, problem[25], problem[26], problem[3],
-                          e_mid if energy_conserving else e, edot, work[1], dK, dC, work[3]):
+    if not system_damping(tangent, cables, terms, indptr, e_mid if energy_conserving else e,
+                          edot, f_d, dK, dC, info):
         return False
+    _add_product(damping[6], damping[7], damping[8], f_d, R)
     if tangent:
-        data = work[2]
         if energy_conserving:
-            for k in range(data.size):
-                data[k] += 0.5 * dK[k] + dC[k] / h
+            for k in range(dK.size):
+                dK[k] = 0.5 * dK[k] + dC[k] / h
         else:
-            data += dK
-            csr_product(problem[12], problem[13], problem[14], dC, work[21])
+            csr_product(damping[9], damping[10], damping[11], dC, D)
+        _add_product(damping[9], damping[10], damping[11], dK, K)
     return True
 
 
 @njit(cache=True, error_model="numpy")
-def _evaluate(problem, tangent, energy_conserving, h, X, lam, R, K, r, counts, work):
-    """r = M q'' + R + C_q^T lambda and C (``work``'s C[0]) at the iterate (X, lambda), counted as
-    the Python loop counts it.
-
-    ``work``'s C_q values hold those at the iterate (row 0) and at the
-    coordinates where the multipliers act (row 1): the iterate, or the
-    midpoint of the energy-conserving step.
-    """
-    counts[0] += 1
-    if tangent:
-        counts[1] += 1
-    if not _forces(problem, tangent, X, h, R, K, work):
-        return False
-    indptr, indices, M = problem[15], problem[16], problem[17]
-    n, qdd = r.size, X[3]
-    for i in range(n):  # M q'' (the pattern's rows and columns of q)
+def _mass_product(indptr, indices, M, qdd, r):
+    """r = M q'' on the rows and columns of q of the iteration pattern (the first r.size)."""
+    n = r.size
+    for i in range(n):
         s = 0.0
         for k in range(indptr[i], indptr[i + 1]):
             j = indices[k]
             if j < n:
                 s += M[k] * qdd[j]
         r[i] = s
-    r += R
-    if lam.size:
-        constraints, C, J = problem[18], work[14], work[15]
-        constraint_rows(constraints, work[0], C[0], J[0])
-        if energy_conserving:  # C_q(q_m)^T lambda
-            e_mid = work[17]
-            for i in range(e_mid.size):
-                e_mid[i] = 0.5 * (work[11][i] + work[0][i])
-            constraint_rows(constraints, e_mid, C[1], J[1])
-        else:
-            J[1, :] = J[0]
-        rows, columns = problem[19], problem[20]
-        for k in range(rows.size):
-            r[columns[k]] += J[1, k] * lam[rows[k]]
-    return True
 
 
 @njit(cache=True, error_model="numpy")
-def _floor(problem, X, K, lam, work):
+def _multiplier_forces(constraints, rows, columns, e, e_n, e_mid, C, J, lam, r):
+    """C and the C_q values at the coordinates e (row 0 of C, J); with e_n of the step's start
+    (not empty: the energy-conserving scheme) also at the midpoint e_mid = (e_n + e) / 2 (row
+    1; else row 1 = row 0); then r += C_q^T lambda with the row-1 values (where the
+    multipliers act)."""
+    constraint_rows(constraints, e, C[0], J[0])
+    if e_n.size:
+        for i in range(e.size):
+            e_mid[i] = 0.5 * (e_n[i] + e[i])
+        constraint_rows(constraints, e_mid, C[1], J[1])
+    else:
+        J[1, :] = J[0]
+    for k in range(rows.size):
+        r[columns[k]] += J[1, k] * lam[rows[k]]
+
+
+@njit(cache=True, error_model="numpy")
+def _floor(indptr, indices, M, K, X, rows, columns, J, lam, scratch):
     """eps max(|K| |q| + |M| |q''| + |C_q^T| |lambda|): the round-off floor of r
-    (``GeneralizedAlphaStep.floor``)."""
-    indptr, indices, M = problem[15], problem[16], problem[17]
+    (``GeneralizedAlphaStep.floor``), C_q^T from the values J where the multipliers act."""
     q, qdd = X[0], X[3]
     n = q.size
-    multiplier_forces = work[6]  # R, not needed again at this iterate
-    multiplier_forces[:] = 0.0
-    rows, columns, J = problem[19], problem[20], work[15][1]
+    scratch[:] = 0.0
     for k in range(rows.size):
-        multiplier_forces[columns[k]] += abs(J[k]) * abs(lam[rows[k]])
+        scratch[columns[k]] += abs(J[k]) * abs(lam[rows[k]])
     largest = 0.0
     for i in range(n):
-        s = multiplier_forces[i]
+        s = scratch[i]
         for k in range(indptr[i], indptr[i + 1]):
             j = indices[k]
             if j < n:
@@ -274,14 +256,22 @@ def attempt(problem, solver, scheme, settings, state, multipliers, clock, counts
     energy_conserving = settings[15] > 0
     X, X_last, R, K, r, x, S = work[4], work[5], work[6], work[7], work[8], work[9], work[10]
     lam, lam_last, C, J = work[12], work[13], work[14], work[15]
+    e, e_n, e_mid = work[0], work[11], work[17]
+    indptr, indices, M = problem[15], problem[16], problem[17]
+    constraints, rows, columns = problem[18], problem[19], problem[20]
+    damped = len(problem[25]) + len(problem[26]) > 0
+    forces, scratch = problem[:15], (e, work[1], work[2], work[3], e_n)
+    damping = (problem[25], problem[26], problem[3], *problem[4:7], *problem[8:11],
+               *problem[12:15], problem[24])
+    damping_scratch = (e, e_n, e_mid, work[18], work[19], work[20], work[21], work[22], work[3])
     q, v, a, qdd = state[0], state[1], state[2], state[3]
     n, m = q.size, lam.size
     if energy_conserving:  # EnergyConservingStep: X = (q, v, acc, acc), rows times h^2/2
         scale = h * h / 2
         rates = (1.0, 2 / h, 1 / scale, 1 / scale)
         mass_factor, hessian_factor = 1.0, scale / 2  # d(C_q(q_m)^T lambda)/dq = H / 2
-        csr_product(problem[4], problem[5], problem[6], q, work[11])  # e_n = T q_n + g
-        work[11][:] += problem[7]
+        csr_product(problem[4], problem[5], problem[6], q, e_n)  # e_n = T q_n + g
+        e_n += problem[7]
         for i in range(n):  # the predictor: the last step's acceleration
             X[0, i] = q[i] + h * v[i] + scale * qdd[i]
             X[1, i] = v[i] + h * qdd[i]
@@ -306,7 +296,11 @@ def attempt(problem, solver, scheme, settings, state, multipliers, clock, counts
         # increment test already accepts (the residual test then rarely fails)
         tangent = energy_conserving or (full or _stale(modified, kept_solves, clock, factor, h)
                                         ) and not (dq_norm <= tol * max(max_norm(X[0]), length))
-        if not _evaluate(problem, tangent, energy_conserving, h, X, lam, R, K, r, counts, work):
+        counts[0] += 1  # r = M q'' + R + C_q^T lambda and C at the iterate (X, lambda)
+        if tangent:
+            counts[1] += 1
+        if not (reduced_forces(forces, tangent, X[0], R, K, scratch) and (
+                not damped or add_damping(damping, tangent, X[1], h, R, K, damping_scratch))):
             if not have_last or backtracks == backtrack_limit:
                 return INADMISSIBLE
             backtracks += 1
@@ -314,6 +308,10 @@ def attempt(problem, solver, scheme, settings, state, multipliers, clock, counts
             _advance_unknowns(X, lam, X_last, lam_last, rates, scale, x)
             dq_norm = np.inf
             continue
+        _mass_product(indptr, indices, M, X[3], r)
+        r += R
+        if m:
+            _multiplier_forces(constraints, rows, columns, e, e_n, e_mid, C, J, lam, r)
         at_X = tangent  # whether K holds the tangent at X
         if tangent:
             factor[2] = 1
@@ -327,10 +325,14 @@ def attempt(problem, solver, scheme, settings, state, multipliers, clock, counts
             if not at_X and factor[2] == 0:  # no tangent in this run yet (a restart)
                 counts[0] += 1
                 counts[1] += 1
-                _forces(problem, True, X, h, R, K, work)
+                reduced_forces(forces, True, X[0], R, K, scratch)
+                if damped:
+                    add_damping(damping, True, X[1], h, R, K, damping_scratch)
                 at_X = True
             factor[2] = 1
-            residual_converged = r_norm <= _floor(problem, X, K, lam, work)  # the last tangent
+            # the last tangent's floor; R (not needed again at this iterate) as scratch
+            residual_converged = r_norm <= _floor(indptr, indices, M, K, X, rows, columns, J[1],
+                                                  lam, R)
         if residual_converged and dq_norm <= tol * max(max_norm(X[0]), length):
             return 0
         if iteration == max_iterations:
@@ -346,18 +348,19 @@ def attempt(problem, solver, scheme, settings, state, multipliers, clock, counts
             if not at_X:
                 counts[0] += 1
                 counts[1] += 1
-                _forces(problem, True, X, h, R, K, work)
-            M = problem[17]
+                reduced_forces(forces, True, X[0], R, K, scratch)
+                if damped:
+                    add_damping(damping, True, X[1], h, R, K, damping_scratch)
             for k in range(S.size):
                 S[k] = mass_factor * M[k] + scale * K[k]
             if m:  # the Hessian term at lambda
                 hessian = work[16]
-                constraint_hessian(problem[18], lam, hessian)
+                constraint_hessian(constraints, lam, hessian)
                 positions = problem[23]
                 for k in range(positions.size):
                     S[positions[k]] += hessian_factor * hessian[k]
-            if not energy_conserving and len(problem[25]) + len(problem[26]):
-                D = work[21]
+            if damped and not energy_conserving:
+                D = work[22]
                 for k in range(S.size):
                     S[k] += gamma * h * D[k]
             if m:  # [[..., C_q^T], [C_q, 0]]

@@ -108,6 +108,17 @@ def _empty_term(dtype):
             False, np.zeros((0, 0)), 0, np.zeros(9))
 
 
+def _damped_cable(cable, alpha):
+    """A damped cable's tuple (:func:`ancf_fem.kernels.system_forces.system_damping`) of its force
+    tuple: without the reference strain, thermal strain and reference curvature."""
+    return (*cable[:4], *cable[6:10], *cable[11:13], alpha)
+
+
+def _damped_term(term, voigt, alpha):
+    """A damped elastic term's tuple of its term tuple, with its law's Voigt matrix."""
+    return (*term[:8], voigt, alpha)
+
+
 def fingerprint(system):
     """What a compiled model takes from the system's mutable state: the versions of the bodies'
     thermal strains and the loads (the model is built again when it changes)."""
@@ -263,33 +274,33 @@ class _Families:
         #: (family code, number) -> (a body's name, or the batch's assembler) for messages
         self.labels = {}
 
-    def add_cable(self, assembler, offset, name):
+    def _cable(self, assembler, offset):
+        """The argument tuple of a cable whose coordinates start at ``offset``."""
         args = assembler.force_arguments(np.zeros(0), np.zeros(0), np.zeros(0))
+        return (np.ascontiguousarray(args[1] + offset, dtype=self.index_type),
+                args[3].astype(self.index_type), *args[4:15])
+
+    def add_cable(self, assembler, offset, name):
         code, family = ((PLANAR_CABLE, self.planar) if assembler.dim == 2
                         else (SPATIAL_CABLE, self.spatial))
         self.labels[(code, len(family))] = (name, None)
-        family.append((np.ascontiguousarray(args[1] + offset, dtype=self.index_type),
-                       args[3].astype(self.index_type), *args[4:15]))
+        family.append(self._cable(assembler, offset))
 
     def add_damping(self, component, offset):
         """A Kelvin-Voigt component on the body whose coordinates start at ``offset``."""
         assembler, alpha, index = component._assembler, component.alpha, self.index_type
         if isinstance(assembler, CableAssembler):
-            args = assembler.force_arguments(np.zeros(0), np.zeros(0), np.zeros(0))
             self.labels[(DAMPED_CABLE, len(self.damped_cables))] = (
                 f"the damped {type(component.body).__name__}", None)
-            self.damped_cables.append((np.ascontiguousarray(args[1] + offset, dtype=index),
-                                       args[3].astype(index), args[4], args[5], args[8], args[9],
-                                       args[10], args[11], args[13], args[14], alpha))
+            self.damped_cables.append(_damped_cable(self._cable(assembler, offset), alpha))
             return
         n_voigt = len(voigt_pairs(assembler.dim))
         for term in assembler.terms:  # a linear law's params are its Voigt matrix, row by row
-            dofs, offsets, dN, W, powers, lengths, x0, local, _, _, params = (
-                assembler.term_arguments(term))
-            self.damped_terms.append((np.ascontiguousarray(dofs + offset, dtype=index),
-                                      offsets.astype(index), dN, W, powers, lengths, x0, local,
-                                      np.ascontiguousarray(params).reshape(n_voigt, n_voigt),
-                                      alpha))
+            dofs, offsets, *rest = assembler.term_arguments(term)
+            entry = (np.ascontiguousarray(dofs + offset, dtype=index), offsets.astype(index),
+                     *rest)
+            self.damped_terms.append(_damped_term(entry, np.ascontiguousarray(
+                entry[10]).reshape(n_voigt, n_voigt), alpha))
 
     def add_continuum(self, assembler):
         for term in assembler.terms:
@@ -304,9 +315,8 @@ class _Families:
         cable, term = _empty_cable(index), _empty_term(index)
         return (_typed_list(self.planar, cable), _typed_list(self.spatial, cable),
                 _typed_list(self.continua, term),
-                _typed_list(self.damped_cables, (*cable[:4], *cable[6:8], *cable[8:10],
-                                                 *cable[11:13], 0.0)),
-                _typed_list(self.damped_terms, (*term[:8], np.zeros((0, 0)), 0.0)))
+                _typed_list(self.damped_cables, _damped_cable(cable, 0.0)),
+                _typed_list(self.damped_terms, _damped_term(term, np.zeros((0, 0)), 0.0)))
 
 
 class CompiledModel:
@@ -380,7 +390,13 @@ class CompiledModel:
             self.rheonomic(t, self._g, self._g_rate, self._f_ext)
 
     def problem(self):
-        """The ``problem`` tuple of :mod:`ancf_fem.kernels.time_loop`."""
+        """The ``problem`` tuple of :mod:`ancf_fem.kernels.time_loop`, by position: 0-2 the
+        bodies' typed lists; 3 the system tangent's indptr; 4-6 T (CSR), 7 g; 8-10 T^T, 11
+        f_ext; 12-14 the map P of the system tangent's values to T^T K T in the iteration
+        pattern; 15-17 that pattern (indptr, indices) and M's values in it; 18 the constraints
+        (:mod:`ancf_fem.kernels.constraints`), 19-20 the rows and columns of the C_q values,
+        21-22 their positions in the pattern (C_q, C_q^T), 23 those of the Hessian term; 24 g'.
+        The compiled loop appends the damped bodies' typed lists (:attr:`damped`) as 25-26."""
         return (*self.families, self.system_indptr, *self._T, self._g, *self._Tt, self._f_ext,
                 *self._P, self.indptr, self.indices, self.mass, *self._constraint_arrays,
                 self._g_rate)
@@ -397,8 +413,8 @@ class CompiledModel:
         empty but for the energy-conserving scheme), lambda and lambda_last (m), C (2, m)
         and the C_q values (2, values) at the iterate and where the multipliers act (the
         iterate; the energy-conserving scheme: the midpoint), the Hessian term's values,
-        the midpoint's coordinates (N), and for damping e' (N), the damping Jacobians in
-        the system's pattern (2 x its values) and D (pattern)."""
+        the midpoint's coordinates (N), and for damping e' and f_d (N), the damping
+        Jacobians in the system's pattern (2 x its values) and D (pattern)."""
         n, m, nnz, N = self.n, self.m, self.indices.size, self.n_full
         values = self.constraints.n_values
         damped = self.damping
@@ -407,7 +423,7 @@ class CompiledModel:
                 np.zeros(n + m), np.zeros(nnz), np.zeros(N if energy_conserving else 0),
                 np.zeros(m), np.zeros(m), np.zeros((2, m)), np.zeros((2, values)),
                 np.zeros(self.constraints.n_hessian), np.zeros(N if m or damped else 0),
-                np.zeros(N if damped else 0), *(np.zeros(self.n_values if damped else 0) for _ in range(2)),
+                *(np.zeros(N if damped else 0) for _ in range(2)), *(np.zeros(self.n_values if damped else 0) for _ in range(2)),
                 np.zeros(nnz if damped else 0))
 
     def describe(self, info):
