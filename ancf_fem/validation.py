@@ -84,3 +84,42 @@ def instance(name, value, kind, example):
     if not isinstance(value, kind):
         raise TypeError(f"{name}: expected {example}, got {type(value).__name__}")
     return value
+
+
+class CheckedFunction:
+    """A user's function of time whose every value is checked, naming it in the error.
+
+    ``function(t)`` must return a finite array of ``shape`` or, with
+    ``parts``, a tuple of that many (a value and its time derivatives);
+    otherwise ValueError says which function, what was expected and what
+    came back, instead of letting numpy broadcast a wrong shape.
+    """
+
+    def __init__(self, name, function, shape, parts=None):
+        if not callable(function):
+            raise TypeError(f"{name}: expected a function of t, got {type(function).__name__}")
+        self.name, self.function, self.parts = name, function, parts
+        self.shape = tuple(int(k) for k in shape)
+
+    def __call__(self, t):
+        value = self.function(t)
+        if self.parts is None:
+            return self._checked(value, "", t)
+        if not isinstance(value, (tuple, list)) or len(value) != self.parts:
+            raise ValueError(f"{self.name}: expected a function of t returning {self.parts} arrays "
+                             f"of shape {self.shape} (the value and its time derivatives), got "
+                             f"{type(value).__name__} {value!r} at t = {t!r}")
+        return tuple(self._checked(part, f" (part {k})", t) for k, part in enumerate(value))
+
+    def _checked(self, value, part, t):
+        try:
+            array = np.asarray(value, dtype=float)
+        except (TypeError, ValueError):
+            array = None
+        if array is None or array.shape != self.shape or not np.all(np.isfinite(array)):
+            got = (f"{type(value).__name__} {value!r}" if array is None else
+                   f"shape {array.shape}" + ("" if array.shape != self.shape else
+                                              " with non-finite entries"))
+            raise ValueError(f"{self.name}: expected a function of t returning a finite array of "
+                             f"shape {self.shape}{part}, got {got} at t = {t!r}")
+        return array

@@ -6,6 +6,7 @@ from skfem import MeshHex, MeshLine1
 
 from ancf_fem import Beam, Material, RectangularSection, straight_beam
 from ancf_fem.model.constraints import clamp, free_coordinates
+from ancf_fem.model.nonlinear_constraints import QuadraticConstraint
 from ancf_fem.model.rigid_body import RigidBody
 from ancf_fem.model.solid import SolidBody
 from ancf_fem.model.system import System
@@ -243,3 +244,58 @@ def test_solid_body_in_a_system():
     assert M.sum() == pytest.approx(3 * 2.0, rel=1e-12)
     assert system.gravity_force().sum() == pytest.approx(-9.81 * 2.0, rel=1e-12)
     np.testing.assert_allclose(solid.point_rows(3) @ solid.e0, mesh.p[:, 3], atol=1e-14)
+
+
+@pytest.mark.parametrize("length, error, fragment", [
+    (0.0, ValueError, "join them with spherical"), (-1.0, ValueError, "got -1.0"),
+    (np.nan, ValueError, "got nan"), ("1", TypeError, "length: expected a real number")])
+def test_distance_refuses_a_length_it_cannot_keep(length, error, fragment):
+    ball = RigidBody(1.0, 0.01 * np.eye(3), position=(1.0, 0.0, 0.0))
+    system = System()
+    system.add(ball)
+    with pytest.raises(error, match=fragment):
+        system.distance((ball, (0.0, 0.0, 0.0)), (0.0, 0.0, 0.0), length=length)
+    with pytest.raises(ValueError, match="join them with spherical"):  # the reference distance
+        system.distance((ball, (0.0, 0.0, 0.0)), (1.0, 0.0, 0.0))
+
+
+def test_a_row_with_a_zero_gradient_that_is_not_identically_zero_is_refused():
+    """|r|^2 = 0 at r = 0: the gradient 2 r vanishes there but the row varies with r, so it is
+    not dropped as trivial (its multiplier would be undetermined) but refused."""
+    ball = RigidBody(1.0, 0.01 * np.eye(3))
+    system = System()
+    system.add(ball)
+    H = np.zeros((1, 12, 12))
+    H[0, :3, :3] = 2 * np.eye(3)
+    system.add_constraint(QuadraticConstraint(np.arange(12), H, np.zeros((1, 12)), [0.0],
+                                              name="collapsed"))
+    with pytest.raises(ValueError, match=r"row 0 of 'collapsed' .* zero gradient"):
+        system.reduce()
+
+
+def test_user_functions_of_time_are_checked_and_named():
+    """A load, a motion or an angle of the wrong shape is refused when it is evaluated, naming
+    the function, instead of being broadcast over the coordinates."""
+    b = beam()
+    system = System()
+    system.add(b)
+    system.clamp(b, 0)
+    system.add_load(lambda t: 1.0)  # a scalar: numpy would add it to every coordinate
+    with pytest.raises(ValueError, match=r"load 0: expected a function of t returning a finite "
+                                         r"array of shape \(60,\), got shape \(\) at t = 0.0"):
+        reduced = system.reduce()
+        reduced.forces(reduced.q0, np.zeros(reduced.n_coordinates), 0.0)
+    with pytest.raises(ValueError, match="load: expected a finite vector"):
+        system.add_load(np.full(system.n_coordinates, np.nan))
+    with pytest.raises(TypeError, match="motion: expected a function of t"):
+        System().prescribe(b, [0], (1.0, 0.0, 0.0))
+    driven = System()
+    driven.add(b)
+    driven.prescribe(b, [0, 1], lambda t: (np.zeros(2), np.zeros(2)), name="two parts")
+    with pytest.raises(ValueError, match="motion: expected a function of t returning 3 arrays"):
+        driven.reduce()
+    spun = System()
+    spun.add(b)
+    spun.prescribed_rotation(b, 0, lambda t: (np.zeros(2), 0.0, 0.0))
+    with pytest.raises(ValueError, match=r"angle: .* shape \(\) \(part 0\), got shape \(2,\)"):
+        spun.reduce()

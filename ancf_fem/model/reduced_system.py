@@ -21,7 +21,7 @@ from .compiled_model import compiled_model, fingerprint
 from .congruence import Congruence
 from .constraint_blocks import ConstraintBlocks
 from .linear_constraints import RANK_TOL, LinearConstraint, eliminate
-from .nonlinear_constraints import LinearRows
+from .nonlinear_constraints import LinearRows, QuadraticConstraint
 
 #: Residual below which a constraint row counts as satisfied (relative to the coordinates).
 CONSISTENCY_TOL = 1e-10
@@ -317,8 +317,14 @@ class ReducedSystem:
     # Preprocessing -------------------------------------------------------------------------
 
     def _prune(self, kept):
-        """Keep the rows of ``kept`` that are neither trivial (C_q = 0) nor duplicated at t0.
+        """Keep the rows of ``kept`` that are neither trivial nor duplicated at t0.
 
+        A row is trivial when it holds identically in q: its reduced gradient
+        C_q vanishes at t0 and so does its reduced Hessian (a linear row, or a
+        quadratic one whose coordinates the elimination fixes, such as the
+        orthonormality of a clamped column). A row with C_q = 0 at t0 that is
+        not identically satisfied (a distance of zero length, a user
+        constraint) would leave its multiplier undetermined: ValueError.
         Sets ``self._rows`` (constraint, row mask) and returns the dropped rows
         as (name, row, why). The rows were checked to hold at t0 before.
         """
@@ -332,6 +338,15 @@ class ReducedSystem:
                                     shape=(J.shape[0], e0.size)) @ self.T
             norms = np.sqrt(np.asarray(reduced.multiply(reduced).sum(axis=1))).ravel()
             trivial = norms <= RANK_TOL * max(np.abs(J).max(), 1.0)
+            undetermined = np.flatnonzero(trivial & ~self._identically_satisfied(constraint))
+            if undetermined.size:
+                raise ValueError(
+                    f"constraints: expected each row kept with a multiplier to have a nonzero "
+                    f"gradient at t0 or to hold identically, got row {undetermined[0]} of "
+                    f"{constraint.name!r} "
+                    f"({constraint.kind}) with a zero gradient that varies with the coordinates: "
+                    "its multiplier would be undetermined (a distance of zero length: join the "
+                    "points with spherical(a, b) instead)")
             mask[trivial] = False
             dropped += [(constraint.name, int(k), "trivial") for k in np.flatnonzero(trivial)]
         _, C_q = self._evaluate(e0, self.t0)
@@ -349,6 +364,17 @@ class ReducedSystem:
                         dropped.append((constraint.name, int(k), "duplicated"))
                     position += 1
         return dropped
+
+    def _identically_satisfied(self, constraint):
+        """Per row of ``constraint``: whether its reduced Hessian T^T H_k T vanishes (always for
+        linear rows; never known for a user's nonlinear constraint)."""
+        if isinstance(constraint, LinearRows):
+            return np.ones(constraint.n_equations, dtype=bool)
+        if not isinstance(constraint, QuadraticConstraint):
+            return np.zeros(constraint.n_equations, dtype=bool)
+        T = self.T[constraint.indices].toarray()
+        return np.array([np.abs(T.T @ H @ T).max(initial=0.0)
+                         <= RANK_TOL * max(np.abs(H).max(), 1.0) for H in constraint.H])
 
     def _report(self, dropped):
         """Coordinate counts before and after elimination, and the rows per constraint kind."""

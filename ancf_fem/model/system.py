@@ -19,7 +19,7 @@ e.g. :class:`~ancf_fem.model.damping.KelvinVoigt`) act on one body each.
 import numpy as np
 import scipy.sparse as sp
 
-from ..validation import float_array, vector, vector3
+from ..validation import CheckedFunction, float_array, real, vector, vector3
 from .constraints import clamp as clamp_dofs
 from .constraints import clamp_position as clamp_position_dofs
 from .linear_constraints import Constant, LinearConstraint
@@ -185,11 +185,17 @@ class System:
         return self._assembly().strain_energy(e)
 
     def add_load(self, load):
-        """A generalized force: a vector (N,) or a function of time returning one."""
-        if not callable(load):
+        """A generalized force: a finite vector (N,) or a function of time returning one (its
+        every value checked: :class:`~ancf_fem.validation.CheckedFunction`)."""
+        shape = (self.n_coordinates,)
+        if callable(load):
+            load = CheckedFunction(f"load {len(self.loads)}", load, shape)
+        else:
             load = float_array("load", load)
-            if load.shape != (self.n_coordinates,):
-                raise ValueError(f"load: expected shape ({self.n_coordinates},), got {load.shape}")
+            if load.shape != shape or not np.all(np.isfinite(load)):
+                raise ValueError(f"load: expected a finite vector of shape {shape}, got shape "
+                                 f"{load.shape}" + ("" if load.shape != shape else
+                                                    " with non-finite entries"))
         self.loads.append(load)
 
     # Constraints -------------------------------------------------------------------------
@@ -280,13 +286,16 @@ class System:
         return self._joint("rigid connection", a, b, parts, None, name, eliminate)
 
     def prescribe(self, body, dofs, motion, name=None, eliminate=True, kind="prescribed"):
-        """Prescribed coordinates: e[dofs](t) = x(t), with ``motion(t) -> (x, x', x'')``."""
+        """Prescribed coordinates: e[dofs](t) = x(t), with ``motion(t) -> (x, x', x'')``, three
+        finite arrays of the shape of ``dofs`` (checked at every call)."""
         dofs = np.asarray(dofs, dtype=np.intp)
         if dofs.ndim != 1 or dofs.size == 0 or dofs.min() < 0 or dofs.max() >= body.n_dofs:
             raise ValueError(f"dofs: expected a non-empty 1D array of indices in "
                              f"[0, {body.n_dofs}), got {dofs!r}")
         rows = sp.csr_matrix((np.ones(dofs.size), (np.arange(dofs.size), dofs)),
                              shape=(dofs.size, body.n_dofs))
+        if not isinstance(motion, Constant):  # a constant is checked (and recognized as steady)
+            motion = CheckedFunction("motion", motion, (dofs.size,), parts=3)
         return self._add_linear(kind, name, self._global(body, rows), motion, eliminate)
 
     def prescribed_rotation(self, body, node, angle, axis=(0.0, 0.0, 1.0), centre=(0.0, 0.0, 0.0),
@@ -311,6 +320,8 @@ class System:
             dofs = clamp_dofs(body, node)
         reference = body.e0[dofs].reshape(4, 3) - np.vstack([centre, np.zeros((3, 3))])
 
+        angle = CheckedFunction("angle", angle, (), parts=3)
+
         def motion(t):
             theta, rate, acceleration = angle(t)
             R, W = _rotation(axis, theta)
@@ -325,7 +336,10 @@ class System:
     def distance(self, a, b, length=None, name=None):
         """|r_a - r_b|^2 = length^2 with multipliers (default: the reference distance).
 
-        ``b`` is a point (body, point) or a position in space.
+        ``b`` is a point (body, point) or a position in space. ``length`` must
+        be finite and > 0: at zero distance the squared form has a zero
+        gradient, so its multiplier is undetermined (ValueError; join the
+        points with :meth:`spherical`).
         """
         rows = self._rows(a, [("point_rows", ())])
         if _is_point(b):
@@ -336,6 +350,11 @@ class System:
         D = rows[:, indices].toarray()  # r_a - r_b = D x - ground
         if length is None:
             length = float(np.linalg.norm(D @ self.e0[indices] - ground))
+        length = real("length", length)
+        if not (np.isfinite(length) and length > 0):
+            raise ValueError(f"length: expected a finite distance > 0, got {length!r}" + (
+                " (the points coincide: join them with spherical(a, b), whose rows are linear)"
+                if length == 0 else ""))
         # |D x - p|^2 - L^2 = x^T (D^T D) x - 2 p^T D x + |p|^2 - L^2
         H = (2 * D.T @ D)[None]
         constraint = QuadraticConstraint(indices, H, (-2 * ground @ D)[None],
