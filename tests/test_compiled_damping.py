@@ -66,3 +66,13 @@ def test_a_damping_component_of_the_users_own_runs_in_python():
     assert model is None and "Viscous has no compiled kernel" in why
     result = integrate(reduced, *reduced.initial_state(), 4e-3, 2e-3, progress=False)
     assert result.loop == "python" and result.success
+
+
+def test_damping_added_after_a_run_is_taken():
+    reduced = cable_pendulum()
+    q0, v0 = reduced.initial_state()
+    undamped = integrate(reduced, q0, v0, 0.02, 2e-3, progress=False)
+    damped(reduced)  # the compiled model is built again
+    compiled, python = both_loops(reduced, t_end=0.02, h=2e-3)
+    assert_same_run(compiled, python)
+    assert np.abs(compiled.q[-1] - undamped.q[-1]).max() > 1e-8

@@ -261,3 +261,28 @@ def test_rheonomic_drive_with_multipliers_converges_to_the_eliminated_drive():
         differences.append(np.abs(final[True] - final[False]).max())
     orders = np.log2(np.array(differences[:-1]) / differences[1:])
     assert np.all(np.abs(orders - 2) < 0.2) and differences[-1] < 1e-7, (differences, orders)
+
+
+def test_a_reduced_system_follows_gravity_and_refuses_a_changed_structure():
+    """Gravity assigned after reduce() is seen by the reduced system (forces, energies, the
+    compiled model); a joint added after it makes the reduced system refuse to run."""
+    body, reduced = rigid_pendulum(eliminate=True)
+    q0, v0 = reduced.initial_state()
+    first = run(reduced, 0.02, 2e-3)
+    reduced.system.gravity = (0.0, -2 * G, 0.0)
+    second = run(reduced, 0.02, 2e-3)
+    assert first.loop == second.loop == "compiled"
+    # from rest, the pendulum's angle grows as g t^2 at first: twice the gravity, twice the drop
+    drop = [reduced.coordinates(r.q[-1], 0.02)[4] for r in (first, second)]
+    assert drop[1] == pytest.approx(2 * drop[0], rel=0.02)
+    # m g y_c: twice the gravity times twice the drop (the energies take the new gravity too)
+    assert second.energies["gravitational"][-1] == pytest.approx(
+        4 * first.energies["gravitational"][-1], rel=0.04)
+    with pytest.raises(ValueError, match="gravity: expected shape"):
+        reduced.system.gravity = (0.0, 1.0)
+    with pytest.raises(ValueError, match="read-only"):
+        reduced.system.gravity[1] = 0.0
+    reduced.system.fix(body, [0], name="late")
+    with pytest.raises(RuntimeError, match=r"added to or removed from the system after "
+                                           r"reduce\(\).*call system.reduce\(\) again"):
+        run(reduced, 0.02, 2e-3)

@@ -121,13 +121,15 @@ def _damped_term(term, voigt, alpha):
 
 def fingerprint(system):
     """What a compiled model takes from the system's mutable state: the versions of the bodies'
-    thermal strains and the loads (the model is built again when it changes)."""
+    thermal strains, the loads, gravity and the damping components (the model is built again
+    when one changes)."""
     thermal = []
     for body in system.bodies:
         assembler = getattr(body, "assembler", None)
         thermal.append(id(assembler.thermal_strain) if isinstance(assembler, CableAssembler)
                        else getattr(assembler, "version", None))
-    return tuple(thermal), tuple(id(load) for load in system.loads)
+    return (tuple(thermal), tuple(id(load) for load in system.loads), tuple(system.gravity),
+            tuple(id(component) for component in system.damping))
 
 
 def compiled_model(reduced):

@@ -42,6 +42,7 @@ class ReducedSystem:
         if not system.bodies:
             raise ValueError("system: expected at least one body, got none")
         self.system, self.t0 = system, float(t0)
+        self._structure = system.structure()
         e0 = system.e0
         self.elimination = eliminate([c for c in system.linear if c.eliminate],
                                      system.n_coordinates, self.t0)
@@ -53,7 +54,6 @@ class ReducedSystem:
         self._mass = (self._Tt @ self._M @ self.T).tocsr()
         # T^T A T of the tangent, damping and energy-conserving tangent
         self._tangent, self._damping, self._discrete = (Congruence(self.T) for _ in range(3))
-        self._gravity = system.gravity_force()
         self._compiled = None  # (CompiledModel or None, reason), built on demand
         self.n_coordinates = self.T.shape[1]
         self.q0 = e0[self.elimination.independent]
@@ -68,6 +68,14 @@ class ReducedSystem:
             self.kept_rows, self.T, [not isinstance(c, LinearRows) for c, _ in self.kept_rows])
         self._no_constraints = (np.zeros(0), sp.csr_matrix((0, self.n_coordinates)))
         self.report = self._report(dropped)
+
+    def _check_current(self):
+        """Raise RuntimeError if the system has gained or lost a body or constraint since this
+        reduced system was built (its T, g and kept rows would be those of another model)."""
+        if self.system.structure() != self._structure:
+            raise RuntimeError("system: a body or constraint was added to or removed from the "
+                               "system after reduce(); this reduced system describes the model "
+                               "before it: call system.reduce() again")
 
     # Coordinates -------------------------------------------------------------------------
 
@@ -85,6 +93,7 @@ class ReducedSystem:
         Both must satisfy the eliminated constraints at ``t`` (default t0),
         A e = b(t) and A e' = b'(t); otherwise ValueError names the constraint.
         """
+        self._check_current()
         t = self.t0 if t is None else float(t)
         e = self.system.e0 if e is None else np.asarray(e, dtype=float)
         edot = np.zeros_like(e) if edot is None else np.asarray(edot, dtype=float)
@@ -108,6 +117,7 @@ class ReducedSystem:
         its position Jacobian K and D = T^T (d f_d / d e') T. The reduced
         matrices keep a fixed pattern (:class:`Congruence`).
         """
+        self._check_current()
         g, g1, g2 = self.elimination.particular(t)
         e = self.T @ q + g
         f_int, K = self.system.internal_force_and_tangent(e)
@@ -122,6 +132,7 @@ class ReducedSystem:
 
     def residual(self, q, v, t):
         """R of :meth:`forces` without the tangents (for the explicit integrators)."""
+        self._check_current()
         e = self.coordinates(q, t)
         residual = (self.system.internal_force(e) - self.system.external_force(t)
                     + self._M @ self.elimination.particular(t)[2])
@@ -152,6 +163,7 @@ class ReducedSystem:
         (gravity) plus the energy h e'_m . f_d(e_m, e'_m) >= 0 dissipated in
         the step.
         """
+        self._check_current()
         h = t - t_previous
         e_previous, e = self.coordinates(q_previous, t_previous), self.coordinates(q, t)
         f, K = self.system.discrete_gradient_force_and_tangent(e_previous, e)
@@ -193,6 +205,7 @@ class ReducedSystem:
 
     def constraints(self, q, t):
         """(C, C_q) of the kept rows at (q, t); C_q in a fixed pattern (:class:`ConstraintBlocks`)."""
+        self._check_current()
         if not self.n_constraints:
             return self._no_constraints
         e = self.coordinates(q, t)
@@ -237,7 +250,7 @@ class ReducedSystem:
         """Kinetic e'^T M e' / 2, gravitational -Q_g . e (zero at e = 0) and strain energy."""
         e, edot = self.coordinates(q, t), self.velocities(v, t)
         return {"kinetic": 0.5 * edot @ (self._M @ edot),
-                "gravitational": -self._gravity @ e,
+                "gravitational": -self.system.gravity_force() @ e,
                 "strain": self.system.strain_energy(e)}
 
     def compiled_model(self):
@@ -247,6 +260,7 @@ class ReducedSystem:
         the bodies' thermal strains and the system's loads stay those it was
         built with, built again otherwise.
         """
+        self._check_current()
         if self._compiled is None or self._compiled[0] != fingerprint(self.system):
             self._compiled = (fingerprint(self.system), compiled_model(self))
         return self._compiled[1]
@@ -259,6 +273,7 @@ class ReducedSystem:
         The loads are taken at ``t`` (default t0). Constraints kept with
         multipliers have no place in the static solver: they raise.
         """
+        self._check_current()
         if self.n_constraints:
             raise ValueError("system: the static solver needs every constraint eliminated, got "
                              f"{self.n_constraints} rows kept with multipliers")

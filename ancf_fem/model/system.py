@@ -43,16 +43,37 @@ def _rotation(axis, angle):
 class System:
     """Bodies, loads and constraints of a multibody model.
 
-    ``gravity`` is the uniform acceleration acting on every body.
+    ``gravity`` is the uniform acceleration acting on every body (it can be
+    assigned at any time). A :class:`~ancf_fem.model.reduced_system.ReducedSystem`
+    follows the loads, gravity, damping and temperatures of its system; the
+    bodies and constraints are those of :meth:`reduce`, and a reduced system
+    whose system has gained or lost one since refuses to run
+    (:meth:`structure`).
     """
 
     def __init__(self, gravity=(0.0, 0.0, 0.0)):
-        self.gravity = vector3("gravity", gravity)
+        self._gravity_force = None
+        self.gravity = gravity
         self.bodies, self._offsets = [], [0]
         self.linear, self.nonlinear, self.loads = [], [], []
         self.damping = []
-        self._gravity_force = None
         self._system_assembly = None
+
+    @property
+    def gravity(self):
+        """The uniform acceleration (3,) acting on every body (read-only array)."""
+        return self._gravity
+
+    @gravity.setter
+    def gravity(self, value):
+        self._gravity = vector3("gravity", value)
+        self._gravity.flags.writeable = False
+        self._gravity_force = None
+
+    def structure(self):
+        """What a reduced system is built from: the bodies and the constraints (their identities)."""
+        return (tuple(id(b) for b in self.bodies), tuple(id(c) for c in self.linear),
+                tuple(id(c) for c in self.nonlinear))
 
     # Bodies and coordinates -------------------------------------------------------------
 
