@@ -51,6 +51,28 @@ def positive_int(name, value, minimum=1):
     return value
 
 
+def index_array(name, value, size, unique=True):
+    """Return ``value`` as a non-empty 1D int array of indices in [0, ``size``).
+
+    Integers only: floats (which numpy would truncate) and booleans (a mask
+    is not a list of indices) raise TypeError; ``unique`` refuses repeats.
+    """
+    array = np.asarray(value)
+    if array.ndim != 1 or array.size == 0:
+        raise ValueError(f"{name}: expected a non-empty 1D array of indices, got shape "
+                         f"{array.shape}")
+    if array.dtype == bool or not np.issubdtype(array.dtype, np.integer):
+        raise TypeError(f"{name}: expected integer indices, got dtype {array.dtype} "
+                        f"({array[:4].tolist()}{'...' if array.size > 4 else ''})")
+    if array.min() < 0 or array.max() >= size:
+        raise ValueError(f"{name}: expected indices in [0, {size}), got values in "
+                         f"[{array.min()}, {array.max()}]")
+    if unique and np.unique(array).size != array.size:
+        raise ValueError(f"{name}: expected unique indices, got "
+                         f"{array.size - np.unique(array).size} duplicate(s)")
+    return array.astype(np.intp)
+
+
 def float_array(name, value):
     """Return ``value`` as a new float array; raise TypeError if it is not numeric."""
     if value is None or isinstance(value, (str, bytes, dict)):

@@ -94,7 +94,7 @@ def cable_coordinates(mesh, centreline):
         raise ValueError("centreline: expected finite r and r_x, got non-finite entries")
     stretch = np.linalg.norm(tangent, axis=0)
     worst = int(np.argmax(abs(stretch - 1)))
-    if abs(stretch[worst] - 1) > UNIT_TANGENT_TOLERANCE:
+    if not abs(stretch[worst] - 1) <= UNIT_TANGENT_TOLERANCE:  # NaN-safe
         raise ValueError("centreline: expected unit tangents r_x (x is the arc length), got "
                          f"|r_x| = {float(stretch[worst])!r} at node {worst} (x = {x[worst]:g})")
     return np.stack([position.T, tangent.T], axis=1).ravel()

@@ -150,7 +150,7 @@ class Cable(ANCFBody):
         """Unit nodal tangents r_x: the mesh coordinate is the arc length."""
         lengths = np.linalg.norm(self._e0.reshape(self.n_nodes, 2, self.dim)[:, 1], axis=1)
         node = int(np.argmax(np.abs(lengths - 1)))
-        if abs(lengths[node] - 1) > TANGENT_TOLERANCE:
+        if not abs(lengths[node] - 1) <= TANGENT_TOLERANCE:  # NaN-safe
             raise ValueError(f"e0: expected unit tangents r_x at every node (the mesh coordinate "
                              f"is the arc length), got |r_x| = {lengths[node]:.6g} at node {node}")
 

@@ -175,7 +175,7 @@ class ContinuumBeam(ANCFBody):
         """
         lengths = np.linalg.norm(
             self._e0.reshape(-1, len(self.nodal_vectors), self.dim)[:, 1:], axis=-1)
-        bad = np.abs(lengths - 1) > GRADIENT_TOLERANCE
+        bad = ~(np.abs(lengths - 1) <= GRADIENT_TOLERANCE)  # NaN-safe
         if np.any(bad):
             point, j = np.argwhere(bad)[0]
             raise ValueError(

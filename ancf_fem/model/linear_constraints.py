@@ -153,7 +153,7 @@ def eliminate(constraints, n_coordinates, t0=0.0):
         b0 = np.concatenate([c.rhs(t0)[0] for c in constraints])
         scale = max(np.abs(b0).max(initial=0.0), 1.0)
         names = ", ".join(_names(constraints, rows))
-        if np.abs(null.T @ b0).max() > 1e-10 * scale:
+        if not np.abs(null.T @ b0).max() <= 1e-10 * scale:  # NaN-safe
             raise ValueError(f"constraints: expected compatible linear constraints, got "
                              f"contradictory ones (0 = c, c != 0): {names}")
         raise ValueError(f"constraints: expected independent linear constraints, got redundant "

@@ -98,9 +98,11 @@ class ReducedSystem:
         e = self.system.e0 if e is None else np.asarray(e, dtype=float)
         edot = np.zeros_like(e) if edot is None else np.asarray(edot, dtype=float)
         for name, value in (("e", e), ("edot", edot)):
-            if value.shape != (self.system.n_coordinates,):
-                raise ValueError(f"{name}: expected shape ({self.system.n_coordinates},), "
-                                 f"got {value.shape}")
+            if value.shape != (self.system.n_coordinates,) or not np.all(np.isfinite(value)):
+                raise ValueError(f"{name}: expected a finite vector of shape "
+                                 f"({self.system.n_coordinates},), got shape {value.shape}" + (
+                                     "" if value.shape != (self.system.n_coordinates,) else
+                                     " with non-finite entries"))
         _check_satisfied(self.elimination.constraints, e, t)
         _check_satisfied(self.elimination.constraints, edot, t, level=1, name="edot")
         return e[self.elimination.independent].copy(), edot[self.elimination.independent].copy()
@@ -420,7 +422,7 @@ def _check_satisfied(constraints, e, t, level=0, name="e"):
             value = constraint.residual(e[constraint.indices], t)
         else:
             continue
-        if np.abs(value).max(initial=0.0) > CONSISTENCY_TOL * scale:
+        if not np.abs(value).max(initial=0.0) <= CONSISTENCY_TOL * scale:  # NaN-safe
             what = "positions" if level == 0 else "velocities"
             raise ValueError(f"{name}: expected initial {what} that satisfy the constraint "
                              f"{constraint.name!r}, got a residual of "

@@ -19,7 +19,7 @@ e.g. :class:`~ancf_fem.model.damping.KelvinVoigt`) act on one body each.
 import numpy as np
 import scipy.sparse as sp
 
-from ..validation import CheckedFunction, float_array, real, vector, vector3
+from ..validation import CheckedFunction, float_array, index_array, real, vector, vector3
 from .constraints import clamp as clamp_dofs
 from .constraints import clamp_position as clamp_position_dofs
 from .linear_constraints import Constant, LinearConstraint
@@ -258,7 +258,8 @@ class System:
 
     def fix(self, body, dofs, name=None, eliminate=True, kind="fixed"):
         """Fix the body's coordinates ``dofs`` (local indices) at their reference values."""
-        return self.prescribe(body, dofs, Constant(body.e0[np.asarray(dofs, dtype=np.intp)]),
+        dofs = index_array("dofs", dofs, body.n_dofs)
+        return self.prescribe(body, dofs, Constant(body.e0[dofs]),
                               name, eliminate, kind)
 
     def clamp(self, beam, node=None, *, at=None, name=None, eliminate=True):
@@ -309,10 +310,7 @@ class System:
     def prescribe(self, body, dofs, motion, name=None, eliminate=True, kind="prescribed"):
         """Prescribed coordinates: e[dofs](t) = x(t), with ``motion(t) -> (x, x', x'')``, three
         finite arrays of the shape of ``dofs`` (checked at every call)."""
-        dofs = np.asarray(dofs, dtype=np.intp)
-        if dofs.ndim != 1 or dofs.size == 0 or dofs.min() < 0 or dofs.max() >= body.n_dofs:
-            raise ValueError(f"dofs: expected a non-empty 1D array of indices in "
-                             f"[0, {body.n_dofs}), got {dofs!r}")
+        dofs = index_array("dofs", dofs, body.n_dofs)
         rows = sp.csr_matrix((np.ones(dofs.size), (np.arange(dofs.size), dofs)),
                              shape=(dofs.size, body.n_dofs))
         if not isinstance(motion, Constant):  # a constant is checked (and recognized as steady)

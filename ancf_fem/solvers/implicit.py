@@ -85,7 +85,7 @@ def _start(calls: Calls, M, q0, v0, t0: float, span: float) -> tuple[State, Scal
     C_t, gamma = calls.rates(q0, v0, t0)
     length = norm(q0) or span * norm(v0) or 1.0
     jacobian = matrix_norm(C_q)
-    if norm(C) > CONSISTENCY_TOL * jacobian * length:
+    if not norm(C) <= CONSISTENCY_TOL * jacobian * length:  # NaN-safe
         raise ValueError(f"q0: expected coordinates that satisfy the constraints, got max |C| = "
                          f"{norm(C):.3e} > {CONSISTENCY_TOL:g} ||C_q|| L = "
                          f"{CONSISTENCY_TOL * jacobian * length:.3e}")

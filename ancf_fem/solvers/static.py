@@ -23,7 +23,7 @@ from ..errors import (ConvergenceError, InadmissibleStateError, UnconstrainedMod
                      UnstableEquilibriumError)
 from ..stability import Inertia, inertia, zero_modes
 from ..threads import with_blas_thread_policy
-from ..validation import number_in, positive_int, vector
+from ..validation import index_array, number_in, positive_int, vector
 from .sparse_lu import OrderedLU
 from .timing import Stopwatch
 
@@ -275,22 +275,6 @@ def _norm(v: np.ndarray) -> float:
         return float(np.linalg.norm(v))
 
 
-def _free_indices(free, n: int) -> np.ndarray:
-    """Validate the free DOF indices: non-empty, integer, unique, in range."""
-    idx = np.asarray(free)
-    if idx.ndim != 1 or idx.size == 0:
-        raise ValueError(f"free: expected a non-empty 1D index array, got shape {idx.shape}")
-    if not np.issubdtype(idx.dtype, np.integer):
-        raise TypeError(f"free: expected integer indices, got dtype {idx.dtype}")
-    if idx.min() < 0 or idx.max() >= n:
-        raise ValueError(f"free: expected indices in [0, {n}), "
-                         f"got values in [{idx.min()}, {idx.max()}]")
-    if np.unique(idx).size != idx.size:
-        raise ValueError(f"free: expected unique indices, got {idx.size - np.unique(idx).size} "
-                         "duplicate(s)")
-    return idx.astype(np.intp)
-
-
 def _growth(iterations: int, desired_iterations: int, max_growth: float) -> float:
     """Growth factor ``clip(desired_iterations / iterations, 1, max_growth)`` of an accepted step."""
     return min(max(desired_iterations / iterations, 1.0), max_growth)
@@ -481,7 +465,7 @@ def solve_static(assemble: Assemble, e_start, free, f_ext, *,
     body_method, assemble = assemble, stopwatch.wrap("assembly", assemble)
     e0 = vector("e_start", e_start)
     n = e0.size
-    free_idx = _free_indices(free, n)
+    free_idx = index_array("free", free, n)
     f_ext_free = vector("f_ext", f_ext, n)[free_idx]
     initial_step = number_in("initial_step", initial_step, 0.0, 1.0)
     min_step = number_in("min_step", min_step, 0.0, initial_step)

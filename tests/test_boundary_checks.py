@@ -1,0 +1,94 @@
+"""Bad input at the public boundary: each raises a clear error that names the argument.
+
+A table of (entry point, bad call, exception type, fragment of its message), by entry point,
+for the classes of issue 18 covered so far: indices that are not integers (numpy would
+truncate floats and read booleans as 0 and 1), non-finite values that comparisons written as
+``x > tol`` let pass, lengths a constraint cannot keep, and user functions of time of the
+wrong shape.
+"""
+
+import numpy as np
+import pytest
+from skfem import MeshLine1
+
+from ancf_fem import Beam, Material, RectangularSection, System, straight_beam
+from ancf_fem.model.rigid_body import RigidBody
+from ancf_fem.solvers.static import solve_static
+
+
+def beam_system():
+    mesh = MeshLine1.init_tensor(np.linspace(0.0, 1.0, 3))
+    system = System(gravity=(0.0, -9.81, 0.0))
+    body = system.add(Beam(mesh, straight_beam(mesh), RectangularSection(0.02, 0.02),
+                           Material(1e7, 0.3, 1e3)))
+    return system, body
+
+
+def ball_system():
+    system = System(gravity=(0.0, -9.81, 0.0))
+    ball = system.add(RigidBody(1.0, 0.01 * np.eye(3), position=(1.0, 0.0, 0.0)))
+    return system, ball
+
+
+def nan_initial_state():
+    system, body = beam_system()
+    system.clamp(body, 0)
+    e = system.e0.copy()
+    e[-1] = np.nan
+    system.reduce().initial_state(e)
+
+
+def static_float_free():
+    system, body = beam_system()
+    reduced = system.reduce()
+    assemble, q0, _, f_ext = reduced.static_problem()
+    solve_static(assemble, q0, np.arange(6) + 0.0, f_ext)
+
+
+def nan_motion():
+    system, body = beam_system()
+    system.prescribe(body, [0], lambda t: (np.array([np.nan]), np.zeros(1), np.zeros(1)))
+    system.reduce()
+
+
+def fix_with(dofs):
+    system, body = beam_system()
+    system.fix(body, dofs)
+
+
+def prescribe_with(dofs):
+    """A motion of one coordinate for ``dofs``; evaluated by reduce()."""
+    system, body = beam_system()
+    system.prescribe(body, dofs, lambda t: (np.zeros(1), np.zeros(1), np.zeros(1)))
+    system.reduce()
+
+
+def distance_with(length):
+    system, ball = ball_system()
+    system.distance((ball, (0.0, 0.0, 0.0)), (0.0, 0.0, 0.0), length=length)
+
+
+BAD_CALLS = [
+    ("fix", lambda: fix_with([0.0, 1.0]), TypeError, "dofs: expected integer indices"),
+    ("fix", lambda: fix_with([True, False]), TypeError, "dofs: expected integer indices"),
+    ("fix", lambda: fix_with([0, 0]), ValueError, "dofs: expected unique indices"),
+    ("fix", lambda: fix_with([99]), ValueError, r"dofs: expected indices in \[0, 36\)"),
+    ("prescribe", lambda: prescribe_with(np.array([1.5])), TypeError,
+     "dofs: expected integer indices"),
+    ("prescribe", lambda: prescribe_with([0, 1]), ValueError,
+     r"motion: expected a function of t returning a finite array of shape \(2,\)"),
+    ("solve_static", static_float_free, TypeError, "free: expected integer indices"),
+    ("initial_state", nan_initial_state, ValueError, "e: expected a finite vector"),
+    ("prescribe", nan_motion, ValueError, r"motion: .* got shape \(1,\) with non-finite entries"),
+    ("distance", lambda: distance_with(0.0), ValueError, "join them with spherical"),
+    ("distance", lambda: distance_with(np.nan), ValueError, "length: expected a finite distance"),
+    ("add_load", lambda: beam_system()[0].add_load(np.full(36, np.inf)), ValueError,
+     "load: expected a finite vector"),
+]
+
+
+@pytest.mark.parametrize("entry, call, error, fragment", BAD_CALLS,
+                         ids=[f"{entry}: {fragment[:30]}" for entry, _, _, fragment in BAD_CALLS])
+def test_bad_input_raises_a_clear_error(entry, call, error, fragment):
+    with pytest.raises(error, match=fragment):
+        call()
