@@ -21,6 +21,7 @@ from ancf_fem.elements import cable_coordinates
 from ancf_fem.model.cable import Cable
 from ancf_fem.model.solid import SolidBody
 from ancf_fem.solvers import EnergyConserving, Scheme, integrate
+from ancf_fem.solvers.dynamics_result import Checkpoint
 from dynamics_problems import Pendulum
 
 SECTION = RectangularSection(height=0.02, width=0.01)
@@ -271,3 +272,35 @@ def test_a_temperature_change_after_a_run_is_taken():
     compiled, python = both_loops(reduced, t_end=4e-3, h=2e-3)
     assert_same_run(compiled, python)
     assert np.abs(compiled.q[-1] - cold.q[-1]).max() > 1e-6  # the heated cable moved otherwise
+
+
+@pytest.mark.parametrize("loop", ["compiled", "python"])
+@pytest.mark.parametrize("stop", [RuntimeError, KeyboardInterrupt])
+def test_a_run_stopped_by_an_exception_keeps_its_checkpoint(tmp_path, loop, stop):
+    """A callback's exception (or Ctrl-C) propagates, after the checkpoint of the last accepted
+    state is written and with the run so far attached; the restart finishes the run."""
+    reduced = cable_pendulum()
+    q0, v0 = reduced.initial_state()
+    path = tmp_path / "run.npz"
+
+    def callback(t, q, v):
+        if t > 10 * H - 1e-12:
+            raise stop("stopped by the callback")
+    with pytest.raises(stop) as caught:
+        integrate(reduced, q0, v0, 32 * H, H, callback=callback, checkpoint=path,
+                  progress=False, loop=loop)
+    partial = caught.value.partial_result
+    assert not partial.success and f"stopped at t = {10 * H:.6g}" in partial.message
+    assert partial.t[-1] == 10 * H  # stored before its callback raised
+    assert Checkpoint.load(path).t == 10 * H  # the last accepted state
+    rest = integrate(reduced, None, None, 32 * H, H, restart=path, progress=False, loop=loop)
+    whole = integrate(reduced, q0, v0, 32 * H, H, progress=False, loop=loop)
+    np.testing.assert_allclose(rest.q[-1], whole.q[-1], rtol=0,
+                               atol=1e-12 * np.abs(whole.q).max())
+
+
+def test_an_unusable_checkpoint_path_is_refused_before_the_first_step(tmp_path):
+    reduced = cable_pendulum()
+    with pytest.raises(ValueError, match=r"checkpoint: expected a file path .* \(a folder\)"):
+        integrate(reduced, *reduced.initial_state(), 4 * H, H, checkpoint=tmp_path,
+                  progress=False)

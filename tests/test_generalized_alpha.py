@@ -379,7 +379,9 @@ def test_checkpoint_of_an_interrupted_adaptive_run(tmp_path):
         integrate(wall, [0.0], [2.0], 1.0, 0.1, adaptive=True, callback=crash,
                   checkpoint=path, checkpoint_every=5, progress=False)
     saved = Checkpoint.load(path)
-    assert saved.index % 5 == 0 and 0 < saved.t <= 0.6
+    # written when the interrupt propagated: the last accepted state, the one whose callback
+    # raised (after step 12; the periodic checkpoint of step 10 is overwritten)
+    assert saved.t > 0.6 and full.t[saved.index] == saved.t
     resumed = integrate(wall, None, None, 1.0, 0.1, adaptive=True, restart=saved,
                         progress=False)
     start = np.flatnonzero(full.t == saved.t)[0]  # the step control state was restored too

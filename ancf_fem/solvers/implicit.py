@@ -255,7 +255,10 @@ def integrate(problem: DynamicProblem, q0, v0, t_end: float, h: float, *,
         (e.g. to write one VTU file per stored state). It gets copies.
     checkpoint : path, optional
         File (.npz) to write a :class:`Checkpoint` to every ``checkpoint_every``
-        steps and at the end of the run (also a failed one), atomically.
+        steps and at the end of the run, atomically: also a failed run, and a
+        run that an exception stops (a callback's, Ctrl-C), whose last accepted
+        state it keeps before the exception propagates (with the run so far
+        as its ``partial_result``).
     checkpoint_every : int >= 1, optional
         Requires ``checkpoint``; default: only at the end.
     restart : path or Checkpoint, optional
@@ -379,6 +382,10 @@ def integrate(problem: DynamicProblem, q0, v0, t_end: float, h: float, *,
         if not os.path.isdir(folder):
             raise ValueError("checkpoint: expected a path in an existing folder, "
                              f"got {checkpoint!s}")
+        if os.path.isdir(checkpoint) or not os.access(folder, os.W_OK):
+            raise ValueError("checkpoint: expected a file path in a folder this process can "
+                             f"write to, got {checkpoint!s}" + (
+                                 " (a folder)" if os.path.isdir(checkpoint) else ""))
     if checkpoint_every is not None:
         if checkpoint is None:
             raise ValueError("checkpoint_every: expected None without checkpoint, "
@@ -412,32 +419,47 @@ def integrate(problem: DynamicProblem, q0, v0, t_end: float, h: float, *,
                    run.state.a, run.state.qdd, run.state.lam, scheme.name, astuple(scheme),
                    astuple(scales), matrix, matrix_h, stepper.kept_tangent()).save(checkpoint)
 
+    def finish(success, message):
+        """The result of the run so far."""
+        return recorder.result(
+            success=success, message=message, n_steps=run.n_steps, rejected_steps=run.rejected,
+            newton_iterations=counts.newton_iterations,
+            force_evaluations=counts.force_evaluations,
+            tangent_evaluations=counts.tangent_evaluations,
+            factorizations=counts.factorizations, seconds=time.perf_counter() - clock,
+            scales=asdict(scales), loop=stepper.name)
+
     success, message = True, "the run reached t_end"
-    with tqdm(total=t_end - t0, disable=None if progress else True, desc=scheme.name,
-              bar_format="{l_bar}{bar}| t - t0 = {n:.4g} of {total:.4g} [{elapsed}<{remaining}]"
-              ) as bar:
-        while run.state.t < t_end:
-            before = run.state.t
-            failure = stepper.advance(run)
-            bar.update(run.state.t - before)
-            if failure is not None:
-                reason, d = failure
-                success = False
-                message = (f"the step from t = {run.state.t:.6g} with h = {d:.6g} failed ({reason})"
-                           + (f" and its half is below min_step = {min_step:.6g}" if adaptive
-                              else "; adaptive=True retries failed steps with smaller ones"))
-                break
-            if run.index % store_every == 0 or run.state.t == t_end:
-                recorder.store(run.state)
-            if checkpoint_every and run.index % checkpoint_every == 0:
-                save()
+    try:
+        with tqdm(total=t_end - t0, disable=None if progress else True, desc=scheme.name,
+                  bar_format="{l_bar}{bar}| t - t0 = {n:.4g} of {total:.4g} "
+                             "[{elapsed}<{remaining}]") as bar:
+            while run.state.t < t_end:
+                before = run.state.t
+                failure = stepper.advance(run)
+                bar.update(run.state.t - before)
+                if failure is not None:
+                    reason, d = failure
+                    success = False
+                    message = (f"the step from t = {run.state.t:.6g} with h = {d:.6g} failed "
+                               f"({reason})" + (f" and its half is below min_step = "
+                                                f"{min_step:.6g}" if adaptive else
+                                                "; adaptive=True retries failed steps with "
+                                                "smaller ones"))
+                    break
+                if run.index % store_every == 0 or run.state.t == t_end:
+                    recorder.store(run.state)
+                if checkpoint_every and run.index % checkpoint_every == 0:
+                    save()
+    except BaseException as error:  # a callback's exception, Ctrl-C: keep what the run has
+        if checkpoint is not None:
+            save()
+        error.partial_result = finish(False, f"the run was stopped at t = {run.state.t:.6g} by "
+                                             f"{type(error).__name__}: {error}")
+        raise
     state = run.state
     if recorder.last_t != state.t:
         recorder.store(state)
     if checkpoint is not None:
         save()
-    return recorder.result(
-        success=success, message=message, n_steps=run.n_steps, rejected_steps=run.rejected,
-        newton_iterations=counts.newton_iterations, force_evaluations=counts.force_evaluations,
-        tangent_evaluations=counts.tangent_evaluations, factorizations=counts.factorizations,
-        seconds=time.perf_counter() - clock, scales=asdict(scales), loop=stepper.name)
+    return finish(success, message)
