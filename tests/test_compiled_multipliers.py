@@ -17,6 +17,7 @@ from ancf_fem.elements import cable_coordinates
 from ancf_fem.model.cable import Cable
 from ancf_fem.model.rigid_body import RigidBody
 from ancf_fem.solvers import EnergyConserving, Scheme, integrate
+from ancf_fem.solvers.dynamics_result import Checkpoint
 
 from test_compiled_loop import SCHEMES, SECTION, assert_same_run, both_loops
 from test_system_dynamics import rigid_pendulum
@@ -130,3 +131,27 @@ def test_generalized_alpha_with_multipliers_is_the_default_loop():
     result = integrate(reduced, *reduced.initial_state(), 4 * H, H, progress=False,
                        scheme=Scheme.generalized_alpha(0.8))
     assert result.loop == "compiled" and result.success
+
+
+def test_a_checkpoint_of_another_model_of_the_same_size_is_refused(tmp_path):
+    """The fingerprint (M, e0, T, g(t0), the constraints) tells models of equal sizes apart, and
+    a state that violates the kept constraints is refused."""
+    path = tmp_path / "run.npz"
+    _, reduced = rigid_pendulum(eliminate=False)
+    integrate(reduced, *reduced.initial_state(), 4 * H, H, checkpoint=path, progress=False)
+    _, eliminated = rigid_pendulum(eliminate=True)  # same body, pin eliminated: other sizes
+    with pytest.raises(ValueError, match="expected a checkpoint of a problem with 9"):
+        integrate(eliminated, None, None, 8 * H, H, restart=path, progress=False)
+    ball = RigidBody(1.0, 0.4 * 0.05**2 * np.eye(3), position=(1.0, 0.0, 0.0))
+    other = System(gravity=(0.0, -9.81, 0.0))
+    other.add(ball)
+    other.spherical((ball, (0.0, 0.0, 0.0)), (1.0, 0.0, 0.0), name="pin", eliminate=False)
+    other = other.reduce()
+    assert (other.n_coordinates, other.n_constraints) == (reduced.n_coordinates,
+                                                          reduced.n_constraints)
+    with pytest.raises(ValueError, match="expected a checkpoint of this problem"):
+        integrate(other, None, None, 8 * H, H, restart=path, progress=False)
+    saved = Checkpoint.load(path)
+    saved.q[3] += 1e-3  # a1 is no longer a unit vector
+    with pytest.raises(ValueError, match="expected a state that satisfies the constraints"):
+        integrate(reduced, None, None, 8 * H, H, restart=saved, progress=False)

@@ -13,6 +13,8 @@ joint, the constraints of a fully prescribed body) or duplicated are dropped
 at t0 and reported; contradictory ones raise.
 """
 
+import hashlib
+
 import numpy as np
 import scipy.sparse as sp
 from scipy.linalg import qr
@@ -111,6 +113,19 @@ class ReducedSystem:
 
     def mass_matrix(self):
         return self._mass
+
+    def fingerprint(self):
+        """A description of the model for checkpoints: a hash of e0, T, g(t0) and the names,
+        kinds and kept rows of the constraints (``integrate``'s ``problem_fingerprint``)."""
+        digest = hashlib.sha256()
+        for part in (self.system.e0, self.T.indptr, self.T.indices, self.T.data,
+                     self.elimination.particular(self.t0)[0]):
+            digest.update(np.ascontiguousarray(part).tobytes())
+        for constraint in self.system.linear + self.system.nonlinear:
+            digest.update(f"{constraint.name}|{constraint.kind}|".encode())
+        for _, mask in self._rows:
+            digest.update(mask.tobytes())
+        return digest.hexdigest()
 
     def forces(self, q, v, t):
         """(R, K, D) at (q, v, t): R = T^T (f_int + f_d - f_ext + M g''), K = dR/dq, D = dR/dv.

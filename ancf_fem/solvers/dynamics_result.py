@@ -124,6 +124,9 @@ class Checkpoint:
     scales : tuple of 3 floats
         ``(force, length, constraint)`` scales of the convergence tests,
         fixed at the start of the original run.
+    problem : str
+        A fingerprint of the problem (:func:`~ancf_fem.solvers.implicit.problem_fingerprint`):
+        a restart refuses a checkpoint of another problem.
     matrix : scipy.sparse.csc_matrix or None
         The iteration matrix whose factorization the modified Newton keeps
         (None: none yet), so that a restart continues on the same path.
@@ -149,6 +152,7 @@ class Checkpoint:
     method: str
     scheme: tuple[float, ...]
     scales: tuple[float, float, float]
+    problem: str
     matrix: sp.csc_matrix | None = None
     matrix_h: float | None = None
     tangent: sp.csr_matrix | None = None
@@ -187,7 +191,8 @@ class Checkpoint:
                        q=data["q"], v=data["v"], a=data["a"], qdd=data["qdd"],
                        multipliers=data["multipliers"], method=str(data["method"]),
                        scheme=tuple(float(x) for x in data["scheme"]),
-                       scales=tuple(float(x) for x in data["scales"]), matrix=matrix,
+                       scales=tuple(float(x) for x in data["scales"]),
+                       problem=str(data["problem"]), matrix=matrix,
                        matrix_h=None if matrix is None else float(data["matrix_h"]),
                        tangent=_load_sparse(data, "tangent"))
 

@@ -14,6 +14,7 @@ energy-conserving scheme without numerical damping.
 
 from __future__ import annotations
 
+import hashlib
 import os
 import time
 from dataclasses import asdict, astuple
@@ -40,6 +41,9 @@ __all__ = ["EnergyConserving", "Scheme", "integrate"]
 
 #: Relative tolerance of the consistency checks of q0 and v0 (see :func:`integrate`, Notes).
 CONSISTENCY_TOL = 1e-8
+#: A restored state must satisfy the constraints to this factor of the run's constraint scale
+#: (its steps were accepted with max|C| <= tol G, tol <= 1e-6 in any sensible run).
+RESTART_TOL = 1e-6
 #: A start matrix [[M, C_q^T], [C_q, 0]] with a larger (equilibrated, 1-norm) condition
 #: number is singular: rounding of a rank-deficient C_q leaves pivots near eps, which
 #: gives condition numbers of 1e15 and more; well-posed models stay far below.
@@ -102,6 +106,20 @@ def _start(calls: Calls, M, q0, v0, t0: float, span: float) -> tuple[State, Scal
     return State(t0, q0, v0, qdd, qdd, lam), scales
 
 
+def problem_fingerprint(calls: Calls) -> str:
+    """A hash of what a checkpoint's state belongs to: the sizes, the mass matrix and, where the
+    problem describes itself (``fingerprint()``: a reduced system's e0, T, g(t0) and
+    constraints), that description."""
+    digest = hashlib.sha256()
+    M = calls.mass_matrix()
+    for part in (np.array([calls.n, calls.m]), M.indptr, M.indices, M.data):
+        digest.update(np.ascontiguousarray(part).tobytes())
+    describe = getattr(calls.problem, "fingerprint", None)
+    if callable(describe):
+        digest.update(describe().encode())
+    return digest.hexdigest()
+
+
 def _from_checkpoint(calls: Calls, restart, scheme, t0):
     """Load and check a checkpoint for the problem; return it and its scheme."""
     if isinstance(restart, (str, os.PathLike)):
@@ -112,6 +130,15 @@ def _from_checkpoint(calls: Calls, restart, scheme, t0):
         raise ValueError(f"restart: expected a checkpoint of a problem with {calls.n} coordinates "
                          f"and {calls.m} constraints, got shapes {shapes} and multipliers "
                          f"{np.shape(restart.multipliers)}")
+    if restart.problem != problem_fingerprint(calls):
+        raise ValueError("restart: expected a checkpoint of this problem, got one of another "
+                         "with the same sizes (its fingerprint differs: the mass matrix, e0, the "
+                         "elimination T and g(t0) or the constraints)")
+    C, _ = calls.constraints(restart.q, restart.t)
+    if not norm(C) <= RESTART_TOL * restart.scales[2]:
+        raise ValueError(f"restart: expected a state that satisfies the constraints, got "
+                         f"max|C| = {norm(C):.3g} (more than {RESTART_TOL:g} times the "
+                         f"constraint scale {restart.scales[2]:.3g})")
     saved = SCHEMES[restart.method](*restart.scheme)
     if scheme is None:
         scheme = saved
@@ -417,7 +444,8 @@ def integrate(problem: DynamicProblem, q0, v0, t_end: float, h: float, *,
         matrix, matrix_h = stepper.kept_matrix()
         Checkpoint(run.state.t, h, run.step, run.streak, run.index, run.state.q, run.state.v,
                    run.state.a, run.state.qdd, run.state.lam, scheme.name, astuple(scheme),
-                   astuple(scales), matrix, matrix_h, stepper.kept_tangent()).save(checkpoint)
+                   astuple(scales), problem_fingerprint(calls), matrix, matrix_h,
+                   stepper.kept_tangent()).save(checkpoint)
 
     def finish(success, message):
         """The result of the run so far."""
