@@ -3,6 +3,7 @@
 from collections import OrderedDict
 
 import numpy as np
+from skfem import MeshLine1
 from skfem.mapping import Mapping
 
 from .local_points import local_points
@@ -17,6 +18,34 @@ def nodal_vectors(e, element_dofs, n_shape_functions):
     """
     local = np.asarray(e)[element_dofs]  # (d n_shape_functions, n_elements)
     return local.T.reshape(-1, n_shape_functions, len(element_dofs) // n_shape_functions)
+
+
+def check_line_mesh(mesh):
+    """The element lengths of a MeshLine1 in arc length; ValueError for an element of zero,
+    negative or non-finite length and for elements that overlap (every body on a line mesh:
+    beams and cables)."""
+    if not isinstance(mesh, MeshLine1) or mesh.p.shape[0] != 1:
+        raise TypeError(f"mesh: expected a skfem.MeshLine1 with one coordinate (the arc length), "
+                        f"got {type(mesh).__name__}" + (f" with {mesh.p.shape[0]} coordinates"
+                                                       if isinstance(mesh, MeshLine1) else ""))
+    lengths = mesh.p[0, mesh.t[1]] - mesh.p[0, mesh.t[0]]
+    if not np.all(lengths > 0):  # NaN-safe
+        bad = int(np.flatnonzero(~(lengths > 0))[0])
+        raise ValueError("mesh: every element must have a positive length "
+                         f"in parameter space, element {bad} has length "
+                         f"{float(lengths[bad])}")
+    start = mesh.p[0, mesh.t[0]]
+    order = np.argsort(start)
+    overlap = np.flatnonzero(start[order[1:]] < start[order[:-1]] + lengths[order[:-1]]
+                             - 1e-12 * lengths[order[:-1]])
+    if overlap.size:
+        a, b = order[overlap[0]], order[overlap[0] + 1]
+        raise ValueError(
+            f"mesh: elements {a} and {b} overlap in parameter space: "
+            f"[{start[a]:g}, {start[a] + lengths[a]:g}] and "
+            f"[{start[b]:g}, {start[b] + lengths[b]:g}]; each arc length "
+            "coordinate x1 must belong to one element")
+    return lengths
 
 
 def _nbytes(arrays):
@@ -60,23 +89,7 @@ class MappingANCF(Mapping):
     def __init__(self, mesh, element, e0, dofs):
         self.mesh = mesh
         self.element = element
-        self.lengths = mesh.p[0, mesh.t[1]] - mesh.p[0, mesh.t[0]]
-        if not np.all(self.lengths > 0):
-            bad = int(np.argmin(self.lengths))
-            raise ValueError("mesh: every element must have a positive length "
-                             f"in parameter space, element {bad} has length "
-                             f"{float(self.lengths[bad])}")
-        start = mesh.p[0, mesh.t[0]]
-        order = np.argsort(start)
-        overlap = np.flatnonzero(start[order[1:]] < start[order[:-1]] + self.lengths[order[:-1]]
-                                 - 1e-12 * self.lengths[order[:-1]])
-        if overlap.size:
-            a, b = order[overlap[0]], order[overlap[0] + 1]
-            raise ValueError(
-                f"mesh: elements {a} and {b} overlap in parameter space: "
-                f"[{start[a]:g}, {start[a] + self.lengths[a]:g}] and "
-                f"[{start[b]:g}, {start[b] + self.lengths[b]:g}]; each arc length "
-                "coordinate x1 must belong to one element")
+        self.lengths = check_line_mesh(mesh)
         e0 = np.asarray(e0, dtype=float)
         if e0.shape != (dofs.N,):
             raise ValueError(f"e0: expected a vector of shape ({dofs.N},), "

@@ -9,10 +9,13 @@ wrong shape.
 
 import numpy as np
 import pytest
-from skfem import MeshLine1
+from skfem import MeshHex, MeshLine1
 
 from ancf_fem import Beam, Material, RectangularSection, System, straight_beam
+from ancf_fem.elements import cable_coordinates
+from ancf_fem.model.cable import Cable
 from ancf_fem.model.rigid_body import RigidBody
+from ancf_fem.model.solid import SolidBody
 from ancf_fem.solvers.static import solve_static
 
 
@@ -68,7 +71,35 @@ def distance_with(length):
     system.distance((ball, (0.0, 0.0, 0.0)), (0.0, 0.0, 0.0), length=length)
 
 
+def cable_on(points, elements):
+    """A planar cable along x on the line mesh of ``points`` (arc lengths) and ``elements``."""
+    mesh = MeshLine1(np.array([points], dtype=float), np.array(elements))
+    e0 = cable_coordinates(mesh, lambda x: (np.vstack([x, 0 * x]), np.vstack([1 + 0 * x, 0 * x])))
+    Cable(mesh, e0, RectangularSection(0.02, 0.02), Material(1e7, 0.3, 1e3))
+
+
+def solid_on(change):
+    """A SolidBody on a 2 x 1 x 1 brick mesh whose element array ``change`` modifies."""
+    mesh = MeshHex.init_tensor(np.linspace(0, 2, 3), np.linspace(0, 1, 2), np.linspace(0, 1, 2))
+    SolidBody(MeshHex(mesh.p, change(mesh.t.copy())), Material(1e7, 0.3, 1e3))
+
+
+def swap_two_nodes(t):
+    t[[0, 1], 1] = t[[1, 0], 1]
+    return t
+
+
 BAD_CALLS = [
+    ("Cable", lambda: cable_on([0.0, 0.5, 0.5, 1.0], [[0, 1, 2], [1, 2, 3]]), ValueError,
+     "element 1 has length 0.0"),
+    ("Cable", lambda: cable_on([0.0, 0.5, 0.4, 1.0], [[0, 2], [1, 3]]), ValueError,
+     "elements 0 and 1 overlap"),
+    ("Cable", lambda: Cable(MeshHex(), np.zeros(8), RectangularSection(0.02, 0.02),
+                            Material(1e7, 0.3, 1e3)), TypeError, "mesh: expected a skfem.MeshLine1"),
+    ("SolidBody", lambda: solid_on(lambda t: np.hstack([t, t[:, :1]])), ValueError,
+     r"elements \[0, 2\] on the same nodes"),
+    ("SolidBody", lambda: solid_on(swap_two_nodes), ValueError,
+     "det DF of one strict sign in every element"),
     ("fix", lambda: fix_with([0.0, 1.0]), TypeError, "dofs: expected integer indices"),
     ("fix", lambda: fix_with([True, False]), TypeError, "dofs: expected integer indices"),
     ("fix", lambda: fix_with([0, 0]), ValueError, "dofs: expected unique indices"),

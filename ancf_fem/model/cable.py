@@ -5,6 +5,7 @@ import numpy as np
 from .. import forms
 from ..elements import ElementCableANCF2222, ElementCableANCF3223, cable_quadrature
 from ..forms.cable import AXIAL_STRAINS, CURVATURES
+from ..mapping import check_line_mesh
 from ..validation import instance
 from .ancf_body import ANCFBody
 from .assembly import FormAssembler
@@ -84,6 +85,7 @@ class Cable(ANCFBody):
 
     def __init__(self, mesh, e0, section, material, axial="engineering", curvature="elastica",
                  axial_rule="lobatto3"):
+        check_line_mesh(mesh)
         if not all(hasattr(section, name) for name in ("area", "second_moments")):
             raise TypeError("section: expected a cross-section with area and second_moments "
                             f"such as RectangularSection, got {type(section).__name__}")

@@ -29,6 +29,29 @@ from .thermal import temperature_at
 LAWS = ("svk", "neo-hookean")
 
 
+def _check_mesh(mesh):
+    """ValueError for a repeated element or a tangled one: det DF must have one strict sign at
+    every element's corners and quadrature points (a zero or a change of sign within an element
+    is a fold, whose stiffness and mass would be wrong)."""
+    corners = np.sort(mesh.t, axis=0)
+    _, first, counts = np.unique(corners, axis=1, return_index=True, return_counts=True)
+    if np.any(counts > 1):
+        nodes = corners[:, first[np.argmax(counts > 1)]]
+        repeats = np.flatnonzero(np.all(corners == nodes[:, None], axis=0))
+        raise ValueError(f"mesh: expected each element once, got elements "
+                         f"{repeats.tolist()} on the same nodes {sorted(nodes.tolist())}")
+    points = np.hstack([mesh.init_refdom().p, get_quadrature(mesh.refdom, 2)[0]])
+    det = mesh.mapping().detDF(points)  # (elements, points)
+    sign = np.sign(det[0, 0])
+    folded = np.flatnonzero(~np.all(det * sign > 0, axis=1))  # NaN-safe
+    if sign == 0 or folded.size:
+        t = 0 if sign == 0 else int(folded[0])
+        raise ValueError(f"mesh: expected det DF of one strict sign in every element, got "
+                         f"values from {det[t].min():.3g} to {det[t].max():.3g} at the corners "
+                         f"and quadrature points of element {t} (a tangled or collapsed "
+                         f"hexahedron){'' if sign == 0 else ', against the sign of element 0'}")
+
+
 class SolidBody:
     """A hyperelastic solid on a scikit-fem mesh (default ``ElementVector(ElementHex2())``).
 
@@ -45,6 +68,7 @@ class SolidBody:
         self.material = instance("material", material, Material, "an ancf_fem.Material")
         if law not in LAWS:
             raise ValueError(f"law: expected one of {LAWS}, got {law!r}")
+        _check_mesh(mesh)
         self.mesh = mesh
         self.element = instance("element", element or ElementVector(ElementHex2()),
                                 ElementVector, "a vector element such as "
