@@ -123,3 +123,27 @@ BAD_CALLS = [
 def test_bad_input_raises_a_clear_error(entry, call, error, fragment):
     with pytest.raises(error, match=fragment):
         call()
+
+
+def inverted(e):
+    """The 3D coordinates e (3-vectors, x first) mirrored through x = 0: det F < 0 everywhere."""
+    e = np.array(e, dtype=float)
+    e.reshape(-1, 3)[:, 0] *= -1
+    return e
+
+
+def test_results_refuse_the_states_and_points_the_forces_refuse():
+    """material_point at an inverted state raises as the forces do (it reported stress 0)."""
+    from ancf_fem.errors import InadmissibleStateError
+    from ancf_fem.model.results import material_point
+    system, beam = beam_system()
+    with pytest.raises(InadmissibleStateError):
+        beam.internal_force(inverted(beam.e0))
+    with pytest.raises(InadmissibleStateError, match=r"det F = .* <= 0 at s = 0.5"):
+        material_point(beam, inverted(beam.e0), 0.5)
+    mesh = MeshHex.init_tensor(np.linspace(0, 2, 3), np.linspace(0, 1, 2), np.linspace(0, 1, 2))
+    solid = SolidBody(mesh, Material(1e7, 0.3, 1e3))
+    with pytest.raises(InadmissibleStateError, match=r"det F = .* <= 0 at X = \[1.0, 0.5"):
+        material_point(solid, inverted(solid.e0), (1.0, 0.5, 0.5))
+    with pytest.raises(ValueError, match="X: expected a reference position inside the body"):
+        material_point(solid, solid.e0, (5.0, 0.5, 0.5))

@@ -27,7 +27,9 @@ section strains are not part of the model).
 import numpy as np
 from skfem import CellBasis
 
+from ..errors import InadmissibleStateError
 from ..forms.cable import axial_strain, curvature
+from ..validation import vector, vector3
 from ..forms.elasticity import mechanical_strain
 from .cable import Cable
 from .continuum_beam import ContinuumBeam
@@ -53,6 +55,14 @@ def cauchy_stress(F, S):
     return np.einsum('ia...,ab...,jb...->ij...', F, S, F) / det
 
 
+def _admissible(F, where):
+    """Raise InadmissibleStateError unless det F > 0 at the point (the rule of the forces)."""
+    det = float(np.linalg.det(np.asarray(F, dtype=float)[..., 0, 0]))
+    if not det > 0:  # NaN-safe
+        raise InadmissibleStateError(f"e: not an admissible state: det F = {det:.3g} <= 0 at "
+                                     f"{where} (the material is inverted or collapsed there)")
+
+
 def _results(F, S):
     sigma = cauchy_stress(F, S)
     return {"strain": 0.5 * (np.einsum('ki...,kj...->ij...', F, F)
@@ -69,6 +79,8 @@ def _beam_point(body, e, s, section_point):
     basis = body.point_basis(s, section_point)
     centre = body.point_basis(s)
     F = basis.interpolate(e).grad
+    _admissible(F, f"s = {s!r}" + ("" if section_point is None else
+                                   f", section point {section_point!r}"))
     frames = {"point": body.mapping.frame(basis.X, tind=basis.tind),
               "centre": body.mapping.frame(centre.X, tind=centre.tind)}
     gradients = {"point": F, "centre": centre.interpolate(e).grad}
@@ -84,11 +96,16 @@ def _beam_point(body, e, s, section_point):
 
 
 def _solid_point(body, e, X):
-    X = np.asarray(X, dtype=float).reshape(3, 1)
-    element = body.mesh.element_finder()(*X)
+    X = vector3("X", X).reshape(3, 1)
+    try:
+        element = body.mesh.element_finder()(*X)
+    except ValueError:  # scikit-fem: "Point is outside of the mesh."
+        raise ValueError(f"X: expected a reference position inside the body, got "
+                         f"{X.ravel().tolist()}") from None
     local = body.mesh.mapping().invF(X[:, :, None], tind=element)[:, 0]
     basis = CellBasis(body.mesh, body.element, quadrature=(local, np.ones(1)), elements=element)
-    F = basis.interpolate(np.asarray(e, dtype=float)).grad
+    F = basis.interpolate(vector("e", e, body.n_dofs)).grad
+    _admissible(F, f"X = {X.ravel().tolist()}")
     theta = body.material.thermal_expansion * temperature_at(body.temperature_change, basis)
     return _squeeze(_results(F, body.law.stress(mechanical_strain(F, theta))))
 
@@ -98,6 +115,10 @@ def _cable_point(body, e, s, offset):
     e = body._coordinates(e)
     basis = body.point_basis(s)
     field, reference = basis.interpolate(e), basis.interpolate(body.e0)
+    tangent = np.linalg.norm(field.grad[:, 0, 0, 0])
+    if not tangent > 0:  # NaN-safe; the kernels' rule (a cable collapsed to a point)
+        raise InadmissibleStateError(f"e: not an admissible state: |r'| = {tangent:.3g} at "
+                                     f"s = {s!r} (the cable is collapsed to a point there)")
     theta = body.material.thermal_expansion * temperature_at(body.temperature_change, basis)
     eps = (axial_strain(field, body.axial) - axial_strain(reference, body.axial) - theta)[0, 0]
     kappa = (curvature(field, body.curvature) - curvature(reference, body.curvature))[:, 0, 0]
