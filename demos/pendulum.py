@@ -221,7 +221,7 @@ def tip_difference(first, second, n_samples=1001):
 
 def write_series(reduced, result, folder, interval=0.01):
     """VTU files of the stored states about every ``interval`` seconds and their .pvd index."""
-    writer = SeriesWriter(reduced, folder, name="pendulum")
+    writer = SeriesWriter(reduced, folder, name="pendulum", replace=True)  # the last run's
     every = max(1, int(round(interval / (result.t[1] - result.t[0]))))
     for t, q, v in list(zip(result.t, result.q, result.v))[::every]:
         writer(t, q, v)

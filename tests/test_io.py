@@ -1,5 +1,7 @@
 """VTU export of every body: the swept line bodies (3243, 3333, 2232, 2222, 3223) and solids."""
 
+from pathlib import Path
+
 import meshio
 import numpy as np
 import pytest
@@ -270,3 +272,93 @@ def test_bad_input_is_refused_by_name(tmp_path):
     with pytest.raises(ValueError, match=r"^n_subdivisions: expected an integer >= 1, got 0"):
         write_vtu(cable, cable.e0, tmp_path / "cable.vtu", n_subdivisions=0)
     assert not list(tmp_path.iterdir())
+
+
+def pendulum_cable():
+    """A cable pinned at node 0 (eliminated), for series of a few states."""
+    cable = straight_cable(2)
+    system = System(gravity=(0.0, -9.81, 0.0))
+    system.add(cable)
+    system.spherical((cable, 0), cable.e0[:cable.dim], name="pin")
+    return system.reduce()
+
+
+def listed(folder, name="state"):
+    """The (timestep, file) entries of ``name``.pvd (parsed as XML: complete at every moment)."""
+    import xml.etree.ElementTree as ElementTree
+    root = ElementTree.parse(Path(folder) / f"{name}.pvd").getroot()
+    return [(float(d.get("timestep")), d.get("file")) for d in root.iter("DataSet")]
+
+
+def test_series_writer_refuses_to_mix_series_and_escapes_names(tmp_path):
+    from ancf_fem.solvers import integrate
+    reduced = pendulum_cable()
+    q0, v0 = reduced.initial_state()
+    first = SeriesWriter(reduced, tmp_path)
+    with pytest.raises(ValueError, match="no other writer of this process"):
+        SeriesWriter(reduced, tmp_path)
+    integrate(reduced, q0, v0, 0.004, 0.002, callback=first, progress=False)
+    del first
+    with pytest.raises(ValueError, match=r"folder: expected a folder without a series 'state'"):
+        SeriesWriter(reduced, tmp_path)  # its index and files are there: not mixed in
+    replaced = SeriesWriter(reduced, tmp_path, replace=True)
+    assert not (tmp_path / "state.pvd").exists() and not list(tmp_path.glob("state_*.vtu"))
+    replaced(0.0, q0, v0)
+    assert [file for _, file in listed(tmp_path)] == ["state_000000_body0.vtu"]
+    del replaced
+    with pytest.raises(ValueError, match="name: expected a file name without path separators"):
+        SeriesWriter(reduced, tmp_path, name="a/b")
+    odd = SeriesWriter(reduced, tmp_path, name='a&b<"c')
+    integrate(reduced, q0, v0, 0.004, 0.002, callback=odd, progress=False)
+    assert [file for _, file in listed(tmp_path, 'a&b<"c')] == [
+        f'a&b<"c_{k:06d}_body0.vtu' for k in range(3)]
+
+
+def test_series_writer_continues_a_restarted_run(tmp_path):
+    """A restart from a checkpoint continues the numbering and replaces the states the restart
+    computes again; the index then equals that of the uninterrupted run."""
+    from ancf_fem.solvers import integrate
+    reduced = pendulum_cable()
+    q0, v0 = reduced.initial_state()
+    h, whole_folder, part_folder = 2.0**-9, tmp_path / "whole", tmp_path / "parts"
+    integrate(reduced, q0, v0, 8 * h, h, callback=SeriesWriter(reduced, whole_folder),
+              progress=False)
+    path = tmp_path / "run.npz"
+    writer = SeriesWriter(reduced, part_folder)
+
+    def stop(t, q, v):
+        writer(t, q, v)
+        if t > 5.5 * h:
+            raise KeyboardInterrupt
+    with pytest.raises(KeyboardInterrupt):
+        integrate(reduced, q0, v0, 8 * h, h, callback=stop, checkpoint=path,
+                  checkpoint_every=4, progress=False)
+    assert [t for t, _ in listed(part_folder)] == [k * h for k in range(7)]
+    del writer
+    resumed = SeriesWriter(reduced, part_folder, resume=True)
+    integrate(reduced, None, None, 8 * h, h, restart=path, callback=resumed, progress=False)
+    assert [t for t, _ in listed(part_folder)] == [t for t, _ in listed(whole_folder)]
+    files = [file for _, file in listed(part_folder)]
+    assert len(set(files)) == len(files) == 9
+    assert sorted(p.name for p in part_folder.glob("*.vtu")) == sorted(files)
+
+
+def test_series_index_costs_the_same_at_every_state(tmp_path, monkeypatch):
+    """The index is written whole once; after that each state writes only its entry and the
+    closing tags (constant cost, where rewriting the index cost 79 ms per state at 5e4 states)."""
+    import ancf_fem.model.output as output
+    writes = []
+    pwrite = output.os.pwrite
+    monkeypatch.setattr(output.os, "pwrite",
+                        lambda fd, data, offset: writes.append(len(data)) or pwrite(fd, data, offset))
+    reduced = pendulum_cable()
+    q, _ = reduced.initial_state()
+    writer = SeriesWriter(reduced, tmp_path)
+    for k in range(40):
+        writer(k * 1e-3, q, q)
+        assert len(listed(tmp_path)) == k + 1  # complete XML after every state
+    # each write: one entry (repr(t) at most 24 characters) and the closing tags, whatever the
+    # length of the series (the index itself is now about 40 such lines)
+    entry = len(output._line(0.006999999999999999, 0, "state_000000_body0.vtu")) + len(output.TAIL)
+    assert len(writes) == 39 and max(writes) <= entry + 4
+    assert (tmp_path / "state.pvd").stat().st_size > 25 * max(writes)
