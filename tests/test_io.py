@@ -334,8 +334,7 @@ def test_series_writer_continues_a_restarted_run(tmp_path):
         integrate(reduced, q0, v0, 8 * h, h, callback=stop, checkpoint=path,
                   checkpoint_every=4, progress=False)
     assert [t for t, _ in listed(part_folder)] == [k * h for k in range(7)]
-    del writer
-    resumed = SeriesWriter(reduced, part_folder, resume=True)
+    resumed = SeriesWriter(reduced, part_folder, resume=True)  # takes over from ``writer``
     integrate(reduced, None, None, 8 * h, h, restart=path, callback=resumed, progress=False)
     assert [t for t, _ in listed(part_folder)] == [t for t, _ in listed(whole_folder)]
     files = [file for _, file in listed(part_folder)]
