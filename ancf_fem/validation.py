@@ -101,6 +101,15 @@ def vector3(name, value):
     return vector(name, value, 3)
 
 
+def direction(name, value):
+    """Return ``value`` as a unit 3-vector: a finite, nonzero direction."""
+    d = vector3(name, value)
+    length = float(np.linalg.norm(d))
+    if not length > 0:
+        raise ValueError(f"{name}: expected a nonzero direction, got {d.tolist()}")
+    return d / length
+
+
 def instance(name, value, kind, example):
     """Return ``value`` if it is an instance of ``kind``, else raise TypeError (``example`` names it)."""
     if not isinstance(value, kind):

@@ -89,7 +89,40 @@ def swap_two_nodes(t):
     return t
 
 
+def joint(call):
+    """``call(system, beam, ball, cable)`` on a system of a beam, a rigid ball and a cable."""
+    def run():
+        system, body = beam_system()
+        ball = system.add(RigidBody(1.0, 0.01 * np.eye(3), position=(2.0, 0.0, 0.0)))
+        mesh = MeshLine1.init_tensor(np.linspace(0.0, 1.0, 3))
+        cable = system.add(Cable(mesh, cable_coordinates(mesh, lambda x: (
+            np.vstack([x, 0 * x]), np.vstack([1 + 0 * x, 0 * x]))),
+            RectangularSection(0.02, 0.02), Material(1e7, 0.3, 1e3)))
+        call(system, body, ball, cable)
+    return run
+
+
 BAD_CALLS = [
+    ("revolute", joint(lambda s, b, r, c: s.revolute((b, 0), (0, 0, 0), (0, 0, 0))), ValueError,
+     r"axis: expected a nonzero direction, got \[0.0, 0.0, 0.0\]"),
+    ("revolute", joint(lambda s, b, r, c: s.revolute((b, 0), (0, 0, 0), (np.nan, 0, 1))),
+     ValueError, "axis: expected finite entries"),
+    ("revolute", joint(lambda s, b, r, c: s.revolute((c, 0), (0, 0, 0), (0, 0, 1))), TypeError,
+     "a: expected a body with material directions .* got a Cable"),
+    ("prescribed_rotation", joint(lambda s, b, r, c: s.prescribed_rotation(
+        b, 0, lambda t: (t, 1.0, 0.0), axis=(0, 0, 0))), ValueError,
+     "axis: expected a nonzero direction"),
+    ("prescribed_rotation", joint(lambda s, b, r, c: s.prescribed_rotation(
+        c, 0, lambda t: (t, 1.0, 0.0))), TypeError,
+     "body: expected a rigid body or a 3D beam .* got a Cable of 2-vectors"),
+    ("clamp", joint(lambda s, b, r, c: s.clamp(r, 0)), TypeError,
+     "beam: expected a body with nodes .* for clamp, got a RigidBody"),
+    ("spherical", joint(lambda s, b, r, c: s.spherical((0.0, 0.0, 0.0), (b, 0))), TypeError,
+     r"a: expected a body point \(body, point\), got tuple"),
+    ("spherical", joint(lambda s, b, r, c: s.spherical((b, 0), (RigidBody(1.0, np.eye(3)), 0))),
+     ValueError, "body: expected a body added to this system"),
+    ("add", joint(lambda s, b, r, c: s.add(RigidBody)), TypeError,
+     "body: expected a body \\(an instance\\), got the class RigidBody"),
     ("Cable", lambda: cable_on([0.0, 0.5, 0.5, 1.0], [[0, 1, 2], [1, 2, 3]]), ValueError,
      "element 1 has length 0.0"),
     ("Cable", lambda: cable_on([0.0, 0.5, 0.4, 1.0], [[0, 2], [1, 3]]), ValueError,

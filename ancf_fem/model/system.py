@@ -19,7 +19,8 @@ e.g. :class:`~ancf_fem.model.damping.KelvinVoigt`) act on one body each.
 import numpy as np
 import scipy.sparse as sp
 
-from ..validation import CheckedFunction, float_array, index_array, real, vector, vector3
+from ..validation import (CheckedFunction, direction, float_array, index_array, real, vector,
+                          vector3)
 from .constraints import clamp as clamp_dofs
 from .constraints import clamp_position as clamp_position_dofs
 from .linear_constraints import Constant, LinearConstraint
@@ -27,6 +28,20 @@ from .reduced_system import ReducedSystem
 from .rigid_modes import skew
 from .system_assembly import SystemAssembly
 from .nonlinear_constraints import NonlinearConstraint, QuadraticConstraint
+
+
+def _require_nodes(body, joint):
+    """TypeError unless ``body`` has nodes of position and gradient vectors (beams, cables)."""
+    if not hasattr(body, "nodal_vectors"):
+        raise TypeError(f"beam: expected a body with nodes (a beam or cable) for {joint}, got a "
+                        f"{type(body).__name__}: fix a rigid body's coordinates with fix(body, "
+                        "range(12)), or drive it with prescribed_rotation")
+
+
+#: What each kind of joint rows needs of a body, for the error of a body without it.
+JOINT_ROWS = {"point_rows": "points (a beam, cable, solid or rigid body)",
+              "direction_rows": "material directions (a beam or rigid body; not a cable or "
+                                "solid)"}
 
 
 def _is_point(value):
@@ -79,6 +94,8 @@ class System:
 
     def add(self, body):
         """Add ``body`` (a Beam, RigidBody, SolidBody); returns it. Its constraints come along."""
+        if isinstance(body, type):
+            raise TypeError(f"body: expected a body (an instance), got the class {body.__name__}")
         if any(body is b for b in self.bodies):
             raise ValueError("body: expected a body not yet in this system, got one added before")
         for name in ("n_dofs", "e0", "mass_matrix", "internal_force_and_tangent", "gravity"):
@@ -236,9 +253,21 @@ class System:
         self.linear.append(LinearConstraint(name, kind, sp.csr_matrix(A), rhs, bool(eliminate)))
         return self.linear[-1]
 
-    def _rows(self, endpoint, parts):
-        """Stacked rows of ``endpoint = (body, point)`` for ``parts``: [(method, extra args)]."""
+    def _rows(self, endpoint, parts, name="a"):
+        """Stacked rows of ``endpoint = (body, point)`` for ``parts``: [(method, extra args)].
+
+        TypeError for an endpoint that is not (body, point) and for a body
+        without the rows of a part (a joint it does not support).
+        """
+        if not _is_point(endpoint):
+            raise TypeError(f"{name}: expected a body point (body, point), got "
+                            f"{type(endpoint).__name__} {endpoint!r}")
         body, point = endpoint
+        self.block(body)
+        for method, _ in parts:
+            if not callable(getattr(body, method, None)):
+                raise TypeError(f"{name}: expected a body with {JOINT_ROWS[method]}, got a "
+                                f"{type(body).__name__}, which has none")
         return sp.vstack([self._global(body, getattr(body, method)(point, *args))
                           for method, args in parts]).tocsr()
 
@@ -246,7 +275,7 @@ class System:
         """rows(a) = rows(b), or rows(a) = ``ground`` values when ``b`` is not (body, point)."""
         rows = self._rows(a, parts)
         if _is_point(b):
-            other = self._rows(b, parts)
+            other = self._rows(b, parts, name="b")
             if other.shape != rows.shape:
                 raise ValueError(f"b: expected a point of a body with the dimension of a's "
                                  f"({rows.shape[0]} rows), got one with {other.shape[0]} (a planar "
@@ -264,10 +293,12 @@ class System:
 
     def clamp(self, beam, node=None, *, at=None, name=None, eliminate=True):
         """Fully clamp a beam node (position and gradients), :func:`~ancf_fem.model.constraints.clamp`."""
+        _require_nodes(beam, "clamp")
         return self.fix(beam, clamp_dofs(beam, node, at=at), name, eliminate, kind="clamp")
 
     def clamp_position(self, beam, node=None, *, at=None, name=None, eliminate=True):
         """Partially clamp a beam node (its position only), :func:`~ancf_fem.model.constraints.clamp_position`."""
+        _require_nodes(beam, "clamp_position")
         return self.fix(beam, clamp_position_dofs(beam, node, at=at), name, eliminate,
                         kind="partial clamp")
 
@@ -290,8 +321,7 @@ class System:
         transformation), so any axis direction gives six linear equations.
         ``b`` may be a position in space: the axis then keeps its direction.
         """
-        axis = vector3("axis", axis)
-        axis = axis / np.linalg.norm(axis)
+        axis = direction("axis", axis)
         ground = None if _is_point(b) else np.concatenate([vector3("b", b), axis])
         return self._joint("revolute", a, b, [("point_rows", ()), ("direction_rows", (axis,))],
                            ground, name, eliminate)
@@ -327,9 +357,14 @@ class System:
         a clamped node's [r, r_x1, r_x2, r_x3]: pass ``node=None`` to drive the
         whole body (a crank). ``angle(t) -> (theta, theta', theta'')``.
         """
-        axis = vector3("axis", axis)
-        axis = axis / np.linalg.norm(axis)
+        axis = direction("axis", axis)
         centre = vector3("centre", centre)
+        if not hasattr(body, "orientation") and (getattr(body, "dim", None) != 3 or len(
+                getattr(body, "nodal_vectors", ())) != 4):
+            raise TypeError(f"body: expected a rigid body or a 3D beam (nodes of a position and "
+                            f"three gradients), got a {type(body).__name__}"
+                            + (f" of {body.dim}-vectors {body.nodal_vectors}"
+                               if hasattr(body, "nodal_vectors") else ""))
         if hasattr(body, "orientation"):  # a rigid body: all of [r, a1, a2, a3]
             if node is not None:
                 raise ValueError(f"node: expected None for a rigid body (it turns as a whole), "
