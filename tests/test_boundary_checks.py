@@ -14,8 +14,10 @@ from skfem import MeshHex, MeshLine1
 from ancf_fem import Beam, Material, RectangularSection, System, straight_beam
 from ancf_fem.elements import cable_coordinates
 from ancf_fem.model.cable import Cable
+from ancf_fem.model.nonlinear_constraints import NonlinearConstraint
 from ancf_fem.model.rigid_body import RigidBody
 from ancf_fem.model.solid import SolidBody
+from ancf_fem.solvers import integrate
 from ancf_fem.solvers.static import solve_static
 
 
@@ -180,3 +182,46 @@ def test_results_refuse_the_states_and_points_the_forces_refuse():
         material_point(solid, inverted(solid.e0), (1.0, 0.5, 0.5))
     with pytest.raises(ValueError, match="X: expected a reference position inside the body"):
         material_point(solid, solid.e0, (5.0, 0.5, 0.5))
+
+
+class Sphere(NonlinearConstraint):
+    """|r|^2 = 1 of a ball's reference point, as a user writes it; ``scalar_residual`` returns a
+    number instead of an array of shape (1,)."""
+
+    def __init__(self, scalar_residual=False):
+        super().__init__(np.arange(12), 1, name="sphere")
+        self.scalar_residual = scalar_residual
+
+    def residual(self, x, t):
+        value = x[:3] @ x[:3] - 1.0
+        return value if self.scalar_residual else np.array([value])
+
+    def jacobian(self, x, t):
+        J = np.zeros((1, x.size))
+        J[0, :3] = 2 * x[:3]
+        return J
+
+    def hessian(self, x, multipliers, t):
+        H = np.zeros((x.size, x.size))
+        H[:3, :3] = 2 * multipliers[0] * np.eye(3)
+        return H
+
+    def gamma(self, x, xdot, t):
+        return np.array([-2 * xdot[:3] @ xdot[:3]])
+
+
+def test_a_users_constraint_of_the_wrong_shape_is_named():
+    system, ball = ball_system()
+    system.add_constraint(Sphere(scalar_residual=True))
+    with pytest.raises(ValueError, match=r"constraint 'sphere': expected residual to return a "
+                                         r"finite array of shape \(1,\), got shape \(\)"):
+        system.reduce()
+    system, ball = ball_system()
+    constraint = Sphere()
+    constraint.indices = constraint.indices + 0.0
+    with pytest.raises(TypeError, match="constraint.indices: expected integer indices"):
+        system.add_constraint(constraint)
+    system, ball = ball_system()
+    system.add_constraint(Sphere())
+    reduced = system.reduce()  # the well-formed one runs
+    assert integrate(reduced, *reduced.initial_state(), 4e-3, 2e-3, progress=False).success

@@ -202,7 +202,8 @@ class ReducedSystem:
         key = (id(constraint), mask.tobytes())  # the kept rows change once, in _prune
         if linear and key in self._constant_jacobians:
             return self._constant_jacobians[key]
-        J = sp.csr_matrix(constraint.jacobian(x, t)[mask])
+        J = sp.csr_matrix(_value(constraint, "jacobian", (constraint.n_equations, x.size), x,
+                                 t)[mask])
         rows = sp.csr_matrix((J.data, constraint.indices[J.indices], J.indptr),
                              shape=(J.shape[0], self.system.n_coordinates))
         if linear:
@@ -214,7 +215,7 @@ class ReducedSystem:
         values, blocks = [], []
         for constraint, mask in self._rows:
             x = e[constraint.indices]
-            values.append(constraint.residual(x, t)[mask])
+            values.append(_value(constraint, "residual", (constraint.n_equations,), x, t)[mask])
             blocks.append(self._jacobian_rows(constraint, mask, x, t))
         if not blocks:
             return np.zeros(0), sp.csr_matrix((0, e.size))
@@ -229,8 +230,9 @@ class ReducedSystem:
         values, jacobians = [], []
         for constraint, mask in self.kept_rows:
             x = e[constraint.indices]
-            values.append(constraint.residual(x, t)[mask])
-            jacobians.append(np.asarray(constraint.jacobian(x, t))[mask])
+            values.append(_value(constraint, "residual", (constraint.n_equations,), x, t)[mask])
+            jacobians.append(_value(constraint, "jacobian", (constraint.n_equations, x.size), x,
+                                    t)[mask])
         return np.concatenate(values), self.constraint_blocks.jacobian(jacobians)
 
     def constraint_hessian(self, q, multipliers, t):
@@ -245,7 +247,8 @@ class ReducedSystem:
                 continue
             lam = np.zeros(constraint.n_equations)
             lam[mask] = multipliers[start - count:start]
-            blocks.append(constraint.hessian(e[constraint.indices], lam, t))
+            x = e[constraint.indices]
+            blocks.append(_value(constraint, "hessian", (x.size, x.size), x, lam, t))
         return self.constraint_blocks.hessian(blocks)
 
     def constraint_rates(self, q, v, t):
@@ -257,8 +260,8 @@ class ReducedSystem:
         rates, gammas = [], []
         for constraint, mask in self._rows:
             x, xdot = e[constraint.indices], edot[constraint.indices]
-            rates.append(constraint.rate(x, t)[mask])
-            gammas.append(constraint.gamma(x, xdot, t)[mask])
+            rates.append(_value(constraint, "rate", (constraint.n_equations,), x, t)[mask])
+            gammas.append(_value(constraint, "gamma", (constraint.n_equations,), x, xdot, t)[mask])
         if not rates:
             return np.zeros(0), np.zeros(0)
         return C_e @ g1 + np.concatenate(rates), np.concatenate(gammas) - C_e @ g2
@@ -364,7 +367,8 @@ class ReducedSystem:
         self._rows = rows = [(c, np.ones(c.n_equations, dtype=bool)) for c in kept]
         dropped = []
         for constraint, mask in rows:
-            J = constraint.jacobian(e0[constraint.indices], self.t0)
+            J = _value(constraint, "jacobian", (constraint.n_equations, constraint.indices.size),
+                       e0[constraint.indices], self.t0)
             reduced = sp.csr_matrix((J.ravel(), (np.repeat(np.arange(J.shape[0]), J.shape[1]),
                                                  np.tile(constraint.indices, J.shape[0]))),
                                     shape=(J.shape[0], e0.size)) @ self.T
@@ -424,6 +428,17 @@ class ReducedSystem:
                 "dropped_rows": dropped}
 
 
+def _value(constraint, method, shape, *args):
+    """``constraint.method(*args)`` as a finite float array of ``shape``, or ValueError naming the
+    constraint and the method (a user's constraint of the wrong shape would be broadcast)."""
+    value = np.asarray(getattr(constraint, method)(*args), dtype=float)
+    if value.shape != shape or not np.all(np.isfinite(value)):
+        raise ValueError(f"constraint {constraint.name!r}: expected {method} to return a finite "
+                         f"array of shape {shape}, got shape {value.shape}" + (
+                             "" if value.shape != shape else " with non-finite entries"))
+    return value
+
+
 def _check_satisfied(constraints, e, t, level=0, name="e"):
     """Raise ValueError naming the first constraint that the state ``e`` violates.
 
@@ -434,7 +449,8 @@ def _check_satisfied(constraints, e, t, level=0, name="e"):
         if isinstance(constraint, LinearConstraint):
             value = constraint.A @ e - constraint.rhs(t)[level]
         elif level == 0:
-            value = constraint.residual(e[constraint.indices], t)
+            value = _value(constraint, "residual", (constraint.n_equations,),
+                           e[constraint.indices], t)
         else:
             continue
         if not np.abs(value).max(initial=0.0) <= CONSISTENCY_TOL * scale:  # NaN-safe

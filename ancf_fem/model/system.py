@@ -424,6 +424,8 @@ class System:
         if any(c.name == constraint.name for c in self.linear + self.nonlinear):
             raise ValueError(f"name: expected a constraint name not used yet, got "
                              f"{constraint.name!r}")
+        constraint.indices = index_array("constraint.indices", constraint.indices,
+                                         self.n_coordinates)
         self.nonlinear.append(constraint)
         return constraint
 
