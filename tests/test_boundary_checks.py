@@ -9,7 +9,7 @@ wrong shape.
 
 import numpy as np
 import pytest
-from skfem import MeshHex, MeshLine1
+from skfem import ElementQuad1, ElementVector, MeshHex, MeshLine1
 
 from ancf_fem import Beam, Material, RectangularSection, System, straight_beam
 from ancf_fem.elements import cable_coordinates
@@ -104,7 +104,24 @@ def joint(call):
     return run
 
 
+def restart_from(text):
+    """integrate restarted from a file that is not a checkpoint."""
+    import tempfile
+    with tempfile.TemporaryDirectory() as folder:
+        path = f"{folder}/run.npz"
+        with open(path, "w") as file:
+            file.write(text)
+        system, ball = ball_system()
+        reduced = system.reduce()
+        integrate(reduced, None, None, 0.01, 1e-3, restart=path, progress=False)
+
+
 BAD_CALLS = [
+    ("integrate", lambda: restart_from("not a checkpoint"), ValueError,
+     "restart: expected a checkpoint file written by integrate"),
+    ("SolidBody", lambda: SolidBody(MeshHex.init_tensor(*[np.linspace(0, 1, 2)] * 3),
+                                    Material(1e7, 0.3, 1e3), element=ElementVector(ElementQuad1())),
+     TypeError, r"element: expected a vector element of the mesh's cell \(RefHex\)"),
     ("revolute", joint(lambda s, b, r, c: s.revolute((b, 0), (0, 0, 0), (0, 0, 0))), ValueError,
      r"axis: expected a nonzero direction, got \[0.0, 0.0, 0.0\]"),
     ("revolute", joint(lambda s, b, r, c: s.revolute((b, 0), (0, 0, 0), (np.nan, 0, 1))),

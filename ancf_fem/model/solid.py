@@ -73,6 +73,11 @@ class SolidBody:
         self.element = instance("element", element or ElementVector(ElementHex2()),
                                 ElementVector, "a vector element such as "
                                 "ElementVector(ElementHex2())")
+        if self.element.elem.refdom is not mesh.refdom:
+            raise TypeError(f"element: expected a vector element of the mesh's cell "
+                            f"({mesh.refdom.__name__}), got one of "
+                            f"{type(self.element.elem).__name__} "
+                            f"({self.element.elem.refdom.__name__})")
         #: the rule (X, W) of scikit-fem's Gauss rule of order ``intorder``
         self.quadrature = get_quadrature(mesh.refdom, positive_int("intorder", intorder))
         self.dofs = Dofs(mesh, self.element)

@@ -179,8 +179,13 @@ class Checkpoint:
 
     @classmethod
     def load(cls, path) -> Checkpoint:
-        """Read a checkpoint written by :meth:`save`."""
-        with np.load(path) as data:
+        """Read a checkpoint written by :meth:`save`; ValueError for a file that is not one."""
+        try:
+            data = np.load(path)
+        except (OSError, ValueError, EOFError) as error:  # numpy: not an .npz it can read
+            raise ValueError(f"restart: expected a checkpoint file written by integrate, got "
+                             f"{path!s}, which numpy cannot read as one ({error})") from None
+        with data:
             missing = {field.name for field in fields(cls)[:-3]} - set(data.files)
             if missing:
                 raise ValueError(f"restart: expected a checkpoint file, got {path!s} "
