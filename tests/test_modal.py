@@ -353,9 +353,11 @@ def test_bad_input_is_refused():
     system = System()
     system.add(RigidBody(1.0, np.eye(3)))  # orthonormality: six rows kept with multipliers
     rigid = system.reduce()
-    with pytest.raises(ValueError, match=r"^problem: expected every constraint eliminated "
-                                         r"\(n_constraints = 0\), got 6 rows"):
-        modal_analysis(rigid, rigid.q0, 1)
+    free = modal_analysis(rigid, rigid.q0, 6)  # on the orthonormality's tangent space
+    assert free.n_rigid == 6 and np.all(free.residuals == 0.0)
+    with pytest.raises(ValueError, match=r"^method: expected 'auto' or 'dense' for a problem "
+                                         r"with constraints kept with multipliers"):
+        modal_analysis(rigid, rigid.q0, 1, method="sparse")
     with pytest.raises(ValueError, match=rf"^q: expected shape \({n},\), got \(3,\)"):
         modal_analysis(reduced, np.zeros(3), 1)
     with pytest.raises(TypeError, match="^q: expected an array of numbers, got str"):
@@ -409,3 +411,39 @@ def test_bad_input_is_refused():
                                          r"conservative system\), got max \|K - K\^T\| / max "
                                          r"\|K\| = 0.5"):
         modal_analysis(Follower(), np.zeros(2), 1)
+
+
+def hanging_box(eliminate):
+    """A box (length 1 along its x) pinned at its end to the origin, hanging along -y: the pin
+    eliminated or kept, the orthonormality always kept with multipliers."""
+    from ancf_fem.model.rigid_body import RigidBody
+    mass, length, width = 2.0, 1.0, 0.1
+    inertia = mass / 12 * np.diag([2 * width**2, length**2 + width**2, length**2 + width**2])
+    down = np.array([[0.0, 1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])  # a1 = -e_y
+    box = RigidBody(mass, inertia, centre_of_mass=(length / 2, 0.0, 0.0), orientation=down)
+    system = System(gravity=(0.0, -9.81, 0.0))
+    system.add(box)
+    system.spherical((box, (0.0, 0.0, 0.0)), (0.0, 0.0, 0.0), name="pin", eliminate=eliminate)
+    return box, system.reduce()
+
+
+@pytest.mark.parametrize("eliminate", [True, False], ids=["pin eliminated", "pin kept"])
+def test_modes_on_the_constraints_of_a_rigid_pendulum(eliminate):
+    """Modes on the tangent space of the kept constraints: the hanging box swings about the two
+    horizontal axes at omega^2 = m g c / J_O (J_O about the pin) and turns freely about its
+    own vertical axis (a rigid mode); the multipliers' Hessian carries the orthonormality."""
+    box, reduced = hanging_box(eliminate)
+    result = modal_analysis(reduced, reduced.q0, 3)
+    m, c, g = box.mass, 0.5, 9.81
+    I_C = box.inertia  # about the centre, in the body frame (x the long axis)
+    expected = sorted(m * g * c / (I_C[k, k] + m * c**2) for k in (1, 2))
+    assert result.n_rigid == 1 and result.force_residual < 1e-12 * m * g
+    np.testing.assert_allclose(result.eigenvalues[1:], expected, rtol=1e-10)
+    assert abs(result.eigenvalues[0]) < 1e-12 * expected[0]
+    M = reduced.mass_matrix()
+    np.testing.assert_allclose(result.mode_shapes.T @ (M @ result.mode_shapes), np.eye(3),
+                               atol=1e-12)
+    _, C_q = reduced.constraints(reduced.q0, 0.0)
+    assert np.abs(C_q @ result.mode_shapes).max() < 1e-12  # on the tangent space
+    with pytest.raises(ValueError, match="n_modes: expected an integer <= 3"):
+        modal_analysis(reduced, reduced.q0, 4)

@@ -1,9 +1,12 @@
 """Linearized modal analysis about a static state: natural frequencies and mode shapes.
 
 About a state q of a :class:`~ancf_fem.solvers.problem.DynamicProblem`
-without kept constraints (every joint eliminated, e = T q + g(t)), the small
-motions q + dq(t) of M q'' + R(q, q', t) = 0 obey M dq'' + K dq = 0 with the
-constant mass matrix M and the tangent K = dR/dq at (q, 0, t). Harmonic
+(joints eliminated, e = T q + g(t)), the small motions q + dq(t) of
+M q'' + R(q, q', t) = 0 obey M dq'' + K dq = 0 with the constant mass
+matrix M and the tangent K = dR/dq at (q, 0, t). Constraints kept with
+multipliers (rigid bodies' orthonormality, distances, joints with
+``eliminate=False``) restrict dq to their tangent space, where their
+multipliers' forces add the Hessian term to K (:func:`_on_constraints`). Harmonic
 motions dq = phi cos(omega t) solve the generalized symmetric eigenproblem
 
     K phi = lambda M phi,        lambda = omega^2,        phi^T M phi = 1.
@@ -84,7 +87,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
-from scipy.linalg import LinAlgError, eigh
+from scipy.linalg import LinAlgError, eigh, null_space
 from scipy.sparse.linalg import eigsh
 
 from ..threads import with_blas_thread_policy
@@ -124,7 +127,9 @@ class ModalResult:
     rigid : (k,) bool
         Modes counted as rigid (zero frequency).
     residuals : (k,)
-        Backward errors ||K phi - lambda M phi||_2 / ((||K||_1 + |lambda| ||M||_1) ||phi||_2).
+        Backward errors ||K phi - lambda M phi||_2 / ((||K||_1 + |lambda| ||M||_1) ||phi||_2)
+        (0 where K and lambda are both zero: a free rigid body); with kept constraints those
+        of the eigenproblem on their tangent space.
     force_residual : float
         ||R(q, 0, t)||_2: zero (to the solver's tolerance) at an equilibrium.
     q, t, method, seconds
@@ -165,9 +170,10 @@ def modal_analysis(problem, q, n_modes, t=0.0, *, shift=None, method="auto", zer
     Parameters
     ----------
     problem : DynamicProblem
-        With ``n_constraints == 0``: constraints kept with multipliers would
-        need the eigenproblem on their tangent space; eliminate them
-        (``System`` joints with ``eliminate=True``, the default).
+        Constraints kept with multipliers (rigid-body orthonormality,
+        distances, joints with ``eliminate=False``) restrict the modes to
+        their tangent space at ``q`` (:func:`_on_constraints`): the dense
+        method then runs on that space.
     q : array_like, shape (n_coordinates,)
         The state, e.g. ``problem.q0`` (the reference state) or the ``e`` of
         a :func:`~ancf_fem.solvers.static.solve_static` result on
@@ -193,12 +199,12 @@ def modal_analysis(problem, q, n_modes, t=0.0, *, shift=None, method="auto", zer
         if not hasattr(problem, name):
             raise TypeError(f"problem: expected a DynamicProblem with {name}, got "
                             f"{type(problem).__name__}")
-    if problem.n_constraints:
-        raise ValueError(f"problem: expected every constraint eliminated (n_constraints = 0), got "
-                         f"{problem.n_constraints} rows kept with multipliers; modal analysis "
-                         "needs the joints eliminated (eliminate=True)")
     n = int(problem.n_coordinates)
     q = _state(q, n)
+    if problem.n_constraints and method == "sparse":
+        raise ValueError("method: expected 'auto' or 'dense' for a problem with constraints kept "
+                         "with multipliers (the modes on their tangent space are solved densely), "
+                         "got 'sparse'")
     n_modes = positive_int("n_modes", n_modes)
     if method not in METHODS:
         raise ValueError(f"method: expected one of {METHODS}, got {method!r}")
@@ -217,7 +223,15 @@ def modal_analysis(problem, q, n_modes, t=0.0, *, shift=None, method="auto", zer
 
     M = sp.csr_matrix(problem.mass_matrix(), dtype=float)
     R, K, _ = problem.forces(q, np.zeros(n), t)
-    K = _symmetric(sp.csr_matrix(K, dtype=float))
+    K = sp.csr_matrix(K, dtype=float)
+    basis = None
+    if problem.n_constraints:
+        K, M, R, basis = _on_constraints(problem, q, t, R, K, M)
+        method = "dense"
+        if n_modes > basis.shape[1]:
+            raise ValueError(f"n_modes: expected an integer <= {basis.shape[1]} (the dimension of "
+                             f"the constraints' tangent space), got {n_modes}")
+    K = _symmetric(K)
     scale = _reference_eigenvalue(K, M)
     if method == "dense":
         modes = _dense(K, M, n_modes)
@@ -232,8 +246,10 @@ def modal_analysis(problem, q, n_modes, t=0.0, *, shift=None, method="auto", zer
     residual = K @ modes - (M @ modes) * eigenvalues
     norms = (sp.linalg.norm(K, 1) + np.abs(eigenvalues) * sp.linalg.norm(M, 1)) \
         * np.linalg.norm(modes, axis=0)
+    if basis is not None:  # the modes in q (M-orthonormal there too: N^T M N is the reduced M)
+        modes = np.ascontiguousarray(_normalized(basis @ modes, problem.mass_matrix()))
     arrays = [eigenvalues, omega, omega / (2 * np.pi), modes, rigid,
-              np.linalg.norm(residual, axis=0) / norms, q]
+              np.linalg.norm(residual, axis=0) / np.where(norms > 0, norms, 1.0), q]
     for array in arrays:
         array.flags.writeable = False
     return ModalResult(*arrays[:6], float(np.linalg.norm(R)), arrays[6], t, method,
@@ -252,6 +268,25 @@ def _state(q, n):
         raise ValueError(f"q: expected finite coordinates, got {np.count_nonzero(~np.isfinite(q))} "
                          "non-finite entries")
     return q
+
+
+def _on_constraints(problem, q, t, R, K, M):
+    """(K_N, M_N, R_N, N): the eigenproblem on the tangent space of the kept constraints.
+
+    Small motions dq keep C_q dq = 0, so dq = N y with N an orthonormal
+    basis of the null space of C_q (SVD). The multipliers are those that
+    balance R best, C_q^T lambda = -R (least squares; exact at an
+    equilibrium), and their forces stiffen the motion by the Hessian term
+    H = d(C_q^T lambda)/dq: K_N = N^T (K + H) N, M_N = N^T M N. R_N = N^T R
+    is what remains of the force off the equilibrium (its norm is the
+    result's ``force_residual``).
+    """
+    _, C_q = problem.constraints(q, t)
+    C_q = sp.csr_matrix(C_q).toarray()
+    lam = np.linalg.lstsq(C_q.T, -np.asarray(R, dtype=float), rcond=None)[0]
+    N = null_space(C_q)
+    K = K + sp.csr_matrix(problem.constraint_hessian(q, lam, t), dtype=float)
+    return (sp.csr_matrix(N.T @ (K @ N)), sp.csr_matrix(N.T @ (M @ N)), N.T @ R, N)
 
 
 def _symmetric(K):
