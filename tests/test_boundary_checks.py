@@ -14,6 +14,7 @@ from skfem import ElementQuad1, ElementVector, MeshHex, MeshLine1
 from ancf_fem import Beam, Material, RectangularSection, System, straight_beam
 from ancf_fem.elements import cable_coordinates
 from ancf_fem.model.cable import Cable
+from ancf_fem.model.moments import nodal_moment, tangent_moment
 from ancf_fem.model.nonlinear_constraints import NonlinearConstraint
 from ancf_fem.model.rigid_body import RigidBody
 from ancf_fem.model.solid import SolidBody
@@ -116,7 +117,17 @@ def restart_from(text):
         integrate(reduced, None, None, 0.01, 1e-3, restart=path, progress=False)
 
 
+def moment_on(body):
+    nodal_moment(body, 0, (0.0, 0.0, 1.0))
+
+
 BAD_CALLS = [
+    ("nodal_moment", lambda: moment_on(RigidBody(1.0, 0.01 * np.eye(3))), TypeError,
+     "beam: expected a fully parameterized 3D beam .* couple of point forces"),
+    ("nodal_moment", joint(lambda s, b, r, c: moment_on(c)), TypeError,
+     "got a Cable: a cable's node takes tangent_moment"),
+    ("tangent_moment", lambda: tangent_moment([2.0, 3.0], 8, 1.0), TypeError,
+     "gradient_dofs: expected integer indices"),
     ("integrate", lambda: restart_from("not a checkpoint"), ValueError,
      "restart: expected a checkpoint file written by integrate"),
     ("SolidBody", lambda: SolidBody(MeshHex.init_tensor(*[np.linspace(0, 1, 2)] * 3),

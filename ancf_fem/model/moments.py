@@ -32,7 +32,9 @@ the plane and Q = M (-r'_2, r'_1) / |r'|^2, the gradient of -M theta).
 import numpy as np
 import scipy.sparse as sp
 
-from ..validation import vector3
+from ..validation import index_array, positive_int, vector3
+from .beam import Beam
+from .cable import Cable
 from .constraints import node_index
 from .rigid_modes import skew
 
@@ -105,6 +107,11 @@ def nodal_moment(beam, node, moment, kind="dead"):
     ``"follower"`` (``moment`` given in the reference state and carried by
     the section frame, M = Q(J) Q(J0)^T moment, module docstring).
     """
+    if not isinstance(beam, Beam):
+        hint = ("a cable's node takes tangent_moment" if isinstance(beam, Cable) else
+                "apply a moment to it as a couple of point forces")
+        raise TypeError(f"beam: expected a fully parameterized 3D beam (a Beam), got a "
+                        f"{type(beam).__name__}: {hint}")
     M = vector3("moment", moment)
     if kind not in MOMENT_KINDS:
         raise ValueError(f"kind: expected one of {MOMENT_KINDS}, got {kind!r}")
@@ -147,7 +154,7 @@ def tangent_moment(gradient_dofs, n_dofs, moment):
     the node among ``n_dofs``. Returns ``load(e) -> (Q, dQ/de)`` with
     Q = M x r' / |r'|^2 and dQ/dr' = skew(M) / |r'|^2 - 2 (M x r') r'^T / |r'|^4.
     """
-    gradient_dofs = np.asarray(gradient_dofs, dtype=np.intp)
+    gradient_dofs = index_array("gradient_dofs", gradient_dofs, positive_int("n_dofs", n_dofs))
     if gradient_dofs.shape not in ((2,), (3,)):
         raise ValueError(f"gradient_dofs: expected the 2 or 3 coordinates of r', got shape "
                          f"{gradient_dofs.shape}")
