@@ -439,12 +439,13 @@ def integrate(problem: DynamicProblem, q0, v0, t_end: float, h: float, *,
         stepper.restore(saved.matrix if kept else None, saved.matrix_h, saved.tangent)
     recorder = _Recorder(calls, callback)
     recorder.store(state)
+    fingerprint = problem_fingerprint(calls) if checkpoint is not None else ""
 
     def save():
         matrix, matrix_h = stepper.kept_matrix()
         Checkpoint(run.state.t, h, run.step, run.streak, run.index, run.state.q, run.state.v,
                    run.state.a, run.state.qdd, run.state.lam, scheme.name, astuple(scheme),
-                   astuple(scales), problem_fingerprint(calls), matrix, matrix_h,
+                   astuple(scales), fingerprint, matrix, matrix_h,
                    stepper.kept_tangent()).save(checkpoint)
 
     def finish(success, message):
