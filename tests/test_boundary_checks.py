@@ -16,6 +16,7 @@ from ancf_fem.elements import cable_coordinates
 from ancf_fem.model.cable import Cable
 from ancf_fem.model.moments import nodal_moment, tangent_moment
 from ancf_fem.model.nonlinear_constraints import NonlinearConstraint
+from ancf_fem.model.output import SeriesWriter
 from ancf_fem.model.rigid_body import RigidBody
 from ancf_fem.model.solid import SolidBody
 from ancf_fem.solvers import integrate
@@ -121,7 +122,23 @@ def moment_on(body):
     nodal_moment(body, 0, (0.0, 0.0, 1.0))
 
 
+def clamped_beam():
+    system, body = beam_system()
+    system.clamp(body, 0)
+    return system, system.reduce()
+
+
 BAD_CALLS = [
+    ("straight_beam", lambda: straight_beam(MeshHex()), TypeError,
+     "mesh: expected a skfem.MeshLine1"),
+    ("cable_coordinates", lambda: cable_coordinates(MeshLine1(), lambda x: x), ValueError,
+     r"centreline: expected a function returning \(r, r_x\)"),
+    ("SeriesWriter", lambda: SeriesWriter(clamped_beam()[0], "unused"), TypeError,
+     r"reduced: expected a ReducedSystem \(system.reduce\(\)\), got System"),
+    ("reduce", lambda: clamped_beam()[0].reduce(t0=np.nan), ValueError,
+     "t0: expected a finite number"),
+    ("coordinates", lambda: clamped_beam()[1].coordinates(np.zeros(3), 0.0), ValueError,
+     "q: expected a vector of the 24 independent coordinates, got shape"),
     ("nodal_moment", lambda: moment_on(RigidBody(1.0, 0.01 * np.eye(3))), TypeError,
      "beam: expected a fully parameterized 3D beam .* couple of point forces"),
     ("nodal_moment", joint(lambda s, b, r, c: moment_on(c)), TypeError,

@@ -86,7 +86,12 @@ def cable_coordinates(mesh, centreline):
         raise ValueError("mesh: expected a MeshLine1 with one coordinate row (the arc length), got "
                          f"{type(mesh).__name__} with points of shape {np.shape(mesh.p)}")
     x = mesh.p[0]
-    position, tangent = (np.asarray(a, dtype=float) for a in centreline(x))
+    value = centreline(x)
+    if not isinstance(value, (tuple, list)) or len(value) != 2:
+        raise ValueError(f"centreline: expected a function returning (r, r_x) for the node "
+                         f"coordinates, got {type(value).__name__}"
+                         + (f" of {len(value)} parts" if isinstance(value, (tuple, list)) else ""))
+    position, tangent = (np.asarray(a, dtype=float) for a in value)
     if position.shape != tangent.shape or position.shape not in ((2, x.size), (3, x.size)):
         raise ValueError(f"centreline: expected r and r_x of shape (2 or 3, {x.size}), got "
                          f"shapes {position.shape} and {tangent.shape}")

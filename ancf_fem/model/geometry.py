@@ -16,6 +16,7 @@ import numpy as np
 from skfem import MeshLine1
 
 from ..elements import ElementBeamANCF3243
+from ..mapping import check_line_mesh
 from ..validation import positive, positive_int, vector, vector3
 
 #: The reference vector of each nodal vector name: the point, the tangent, the two section axes.
@@ -30,6 +31,7 @@ def beam_points(mesh, element=None):
     ``element`` is the scalar beam element, default the 3243.
     """
     element = element or ElementBeamANCF3243()
+    check_line_mesh(mesh)
     x1 = mesh.p[0]
     if not element.interior_dofs:
         return x1

@@ -51,6 +51,9 @@ class SeriesWriter:
                  replace=False):
         if resume and replace:
             raise ValueError("resume, replace: expected at most one of them True, got both")
+        if not callable(getattr(reduced, "coordinates", None)) or not hasattr(reduced, "system"):
+            raise TypeError(f"reduced: expected a ReducedSystem (system.reduce()), got "
+                            f"{type(reduced).__name__}")
         self.reduced, self.name = reduced, str(name)
         if not self.name or re.search(r"[/\\\x00]", self.name):
             raise ValueError(f"name: expected a file name without path separators, got "

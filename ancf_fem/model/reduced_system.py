@@ -19,6 +19,7 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.linalg import qr
 
+from ..validation import number_in
 from .compiled_model import compiled_model, fingerprint
 from .congruence import Congruence
 from .constraint_blocks import ConstraintBlocks
@@ -43,7 +44,7 @@ class ReducedSystem:
     def __init__(self, system, t0=0.0):
         if not system.bodies:
             raise ValueError("system: expected at least one body, got none")
-        self.system, self.t0 = system, float(t0)
+        self.system, self.t0 = system, number_in("t0", t0, -np.inf)
         self._structure = system.structure()
         e0 = system.e0
         self.elimination = eliminate([c for c in system.linear if c.eliminate],
@@ -83,11 +84,19 @@ class ReducedSystem:
 
     def coordinates(self, q, t):
         """e = T q + g(t)."""
-        return self.T @ q + self.elimination.particular(t)[0]
+        return self.T @ self._independent("q", q) + self.elimination.particular(t)[0]
 
     def velocities(self, v, t):
         """e' = T q' + g'(t)."""
-        return self.T @ v + self.elimination.particular(t)[1]
+        return self.T @ self._independent("v", v) + self.elimination.particular(t)[1]
+
+    def _independent(self, name, value):
+        """``value`` as a vector of the n independent coordinates, or ValueError naming it."""
+        value = np.asarray(value, dtype=float)
+        if value.shape != (self.n_coordinates,):
+            raise ValueError(f"{name}: expected a vector of the {self.n_coordinates} independent "
+                             f"coordinates, got shape {value.shape}")
+        return value
 
     def initial_state(self, e=None, edot=None, t=None):
         """(q0, v0) of the coordinates ``e`` (default e0) and velocities ``edot`` (default 0).
