@@ -91,7 +91,6 @@ def test_multipliers_benchmark_rows():
     # of which one per joint duplicates the orthonormality of the axis and is dropped
     assert compiled["n_dofs"] == 24 and compiled["multipliers"] == 22
     assert compiled["newton_iterations"] == python["newton_iterations"]
-    assert python["ratio_to_python"] == 1.0
     assert compiled["ratio_to_python"] == pytest.approx(compiled["t_s"] / python["t_s"])
     # the loops agree to round-off (tests/test_compiled_multipliers.py)
     assert compiled["max_q_difference"] < 1e-12

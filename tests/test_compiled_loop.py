@@ -162,26 +162,42 @@ def test_an_inverted_solid_fails_or_backtracks_as_in_the_python_loop(adaptive):
 H = 2.0**-9  # dyadic: the checkpoint time 16 H is reached exactly, as in the uninterrupted run
 
 
-@pytest.mark.parametrize("loops", [("compiled", "compiled"), ("python", "compiled"),
-                                   ("compiled", "python")])
-def test_a_restart_continues_the_modified_newton_run_exactly(tmp_path, loops):
-    """The checkpoint keeps the factorized matrix and the last tangent (the round-off floor's)."""
-    reduced = cable_pendulum()
+def assert_restart_continues(reduced, folder, loops):
+    """A modified-Newton run to 32 H stopped at 16 H (its callback raises; the checkpoint keeps
+    the state, in ``loops[0]``) and restarted (in ``loops[1]``) continues the uninterrupted run:
+    the same iterations, one more factorization (the restore), the same end state (bit for bit
+    in one loop, else to round-off: the residuals are summed in another order, see the module
+    docstring). Stopped rather than run to 16 H, so that both parts have the scales of the
+    whole run (they depend on t_end)."""
     q0, v0 = reduced.initial_state()
     whole = integrate(reduced, q0, v0, 32 * H, H, newton="modified", progress=False)
-    path = tmp_path / "run.npz"
-    first = integrate(reduced, q0, v0, 16 * H, H, newton="modified", checkpoint=path,
-                      progress=False, loop=loops[0])
+    path = folder / "run.npz"
+
+    def stop(t, q, v):
+        if t >= 16 * H:
+            raise KeyboardInterrupt
+    with pytest.raises(KeyboardInterrupt) as caught:
+        integrate(reduced, q0, v0, 32 * H, H, newton="modified", checkpoint=path, callback=stop,
+                  progress=False, loop=loops[0])
+    first = caught.value.partial_result
+    assert first.t[-1] == 16 * H
     rest = integrate(reduced, None, None, 32 * H, H, newton="modified", restart=path,
                      progress=False, loop=loops[1])
     assert (first.loop, rest.loop) == loops
     assert first.newton_iterations + rest.newton_iterations == whole.newton_iterations
-    assert first.factorizations + rest.factorizations == whole.factorizations + 1  # the restore
+    assert first.factorizations + rest.factorizations == whole.factorizations + 1
     if loops[0] == loops[1]:
         np.testing.assert_array_equal(rest.q[-1], whole.q[-1])
-    else:  # the residuals are summed in another order: round-off (see the module docstring)
+    else:
         np.testing.assert_allclose(rest.q[-1], whole.q[-1], rtol=0,
                                    atol=1e-12 * np.abs(whole.q).max())
+
+
+@pytest.mark.parametrize("loops", [("compiled", "compiled"), ("python", "compiled"),
+                                   ("compiled", "python")])
+def test_a_restart_continues_the_modified_newton_run_exactly(tmp_path, loops):
+    """The checkpoint keeps the factorized matrix and the last tangent (the round-off floor's)."""
+    assert_restart_continues(cable_pendulum(), tmp_path, loops)
 
 
 @pytest.mark.parametrize("newton", ["full", "modified"])

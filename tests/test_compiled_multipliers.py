@@ -19,7 +19,8 @@ from ancf_fem.model.rigid_body import RigidBody
 from ancf_fem.solvers import EnergyConserving, Scheme, integrate
 from ancf_fem.solvers.dynamics_result import Checkpoint
 
-from test_compiled_loop import SCHEMES, SECTION, assert_same_run, both_loops
+from test_compiled_loop import (SCHEMES, SECTION, assert_restart_continues, assert_same_run,
+                               both_loops)
 from test_system_dynamics import rigid_pendulum
 
 H = 2e-3
@@ -112,18 +113,7 @@ def test_a_kept_drive_takes_its_right_hand_side_at_each_attempt(adaptive):
 @pytest.mark.parametrize("loops", [("python", "compiled"), ("compiled", "python")])
 def test_a_restart_with_multipliers_continues_across_the_loops(tmp_path, loops):
     """The checkpoint keeps lambda and the factorized saddle matrix."""
-    _, reduced = rigid_pendulum(eliminate=False)
-    q0, v0 = reduced.initial_state()
-    whole = integrate(reduced, q0, v0, 32 * H, H, newton="modified", progress=False)
-    path = tmp_path / "run.npz"
-    first = integrate(reduced, q0, v0, 16 * H, H, newton="modified", checkpoint=path,
-                      progress=False, loop=loops[0])
-    rest = integrate(reduced, None, None, 32 * H, H, newton="modified", restart=path,
-                     progress=False, loop=loops[1])
-    assert (first.loop, rest.loop) == loops
-    assert first.newton_iterations + rest.newton_iterations == whole.newton_iterations
-    np.testing.assert_allclose(rest.q[-1], whole.q[-1], rtol=0,
-                               atol=1e-12 * np.abs(whole.q).max())
+    assert_restart_continues(rigid_pendulum(eliminate=False)[1], tmp_path, loops)
 
 
 def test_generalized_alpha_with_multipliers_is_the_default_loop():
