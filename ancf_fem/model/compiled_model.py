@@ -44,11 +44,10 @@ from ..forms.strain import voigt_pairs
 from ..kernels.system_forces import (CONTINUUM, DAMPED_CABLE, PLANAR_CABLE, SPATIAL_CABLE,
                                      typed_list)
 from .cable_assembly import CableAssembler
-from .constraint_blocks import ConstraintBlocks
+from .constraint_blocks import CompiledConstraints, ConstraintBlocks
 from .continuum_assembly import ContinuumAssembler
 from .damping import KelvinVoigt
 from .congruence import Congruence
-from .linear_constraints import Constant
 from .nonlinear_constraints import LinearRows, QuadraticConstraint
 from .rigid_body import RigidBody
 
@@ -71,12 +70,6 @@ def _union(a, b):
         return a
     keys = np.sort(np.concatenate([a, b]), kind="stable")
     return keys[np.concatenate([[True], keys[1:] != keys[:-1]])]
-
-
-def _joined(parts, dtype=float):
-    """The arrays ``parts`` end to end, as ``dtype`` (empty for none)."""
-    return np.concatenate([np.asarray(part, dtype=dtype) for part in parts]
-                          or [np.zeros(0, dtype=dtype)])
 
 
 def _keys(indptr, indices, n):
@@ -159,7 +152,7 @@ def compiled_model(reduced):
         families.add_continuum(assembler)
     for component in system.damping:
         families.add_damping(component, system.block(component.body).start)
-    constraints = _Constraints(reduced.kept_rows, reduced.constraint_blocks, reduced.t0)
+    constraints = CompiledConstraints(reduced.kept_rows, reduced.constraint_blocks, reduced.t0)
     model = CompiledModel(families, K, reduced.T, reduced.elimination.particular(reduced.t0)[0],
                           system.external_force(reduced.t0), reduced.mass_matrix(), constraints,
                           reduced.elimination.particular(reduced.t0)[1])
@@ -195,50 +188,6 @@ class _Rheonomic:
         self.constraints.at(t)
 
 
-class _Constraints:
-    """The arrays of :mod:`ancf_fem.kernels.constraints` for the kept ``rows`` (constraint, mask)
-    of a reduced system and their ``blocks`` (:class:`ConstraintBlocks`), c at ``t0``."""
-
-    def __init__(self, rows, blocks, t0):
-        self.blocks, self.m = blocks, blocks.m
-        table, indices, T_blocks, H, b, c = [], [], [], [], [], []
-        self._moving = []  # (first row, mask, rhs) of linear rows with a right-hand side b(t)
-        sizes = np.zeros(6, dtype=np.int64)  # starts: indices, T, rows, H, b, C_q values
-        hessian = 0
-        for (constraint, mask), columns, T_c in zip(rows, blocks.columns, blocks.T_blocks):
-            p, n_c, k = constraint.indices.size, columns.size, int(mask.sum())
-            linear = isinstance(constraint, LinearRows)
-            table.append((p, n_c, sizes[0], sizes[1], sizes[2], k, -1 if linear else sizes[3],
-                          sizes[4], sizes[5], -1 if linear else hessian))
-            indices.append(constraint.indices)
-            T_blocks.append(T_c.ravel())
-            if linear:
-                b.append(constraint.A[mask].ravel())
-                c.append(-constraint.rhs(t0)[0][mask])
-                if not isinstance(constraint.rhs, Constant):
-                    self._moving.append((int(sizes[2]), mask, constraint.rhs))
-            else:
-                H.append(constraint.H[mask].ravel())
-                b.append(constraint.b[mask].ravel())
-                c.append(constraint.c[mask])
-                hessian += n_c * n_c
-            sizes += (p, p * n_c, k, 0 if linear else k * p * p, k * p, k * n_c)
-        self.rheonomic = bool(self._moving)
-        scratch = max([p * p + p * n_c for p, n_c, *_ in table], default=0)
-        #: the ``constraints`` tuple of :mod:`ancf_fem.kernels.constraints`
-        self.arrays = (np.array(table, dtype=np.int64).reshape(-1, 10),
-                       _joined(indices, np.int64), _joined(T_blocks), _joined(H), _joined(b),
-                       _joined(c), np.zeros(scratch))
-        #: the number of C_q values and of Hessian-term values
-        self.n_values, self.n_hessian = int(sizes[5]), hessian
-
-    def at(self, t):
-        """Take c = -b(t) of the kept linear rows with a right-hand side b(t)."""
-        c = self.arrays[5]
-        for start, mask, rhs in self._moving:
-            c[start:start + int(mask.sum())] = -rhs(t)[0][mask]
-
-
 def compiled_body(body, e, free):
     """(:class:`CompiledModel`, "") of one body's internal force on its ``free`` coordinates,
     the others held at ``e``; or (None, the reason it is not compiled).
@@ -263,7 +212,7 @@ def compiled_body(body, e, free):
     g[free] = 0.0
     return CompiledModel(families, K, T, g, np.zeros(n_full),
                          sp.csr_matrix((free.size, free.size)),
-                         _Constraints([], ConstraintBlocks([], T, []), 0.0)), ""
+                         CompiledConstraints([], ConstraintBlocks([], T, []), 0.0)), ""
 
 
 class _Families:
@@ -327,7 +276,7 @@ class CompiledModel:
 
     Built from the bodies' ``families``, the system tangent ``K`` (its fixed
     pattern), ``T``, ``g``, ``f_ext``, the reduced mass matrix ``M`` and the
-    ``constraints`` (:class:`_Constraints`). Attributes: ``n`` independent
+    ``constraints`` (:class:`~ancf_fem.model.constraint_blocks.CompiledConstraints`). Attributes: ``n`` independent
     coordinates, ``m`` multipliers; ``indptr``, ``indices`` the iteration
     pattern (n + m, n + m), the union of those of M, T^T K T, the Hessian
     term and C_q with C_q^T; ``mass`` M's values in it; ``labels``
@@ -356,9 +305,9 @@ class CompiledModel:
         rows = np.repeat(np.arange(m, dtype=np.int64), np.diff(blocks.jacobian_pattern[0]))
         columns = blocks.jacobian_pattern[1]
         below, right = (n + rows) * size + columns, columns * size + n + rows  # C_q, C_q^T
-        hessian = _joined([(c[:, None] * size + c[None, :]).ravel()
-                           for c, nonlinear in zip(blocks.columns, blocks.nonlinear) if nonlinear],
-                          np.int64)
+        hessian = np.concatenate([(c[:, None] * size + c[None, :]).ravel()
+                                  for c, nonlinear in zip(blocks.columns, blocks.nonlinear)
+                                  if nonlinear] or [np.zeros(0, dtype=np.int64)])
         keys = _union(K_keys, M_keys)
         if m:
             keys = np.unique(np.concatenate([keys, hessian, below, right]))

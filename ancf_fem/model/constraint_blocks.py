@@ -10,12 +10,17 @@ pair of them in the Hessian), fixed whatever the values, so that the
 iteration matrix of the integrators keeps its pattern (and its ordering and
 factorization layout) over a run, and the compiled loop
 (:mod:`ancf_fem.kernels.constraints`) fills the same patterns.
+:class:`CompiledConstraints` gives that kernel the built-in constraints
+(quadratic and linear rows) as arrays on the same blocks.
 """
 
 import numpy as np
 import scipy.sparse as sp
 
-__all__ = ["ConstraintBlocks"]
+from .linear_constraints import Constant
+from .nonlinear_constraints import LinearRows
+
+__all__ = ["CompiledConstraints", "ConstraintBlocks"]
 
 
 class ConstraintBlocks:
@@ -70,3 +75,53 @@ class ConstraintBlocks:
         for H, T_c, positions in zip(blocks, T_blocks, self.hessian_positions):
             data[positions] += (T_c.T @ H @ T_c).ravel()  # unique within a block
         return sp.csr_matrix((data, indices, indptr), shape=(self.n, self.n))
+
+
+class CompiledConstraints:
+    """The arrays of :mod:`ancf_fem.kernels.constraints` for the kept ``rows`` (constraint, mask)
+    of a reduced system and their ``blocks`` (:class:`ConstraintBlocks`), c at ``t0``."""
+
+    def __init__(self, rows, blocks, t0):
+        self.blocks, self.m = blocks, blocks.m
+        table, indices, T_blocks, H, b, c = [], [], [], [], [], []
+        self._moving = []  # (first row, mask, rhs) of linear rows with a right-hand side b(t)
+        sizes = np.zeros(6, dtype=np.int64)  # starts: indices, T, rows, H, b, C_q values
+        hessian = 0
+        for (constraint, mask), columns, T_c in zip(rows, blocks.columns, blocks.T_blocks):
+            p, n_c, k = constraint.indices.size, columns.size, int(mask.sum())
+            linear = isinstance(constraint, LinearRows)
+            table.append((p, n_c, sizes[0], sizes[1], sizes[2], k, -1 if linear else sizes[3],
+                          sizes[4], sizes[5], -1 if linear else hessian))
+            indices.append(constraint.indices)
+            T_blocks.append(T_c.ravel())
+            if linear:
+                b.append(constraint.A[mask].ravel())
+                c.append(-constraint.rhs(t0)[0][mask])
+                if not isinstance(constraint.rhs, Constant):
+                    self._moving.append((int(sizes[2]), mask, constraint.rhs))
+            else:
+                H.append(constraint.H[mask].ravel())
+                b.append(constraint.b[mask].ravel())
+                c.append(constraint.c[mask])
+                hessian += n_c * n_c
+            sizes += (p, p * n_c, k, 0 if linear else k * p * p, k * p, k * n_c)
+        self.rheonomic = bool(self._moving)
+        scratch = max([p * p + p * n_c for p, n_c, *_ in table], default=0)
+        #: the ``constraints`` tuple of :mod:`ancf_fem.kernels.constraints`
+        self.arrays = (np.array(table, dtype=np.int64).reshape(-1, 10),
+                       _joined(indices, np.int64), _joined(T_blocks), _joined(H), _joined(b),
+                       _joined(c), np.zeros(scratch))
+        #: the number of C_q values and of Hessian-term values
+        self.n_values, self.n_hessian = int(sizes[5]), hessian
+
+    def at(self, t):
+        """Take c = -b(t) of the kept linear rows with a right-hand side b(t)."""
+        c = self.arrays[5]
+        for start, mask, rhs in self._moving:
+            c[start:start + int(mask.sum())] = -rhs(t)[0][mask]
+
+
+def _joined(parts, dtype=float):
+    """The arrays ``parts`` end to end, as ``dtype`` (empty for none)."""
+    return np.concatenate([np.asarray(part, dtype=dtype) for part in parts]
+                          or [np.zeros(0, dtype=dtype)])
