@@ -23,7 +23,8 @@ def test_assembly_benchmark_rows():
     assert row["relative_difference"] < 1e-12
     default = bench_assembly.run("assembly_3243", 10, stock=False)
     assert default["t_stock_s"] is None
-    assert default["quadrature_points"] == 45 + 5 + 18  # full, centre (ECM) and nodal terms
+    # full, centre (ECM), the two torsion slope rules and nodal terms
+    assert default["quadrature_points"] == 45 + 5 + 2 * 15 + 18
     hex2 = bench_assembly.run_hex2(2)
     assert hex2["quadrature_points"] == 27 and hex2["relative_difference"] < 1e-12
     chain = bench_assembly.run_chain(2)

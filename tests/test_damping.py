@@ -36,12 +36,13 @@ CHRONO = {"3243": (None, 12 + 2), "3333": (ELEMENTS["3333"], 18 + 2)}
 
 
 def chrono_beam(element):
-    """Chrono's unit-test element: steel, L = 1, 0.1 x 0.1, ECM, Cowper shear factors, full rule."""
+    """Chrono's unit-test element: steel, L = 1, 0.1 x 0.1, ECM, Cowper shear factors, full rule,
+    the element's own torsion."""
     mesh = MeshLine1()
     k = timoshenko_shear_factor(0.3)
     return Beam(mesh, straight_beam(mesh, element=element), RectangularSection(0.1, 0.1),
                 Material(E=210e9, nu=0.3, rho=7850.0), elasticity="ecm", shear_factors=(k, k),
-                transverse="gauss", element=element)
+                transverse="gauss", torsion="element", element=element)
 
 
 @pytest.fixture(scope="module", params=sorted(CHRONO))

@@ -481,7 +481,7 @@ E0 = straight_planar_beam(MESH)
      "e0: the reference centreline of element 0 is 1 long but the mesh gives the element length 0.5"),
     ({"e0": E0 * np.tile([1, 1, 1, 1, -1, -1], 3)}, ValueError,
      "e0: the reference Jacobian dX/d(x1, x2) is singular or inverted"),
-    ({"n_axial": 2}, ValueError, "leaves 2 zero-energy mode(s) per element besides the 3 rigid"),
+    ({"n_axial": 2}, ValueError, "leaves 2 zero- or negative-energy mode(s) per element besides the 3 rigid"),
     ({"n_section": 1}, ValueError, "the ElementBeamANCF2232 needs n_axial >= 3 and n_section >= 2"),
     ({"geometry_tolerance": 0.0}, ValueError, "geometry_tolerance: expected a finite number"),
 ])

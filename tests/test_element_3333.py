@@ -28,12 +28,12 @@ def chrono(name):
 @pytest.fixture(scope="module")
 def chrono_beam():
     """The Chrono unit-test element: steel, L = 1, 0.1 x 0.1, ECM, k = 10(1+nu)/(12+11nu),
-    transverse strains on the full Gauss rule; node C (the middle node) last."""
+    transverse strains on the full Gauss rule, the element's own torsion; node C (the middle node) last."""
     mesh = MeshLine1()
     k = timoshenko_shear_factor(0.3)
     return Beam(mesh, straight_beam(mesh, element=ELEMENT), RectangularSection(0.1, 0.1),
                 Material(E=210e9, nu=0.3, rho=7850.0), elasticity="ecm", shear_factors=(k, k),
-                transverse="gauss", element=ELEMENT)
+                transverse="gauss", torsion="element", element=ELEMENT)
 
 
 def relative_error(a, b):

@@ -318,7 +318,7 @@ def test_material_types(bad, error, match):
 
 @pytest.mark.parametrize("n_axial, n_section, extra", [(1, 1, 9), (2, 3, 3), (5, 1, 3), (1, 3, 6)])
 def test_rules_that_leave_zero_energy_modes_are_refused(n_axial, n_section, extra):
-    with pytest.raises(ValueError, match=rf"^n_axial, n_section: .* leaves {extra} zero-energy "
+    with pytest.raises(ValueError, match=rf"^n_axial, n_section: .* leaves {extra} zero- or negative-energy "
                        r"mode\(s\) per element besides the 6 rigid-body motions"):
         beam_along_x(n_axial=n_axial, n_section=n_section)
 

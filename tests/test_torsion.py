@@ -1,7 +1,8 @@
 """Saint-Venant torsion correction of the locking-relieved (ECM) law.
 
 The 3243 section field cannot warp, so its shear terms give a twist rate phi'
-the stiffness G (k3 I2 + k2 I3) instead of G J. ``Beam(..., torsion="saint-venant")``
+the stiffness G (k3 I2 + k2 I3) instead of G J (``torsion="element"``, the textbook
+element). ``torsion="saint-venant"``, the default of the ECM law (``"auto"``),
 scales the energy of the cross slopes of the shear strains (d 2E12 / dx3,
 d 2E13 / dx2) by c = J / (k3 I2 + k2 I3), see
 :func:`ancf_fem.forms.materials.torsion_correction`.
@@ -149,7 +150,7 @@ def test_strip_twists_by_saint_venant_with_the_correction(model):
     """
     corrected = twist_ratio(strip(torsion="saint-venant", **model))
     assert corrected == pytest.approx(1.0, abs=1e-3)
-    plain = strip(**model)
+    plain = strip(torsion="element", **model)
     k = model.get("shear_factors", STRIP.shear_factors(STEEL.nu))
     assert twist_ratio(plain) == pytest.approx(element_torsion_factor(STRIP, k), rel=2e-3)
 
@@ -160,7 +161,7 @@ def test_the_3333_strip_twists_by_saint_venant_with_the_correction():
     element = ElementBeamANCF3333()
     assert twist_ratio(strip(torsion="saint-venant", element=element)) == pytest.approx(1.0, abs=1e-3)
     k = STRIP.shear_factors(STEEL.nu)
-    assert twist_ratio(strip(element=element)) == pytest.approx(element_torsion_factor(STRIP, k),
+    assert twist_ratio(strip(torsion="element", element=element)) == pytest.approx(element_torsion_factor(STRIP, k),
                                                                 rel=3e-3)
 
 
@@ -179,7 +180,7 @@ def test_square_twist_of_the_princeton_beam():
     L, T = 0.508, 10.0
     twists = [tip_twist(beam, linear_solution(beam, tip_torque(beam, T)))
               for beam in (strip(20, L, section, aluminium, torsion=torsion)
-                           for torsion in ("saint-venant", None))]
+                           for torsion in ("saint-venant", "element"))]
     assert twists[0] == pytest.approx(T * L / (aluminium.shear_modulus * section.torsion_constant),
                                       rel=1e-8)
     assert twists[0] == pytest.approx(5.151679e-2, rel=5e-4)
@@ -198,7 +199,7 @@ def test_bending_and_transverse_shear_do_not_change(length, n_elements, directio
     changes 3e-28 (L/h = 25), 1e-13 (5), 3e-14 (1.25), round-off of the solve.
     """
     tips = []
-    for torsion in (None, "saint-venant"):
+    for torsion in ("element", "saint-venant"):
         beam = strip(n_elements, length, torsion=torsion)
         e = linear_solution(beam, beam.point_force(length, direction))
         tips.append(beam.position(e, length) - beam.position(beam.e0, length))
@@ -227,9 +228,63 @@ def test_lateral_torsional_buckling_of_a_strip_needs_the_correction():
                               beam.point_force(LENGTH, (0.0, -P, 0.0)))
         return result.stability.negative > 0
 
-    corrected, plain = strip(torsion="saint-venant"), strip()
+    corrected, plain = strip(torsion="saint-venant"), strip(torsion="element")
     assert not unstable(corrected, 1.0 * critical) and unstable(corrected, 1.05 * critical)
     assert not unstable(plain, 2.5 * critical)
+
+
+@pytest.mark.parametrize("model, expected", [
+    ({}, "saint-venant"), ({"transverse": "gauss"}, "saint-venant"),
+    ({"element": ElementBeamANCF3333()}, "saint-venant"),
+    ({"elasticity": "svk", "transverse": "gauss"}, "element"),
+    pytest.param({"elasticity": "neo-hookean", "transverse": "gauss"}, "element",
+                 marks=pytest.mark.filterwarnings("ignore::ancf_fem.errors.PoissonLockingWarning"))])
+def test_the_default_corrects_torsion_wherever_the_law_supports_it(model, expected):
+    """``torsion="auto"``: the correction with the ECM law (the only law it is defined for)."""
+    beam = strip(2, **model)
+    assert beam.torsion == expected
+    named = strip(2, torsion=expected, **model)
+    e = deformed(beam, amplitude=1e-3)
+    f, K = beam.internal_force_and_tangent(e)
+    f_named, K_named = named.internal_force_and_tangent(e)
+    assert np.array_equal(f, f_named) and abs(K - K_named).max() == 0
+
+
+def test_combined_bending_and_torsion_converges_to_the_beam_theory_only_with_the_default():
+    """Cantilever strip, L/h = 5, tip force P e3 at the section edge x2 = h/2: bending plus a torque P h/2.
+
+    The load point moves by w = P L^3 / (3 E I2) + P L / (k3 G A) + (P h/2) L (h/2) / (G J)
+    (Timoshenko bending, Saint-Venant twist; the twist's share of w is 2.26 %).
+    The default converges to it at the observed order 2 (measured errors
+    -3.8e-3, -9.6e-4, -2.4e-4 at 8, 16, 32 elements). The element's own
+    torsion converges, at the same order, to w less (1 - J / (k3 I2 + k2 I3))
+    of the twist share: -1.73 % here (its twist is 0.233 of Saint-Venant's),
+    the limit extrapolated from 16 and 32 elements at order 2.
+    """
+    length, h, P = 0.2, STRIP.height, 1.0
+    E, G, A = STEEL.E, STEEL.shear_modulus, STRIP.area
+    (I2, _), J = STRIP.second_moments, STRIP.torsion_constant
+    k3 = STRIP.shear_factors(STEEL.nu)[1]
+    twist_share = (P * h / 2) * length * (h / 2) / (G * J)
+    reference = P * length**3 / (3 * E * I2) + P * length / (k3 * G * A) + twist_share
+
+    def errors(torsion):
+        out = []
+        for n_elements in (8, 16, 32):
+            beam = strip(n_elements, length, torsion=torsion)
+            e = linear_solution(beam, beam.point_force(length, (0.0, 0.0, P), (h / 2, 0.0)))
+            moved = beam.position(e, length, (h / 2, 0.0)) - beam.position(beam.e0, length, (h / 2, 0.0))
+            out.append(moved[2] / reference - 1)
+        return np.array(out)
+
+    default = errors("auto")
+    orders = np.log2(default[:-1] / default[1:])
+    assert np.all((orders > 1.9) & (orders < 2.1)) and abs(default[-1]) < 3e-4
+    element = errors("element")
+    limit = element[2] + (element[2] - element[1]) / 3
+    deficit = (1 - element_torsion_factor(STRIP, STRIP.shear_factors(STEEL.nu))) * twist_share
+    assert limit == pytest.approx(-deficit / reference, rel=1e-3)
+    assert abs(element[-1]) > 50 * abs(default[-1])
 
 
 # --- energy structure ---------------------------------------------------------------------
@@ -294,7 +349,7 @@ def test_clamped_reference_tangent_is_positive_definite(name):
 
 
 def test_the_correction_is_two_extra_terms_of_the_ecm_model():
-    plain, corrected = strip(4), strip(4, torsion="saint-venant")
+    plain, corrected = strip(4, torsion="element"), strip(4, torsion="saint-venant")
     assert len(corrected.terms) == len(plain.terms) + 2
     c = element_torsion_factor(STRIP, STRIP.shear_factors(STEEL.nu))
     G, (k2, k3) = STEEL.shear_modulus, STRIP.shear_factors(STEEL.nu)
@@ -309,17 +364,35 @@ def test_the_correction_is_two_extra_terms_of_the_ecm_model():
 
 
 def test_torsion_option_is_validated():
-    with pytest.raises(ValueError, match=r"^torsion: expected one of \(None, 'saint-venant'\), "
-                                         r"got 'warping'$"):
+    with pytest.raises(ValueError, match=r"^torsion: expected one of \('auto', 'saint-venant', "
+                                         r"'element'\), got 'warping'$"):
         strip(2, torsion="warping")
-    with pytest.raises(ValueError, match=r"^torsion: only used with elasticity='ecm', got "
-                                         r"'saint-venant' with elasticity='svk'$"):
+    with pytest.raises(ValueError, match=r"^torsion: expected one of .*, got None; None, the "
+                                         r"element's own stiffness before, is now named 'element'$"):
+        strip(2, torsion=None)
+    with pytest.raises(ValueError, match=r"^torsion: 'saint-venant' is only used with "
+                                         r"elasticity='ecm', got elasticity='svk'; pass "
+                                         r"torsion='element' or 'auto'$"):
         strip(2, torsion="saint-venant", elasticity="svk", transverse="gauss")
     class PlainSection:  # a section without a torsion constant
         area, quadrature, section_point = STRIP.area, STRIP.quadrature, STRIP.section_point
-        shear_factors = STRIP.shear_factors
+        centre, shear_factors = STRIP.centre, STRIP.shear_factors
 
     with pytest.raises(TypeError, match=r"^section: expected a cross-section with torsion_constant"):
         strip(2, section=PlainSection(), torsion="saint-venant")
+    assert strip(2, section=PlainSection()).torsion == "element"
     with pytest.raises(ValueError, match=r"^J: expected a finite number in \(0, inf\), got -1.0$"):
         forms.materials.torsion_correction(1.0, 0.3, -1.0, (1.0, 1.0))
+
+
+def test_a_section_without_what_the_law_needs_is_named():
+    class BareSection:  # what every law needs, but no ECM centre rule and no shear factors
+        area, quadrature, section_point = STRIP.area, STRIP.quadrature, STRIP.section_point
+
+    with pytest.raises(TypeError, match=r"^section: expected a cross-section such as "
+                                        r"RectangularSection, got BareSection without centre, "
+                                        r"shear_factors$"):
+        strip(2, section=BareSection())
+    with pytest.raises(TypeError, match=r"without centre$"):
+        strip(2, section=BareSection(), shear_factors=(1.0, 1.0))
+    assert strip(2, section=BareSection(), elasticity="svk", transverse="gauss").torsion == "element"

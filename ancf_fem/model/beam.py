@@ -12,7 +12,9 @@ from .material import Material
 from ..quadrature import ELASTIC_POINTS, axial_gauss, tensor_rule
 from ..validation import instance, positive, real
 
-TORSION = (None, "saint-venant")
+TORSION = ("auto", "saint-venant", "element")
+_SECTION = ("area", "quadrature", "section_point")
+_TORSION_SECTION = ("torsion_constant", "second_moments", "slope_rule")
 
 
 class Beam(ContinuumBeam):
@@ -64,23 +66,27 @@ class Beam(ContinuumBeam):
     n_axial, n_section
         Gauss points along the axis and per section direction of the elastic
         forms (default 5 x 3 x 3, exact on straight references). A rule that
-        leaves zero-energy modes in an element besides its six rigid-body
+        leaves zero- or negative-energy modes in an element besides its six rigid-body
         motions is refused (the 3243 needs at least 3 x 2 x 2, the 3333 2 x 2 x 2).
     geometry_tolerance
         Allowed relative mismatch between the arc length of the reference
         centreline in an element and the element's length in the mesh
         (default 1e-2; a quarter circle on one element is off by 7.7e-3).
     torsion
-        ``None`` (default): the element's own torsional stiffness
-        G (k3 I2 + k2 I3), which lacks the relief by warping (with Cowper's
-        factors at nu = 0.3 a 4:1 rectangle twists 0.233 times the
-        Saint-Venant T L / (G J), a square 0.993 times); ``"saint-venant"``:
-        the energy of the cross slopes of the shear strains, which carry the
-        twist, gets the factor J / (k3 I2 + k2 I3) with the section's
-        Saint-Venant J (:func:`ancf_fem.forms.materials.torsion_correction`,
-        two more terms), so that a twist rate costs G J; bending and
-        transverse shear do not change. Only with ``elasticity="ecm"``. Off by
-        default: the textbook element (the Chrono reference) has no correction.
+        ``"saint-venant"``: the energy of the cross slopes of the shear
+        strains, which carry the twist, gets the factor J / (k3 I2 + k2 I3)
+        with the section's Saint-Venant J
+        (:func:`ancf_fem.forms.materials.torsion_correction`, two more terms
+        of three points per axial point), so that a twist rate costs G J;
+        bending and transverse shear do not change. Only with
+        ``elasticity="ecm"`` and a section with ``torsion_constant``,
+        ``second_moments`` and ``slope_rule``. ``"element"``: the element's
+        own torsional stiffness G (k3 I2 + k2 I3), which lacks the relief by
+        warping (with Cowper's factors at nu = 0.3 a 4:1 rectangle twists
+        0.233 times the Saint-Venant T L / (G J), a square 0.993 times); the
+        textbook element (the Chrono reference). ``"auto"`` (default):
+        ``"saint-venant"`` where the law and the section support it,
+        ``"element"`` otherwise; :attr:`torsion` says which was used.
     element
         The scalar element: :class:`~ancf_fem.elements.ElementBeamANCF3243`
         (default; cubic Hermite centreline, C1 slopes, 2 nodes) or
@@ -99,27 +105,22 @@ class Beam(ContinuumBeam):
 
     def __init__(self, mesh, e0, section, material, elasticity="ecm",
                  shear_factors=None, transverse="nodal", n_axial=ELASTIC_POINTS[0],
-                 n_section=ELASTIC_POINTS[1], geometry_tolerance=1e-2, torsion=None,
+                 n_section=ELASTIC_POINTS[1], geometry_tolerance=1e-2, torsion="auto",
                  element=None):
         instance("mesh", mesh, MeshLine1, "a skfem.MeshLine1")
         scalar = ElementBeamANCF3243() if element is None else instance(
             "element", element, ElementBeamANCF,
             "a fully parameterized 3D beam element such as ElementBeamANCF3243()")
-        if not all(hasattr(section, name) for name in ("area", "quadrature", "section_point")):
+        needed = _SECTION + (("centre",) if elasticity == "ecm" else ()) + (
+            ("shear_factors",) if elasticity == "ecm" and shear_factors is None else ())
+        missing = [name for name in needed if not hasattr(section, name)]
+        if missing:
             raise TypeError("section: expected a cross-section such as RectangularSection, "
-                            f"got {type(section).__name__}")
+                            f"got {type(section).__name__} without {', '.join(missing)}")
         instance("material", material, Material, "an ancf_fem.Material")
         check_options(elasticity, transverse, material, "shear_factors", shear_factors)
-        if not any(torsion is option or torsion == option for option in TORSION):
-            raise ValueError(f"torsion: expected one of {TORSION}, got {torsion!r}")
-        if torsion is not None and elasticity != "ecm":
-            raise ValueError(f"torsion: only used with elasticity='ecm', got {torsion!r} with "
-                             f"elasticity={elasticity!r}")
-        if torsion is not None and not all(hasattr(section, name) for name in (
-                "torsion_constant", "second_moments", "slope_rule")):
-            raise TypeError("section: expected a cross-section with torsion_constant, "
-                            "second_moments and slope_rule (such as RectangularSection) for "
-                            f"torsion={torsion!r}, got {type(section).__name__}")
+        #: the torsion variant used, "saint-venant" or "element" (``torsion="auto"`` resolved)
+        self.torsion = _torsion(torsion, elasticity, section)
         self.section = section
         self.nodal_vectors = scalar.nodal_vectors
         self._setup(mesh, e0, ElementVector(scalar, dim=3), scalar, material)
@@ -131,7 +132,7 @@ class Beam(ContinuumBeam):
                 _pair("shear_factors",
                       section.shear_factors(nu) if shear_factors is None else shear_factors)))
             ecm = forms.enhanced_continuum(E, nu, k2, k3)
-            if torsion is not None:
+            if self.torsion == "saint-venant":
                 corrections = forms.materials.torsion_correction(
                     E, nu, section.torsion_constant, section.second_moments, k2, k3)
                 extra = [(law, tensor_rule(axial_gauss(n_axial), section.slope_rule(axis)))
@@ -190,6 +191,25 @@ class Beam(ContinuumBeam):
         for mode in (modes @ U[:, n_rigid:]).T:
             words.append(f"a mode that deforms the beam, largest at {self.dof_label(np.argmax(abs(mode)))}")
         return "; ".join(words)
+
+
+def _torsion(torsion, elasticity, section):
+    """The torsion variant of the ``torsion`` option (see :class:`Beam`), checked against the law and section."""
+    if not isinstance(torsion, str) or torsion not in TORSION:
+        hint = ("; None, the element's own stiffness before, is now named 'element'"
+                if torsion is None else "")
+        raise ValueError(f"torsion: expected one of {TORSION}, got {torsion!r}{hint}")
+    supported = elasticity == "ecm" and all(hasattr(section, name) for name in _TORSION_SECTION)
+    if torsion == "auto":
+        return "saint-venant" if supported else "element"
+    if torsion == "saint-venant" and elasticity != "ecm":
+        raise ValueError(f"torsion: 'saint-venant' is only used with elasticity='ecm', got "
+                         f"elasticity={elasticity!r}; pass torsion='element' or 'auto'")
+    if torsion == "saint-venant" and not supported:
+        raise TypeError("section: expected a cross-section with torsion_constant, "
+                        "second_moments and slope_rule (such as RectangularSection) for "
+                        f"torsion='saint-venant', got {type(section).__name__}")
+    return torsion
 
 
 def _pair(name, value):

@@ -195,20 +195,22 @@ class ContinuumBeam(ANCFBody):
         self.mapping.DF(nodal_quadrature(self.section, self.scalar_element.nodal_rule)[0])
 
     def _check_rule(self, n_axial, n_section):
-        """Refuse a quadrature rule that leaves zero-energy modes (checked on element 0).
+        """Refuse a quadrature rule that leaves zero- or negative-energy modes (checked on element 0).
 
         An element at e0 has exactly d (d + 1) / 2 zero modes, its rigid-body
-        motions (6 in 3D, 3 in the plane).
+        motions (6 in 3D, 3 in the plane). A negative mode arises where a
+        term of negative modulus (the torsion correction, c < 1) sees a
+        slope that the full rule does not (n_section = 1).
         """
         rigid = self.dim * (self.dim + 1) // 2
-        K = self.assembler.element_tangent(self._e0, 0)
-        extra = inertia(K).zero - rigid
+        modes = inertia(self.assembler.element_tangent(self._e0, 0))
+        extra = modes.zero + modes.negative - rigid
         if extra > 0:
             minimum = self.scalar_element.minimum_rule
             raise ValueError(
                 f"n_axial, n_section: expected a rule that integrates the element stiffness "
                 f"to full rank, got n_axial={n_axial}, n_section={n_section}, which leaves "
-                f"{extra} zero-energy mode(s) per element besides the {rigid} rigid-body "
+                f"{extra} zero- or negative-energy mode(s) per element besides the {rigid} rigid-body "
                 f"motions; the {type(self.scalar_element).__name__} needs n_axial >= "
                 f"{minimum[0]} and n_section >= {minimum[1]}")
 
