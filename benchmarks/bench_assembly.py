@@ -19,6 +19,9 @@ Prints one JSON object per line:
   system: its force and tangent with the links in one batch (one kernel call per term for
   all) against evaluating each link on its own and joining the tangents with
   ``scipy.sparse.block_diag`` (as the system did before batching);
+- ``torsion_cost``: the default model's force and tangent (1000 elements, with the
+  Saint-Venant torsion correction) against ``torsion="element"``, interleaved repeats,
+  with the ratio;
 - ``memory_3243`` (full mode, 10^5 elements, fresh process): build, gravity, one
   force and tangent, the Kelvin-Voigt damping force and then its two Jacobians,
   all held together, with the peak RSS after each step and what is held;
@@ -84,6 +87,21 @@ def median_seconds(function, repeats):
         result = function()
         times.append(time.perf_counter() - start)
     return statistics.median(times), result
+
+
+def interleaved_medians(functions, repeats):
+    """[(median seconds, last result)] of each function, called in turn ``repeats`` times.
+
+    Interleaving gives each the same share of the machine's load changes, so
+    the ratios of the medians are measured in one run.
+    """
+    times, results = [[] for _ in functions], [None] * len(functions)
+    for _ in range(repeats):
+        for k, function in enumerate(functions):
+            start = time.perf_counter()
+            results[k] = function()
+            times[k].append(time.perf_counter() - start)
+    return [(statistics.median(t), result) for t, result in zip(times, results)]
 
 
 def peak_rss_mb():
@@ -165,21 +183,27 @@ def run_chain(n_links=12):
         parts = [body.internal_force_and_tangent(e[system.block(body)]) for body in system.bodies]
         return np.concatenate([f for f, _ in parts]), sp.block_diag([K for _, K in parts],
                                                                    format="csr")
-    times = {"batched": [], "body_by_body": []}
-    for _ in range(21):  # interleaved repeats
-        for name, function in (("batched", lambda: system.internal_force_and_tangent(e)),
-                               ("body_by_body", body_by_body)):
-            start = time.perf_counter()
-            result = function()
-            times[name].append(time.perf_counter() - start)
-            if name == "batched":
-                K_batched = result[1]
-    K_bodies = body_by_body()[1]
-    t_batched, t_bodies = (statistics.median(times[name]) for name in ("batched", "body_by_body"))
+    (t_batched, (_, K_batched)), (t_bodies, (_, K_bodies)) = interleaved_medians(
+        (lambda: system.internal_force_and_tangent(e), body_by_body), 21)
     return {"name": "system_chain", "n_links": n_links, "n_elements": 2 * n_links,
             "n_dofs": int(system.n_coordinates), "t_batched_s": t_batched,
             "t_body_by_body_s": t_bodies, "ratio": t_bodies / t_batched,
             "equal": bool(abs(K_batched - K_bodies).max() == 0), "blas_threads": blas_threads()}
+
+
+def run_torsion(n_elements=1000):
+    """The default model's force and tangent against the element's own torsion (``torsion="element"``)."""
+    (beam, e), (element, _) = (beam_and_state(n_elements, torsion=torsion)
+                               for torsion in ("auto", "element"))
+    (t_default, _), (t_element, _) = interleaved_medians(
+        (lambda: beam.internal_force_and_tangent(e), lambda: element.internal_force_and_tangent(e)),
+        15)
+    points = [sum(len(t.weights) for t in body.assembler.terms) for body in (beam, element)]
+    return {"name": "torsion_cost", "n_elements": n_elements, "torsion": beam.torsion,
+            "quadrature_points": points[0], "quadrature_points_element": points[1],
+            "t_fast_per_element_us": 1e6 * t_default / n_elements,
+            "t_fast_per_element_us_element": 1e6 * t_element / n_elements,
+            "ratio_to_element": t_default / t_element, "blas_threads": blas_threads()}
 
 
 def run_memory(n_elements=100_000):
@@ -257,6 +281,7 @@ def main():
             print(json.dumps(measure(run, name, n, n <= STOCK_LIMIT)), flush=True)
     print(json.dumps(measure(run_hex2)), flush=True)
     print(json.dumps(measure(run_chain)), flush=True)
+    print(json.dumps(measure(run_torsion)), flush=True)
     if not args.quick:
         print(json.dumps(in_fresh_process(run_memory)), flush=True)
 
