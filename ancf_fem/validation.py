@@ -21,11 +21,15 @@ def real(name, value):
     return float(value)
 
 
-def number_in(name, value, low, high=np.inf, closed_low=False):
-    """Return ``value`` as float if it is a finite real in (low, high] ([low, high] if ``closed_low``)."""
+def number_in(name, value, low, high=np.inf, closed_low=False, low_name=None):
+    """Return ``value`` as float if it is a finite real in (low, high] ([low, high] if ``closed_low``).
+
+    ``low_name`` names a bound that is another argument (``"initial_step"``) in the message.
+    """
     x = real(name, value)
     if not (np.isfinite(x) and (x >= low if closed_low else x > low) and x <= high):
-        interval = ("[" if closed_low else "(") + f"{low:g}, " + (
+        bound = f"{low_name} = {low:g}" if low_name else f"{low:g}"
+        interval = ("[" if closed_low else "(") + f"{bound}, " + (
             f"{high:g}]" if np.isfinite(high) else "inf)")
         raise ValueError(f"{name}: expected a finite number in {interval}, got {value!r}")
     return x
@@ -34,6 +38,23 @@ def number_in(name, value, low, high=np.inf, closed_low=False):
 def positive(name, value):
     """Return ``value`` as float if it is a finite number > 0."""
     return number_in(name, value, 0.0)
+
+
+def flag(name, value):
+    """Return ``value`` if it is a bool (numpy's included), else raise TypeError.
+
+    A string such as "no" is truthy: taking it as a flag would silently mean True.
+    """
+    if not isinstance(value, (bool, np.bool_)):
+        raise TypeError(f"{name}: expected True or False, got {type(value).__name__} {value!r}")
+    return bool(value)
+
+
+def optional_callable(name, value):
+    """Return ``value`` if it is None or callable, else raise TypeError."""
+    if value is not None and not callable(value):
+        raise TypeError(f"{name}: expected a callable, got {type(value).__name__}")
+    return value
 
 
 def integer(name, value):

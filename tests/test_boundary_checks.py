@@ -128,7 +128,33 @@ def clamped_beam():
     return system, system.reduce()
 
 
+def static_with(**options):
+    """solve_static of the clamped beam with ``options``."""
+    assemble, q0, free, f_ext = clamped_beam()[1].static_problem()
+    solve_static(assemble, options.pop("e_start", q0), free, f_ext, **options)
+
+
+def integrate_with(**options):
+    _, reduced = clamped_beam()
+    integrate(reduced, *reduced.initial_state(), 0.01, 1e-3, progress=False, **options)
+
+
 BAD_CALLS = [
+    ("revolute", joint(lambda s, b, r, c: s.revolute((b, 0), (0, 0, 0), (0, 0, 1),
+                                                     eliminate="no")), TypeError,
+     "eliminate: expected True or False, got str 'no'"),
+    ("fix", joint(lambda s, b, r, c: s.fix(b, [0], eliminate=0)), TypeError,
+     "eliminate: expected True or False, got int 0"),
+    ("integrate", lambda: integrate_with(adaptive="yes"), TypeError,
+     "adaptive: expected True or False"),
+    ("solve_static", lambda: static_with(verbose=1), TypeError, "verbose: expected True or False"),
+    ("solve_static", lambda: static_with(min_step=0.5, max_step=0.1), ValueError,
+     r"max_step: expected a finite number in \[initial_step = 1, 1\], got 0.1"),
+    ("solve_static", lambda: static_with(e_start=np.zeros(3)), ValueError,
+     r"e_start, f_ext: expected vectors of one size N .*, got 3 and 24"),
+    ("SeriesWriter", lambda: SeriesWriter(clamped_beam()[1], "unused", resume="no"), TypeError,
+     "resume: expected True or False"),
+
     ("straight_beam", lambda: straight_beam(MeshHex()), TypeError,
      "mesh: expected a skfem.MeshLine1"),
     ("cable_coordinates", lambda: cable_coordinates(MeshLine1(), lambda x: x), ValueError,

@@ -283,7 +283,7 @@ OSCILLATOR = Oscillator([1.0, 3.0])
     ({"max_step": 0.0}, ValueError, "max_step: expected a finite number"),
     ({"store_every": 0}, ValueError, "store_every: expected an integer >= 1"),
     ({"callback": 3}, TypeError, "callback: expected a callable"),
-    ({"progress": "yes"}, TypeError, "progress: expected a bool"),
+    ({"progress": "yes"}, TypeError, "progress: expected True or False"),
     ({"t0": 2.0}, ValueError, "t_end: expected a finite number > t0"),
     ({"q0": [1.0]}, ValueError, r"q0: expected shape \(2,\)"),
     ({"v0": [np.nan, 0.0]}, ValueError, "v0: expected finite entries"),

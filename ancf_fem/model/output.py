@@ -17,7 +17,7 @@ from xml.sax.saxutils import quoteattr
 
 import meshio
 
-from ..validation import positive_int
+from ..validation import flag, positive_int
 from .io import DRAWABLE, deformed_mesh
 
 HEAD = '<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1">\n  <Collection>\n'
@@ -49,6 +49,7 @@ class SeriesWriter:
 
     def __init__(self, reduced, folder, name="state", n_subdivisions=4, resume=False,
                  replace=False):
+        resume, replace = flag("resume", resume), flag("replace", replace)
         if resume and replace:
             raise ValueError("resume, replace: expected at most one of them True, got both")
         if not callable(getattr(reduced, "coordinates", None)) or not hasattr(reduced, "system"):

@@ -19,7 +19,7 @@ e.g. :class:`~ancf_fem.model.damping.KelvinVoigt`) act on one body each.
 import numpy as np
 import scipy.sparse as sp
 
-from ..validation import (CheckedFunction, direction, float_array, index_array, real, vector,
+from ..validation import (CheckedFunction, direction, flag, float_array, index_array, real, vector,
                           vector3)
 from .constraints import clamp as clamp_dofs
 from .constraints import clamp_position as clamp_position_dofs
@@ -250,7 +250,8 @@ class System:
         name = name or f"{kind} {sum(c.kind == kind for c in self.linear)}"
         if any(c.name == name for c in self.linear + self.nonlinear):
             raise ValueError(f"name: expected a constraint name not used yet, got {name!r}")
-        self.linear.append(LinearConstraint(name, kind, sp.csr_matrix(A), rhs, bool(eliminate)))
+        self.linear.append(LinearConstraint(name, kind, sp.csr_matrix(A), rhs,
+                                            flag("eliminate", eliminate)))
         return self.linear[-1]
 
     def _rows(self, endpoint, parts, name="a"):

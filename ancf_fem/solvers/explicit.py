@@ -41,7 +41,8 @@ from tqdm import tqdm
 
 from ..errors import InadmissibleStateError
 from ..threads import with_blas_thread_policy
-from ..validation import instance, number_in, positive, positive_int, real, vector
+from ..validation import (flag, number_in, optional_callable, positive, positive_int, real,
+                          vector)
 from .dynamics_result import DynamicsResult
 from .problem import DynamicProblem
 
@@ -361,9 +362,8 @@ def integrate_explicit(problem: DynamicProblem, q0, v0, t_end: float, *,
         atol = _atol(atol, n)
     max_step = np.inf if max_step is None else positive("max_step", max_step)
     store_every = positive_int("store_every", store_every)
-    if callback is not None and not callable(callback):
-        raise TypeError(f"callback: expected a callable, got {type(callback).__name__}")
-    instance("progress", progress, (bool, np.bool_), "a bool")
+    optional_callable("callback", callback)
+    progress = flag("progress", progress)
 
     clock = time.perf_counter()
     L = _cholesky(problem.mass_matrix(), n)

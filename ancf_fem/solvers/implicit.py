@@ -28,7 +28,8 @@ from tqdm import tqdm
 from ..errors import InadmissibleStateError
 from ..kernels.iteration_matrix import banded_pays
 from ..threads import with_blas_thread_policy
-from ..validation import instance, number_in, positive, positive_int, real, vector
+from ..validation import (flag, instance, number_in, optional_callable, positive, positive_int,
+                          real, vector)
 from .compiled_loop import LOOPS, CompiledSteps, compiled_problem
 from .dynamics_result import Checkpoint, DynamicsResult
 from .energy_conserving import EnergyConserving
@@ -388,8 +389,7 @@ def integrate(problem: DynamicProblem, q0, v0, t_end: float, h: float, *,
     calls.require(scheme.requires, f"a problem for the {scheme.name} scheme")
     if not (np.isfinite(t_end) and t_end > t0):
         raise ValueError(f"t_end: expected a finite number > t0 = {t0!r}, got {t_end!r}")
-    instance("adaptive", adaptive, (bool, np.bool_), "a bool")
-    instance("progress", progress, (bool, np.bool_), "a bool")
+    adaptive, progress = flag("adaptive", adaptive), flag("progress", progress)
     if loop not in LOOPS:
         raise ValueError(f"loop: expected one of {LOOPS}, got {loop!r}")
     model, why = compiled_problem(problem, scheme)
@@ -401,8 +401,7 @@ def integrate(problem: DynamicProblem, q0, v0, t_end: float, h: float, *,
     max_iterations = positive_int("max_iterations", max_iterations)
     tol = positive("tol", tol)
     store_every = positive_int("store_every", store_every)
-    if callback is not None and not callable(callback):
-        raise TypeError(f"callback: expected a callable, got {type(callback).__name__}")
+    optional_callable("callback", callback)
     if checkpoint is not None:
         instance("checkpoint", checkpoint, (str, os.PathLike), "a path")
         folder = os.path.dirname(os.path.abspath(checkpoint))

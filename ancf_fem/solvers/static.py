@@ -23,7 +23,7 @@ from ..errors import (ConvergenceError, InadmissibleStateError, UnconstrainedMod
                      UnstableEquilibriumError)
 from ..stability import Inertia, inertia, zero_modes
 from ..threads import with_blas_thread_policy
-from ..validation import index_array, number_in, positive_int, vector
+from ..validation import flag, index_array, number_in, positive_int, vector
 from .sparse_lu import OrderedLU
 from .timing import Stopwatch
 
@@ -465,16 +465,22 @@ def solve_static(assemble: Assemble, e_start, free, f_ext, *,
     body_method, assemble = assemble, stopwatch.wrap("assembly", assemble)
     e0 = vector("e_start", e_start)
     n = e0.size
+    if np.size(f_ext) != n:
+        raise ValueError(f"e_start, f_ext: expected vectors of one size N (the coordinates "
+                         f"assemble takes), got {n} and {np.size(f_ext)}")
     free_idx = index_array("free", free, n)
     f_ext_free = vector("f_ext", f_ext, n)[free_idx]
     initial_step = number_in("initial_step", initial_step, 0.0, 1.0)
     min_step = number_in("min_step", min_step, 0.0, initial_step)
-    max_step = number_in("max_step", max_step, initial_step, 1.0, closed_low=True)
+    max_step = number_in("max_step", max_step, initial_step, 1.0, closed_low=True,
+                         low_name="initial_step")
     residual_tol = number_in("residual_tol", residual_tol, 0.0)
     increment_tol = number_in("increment_tol", increment_tol, 0.0)
     max_growth = number_in("max_growth", max_growth, 1.0, closed_low=True)
     divergence_factor = number_in("divergence_factor", divergence_factor, 1.0)
     max_iterations = positive_int("max_iterations", max_iterations, 1)
+    keep_history, require_stable, verbose = (flag(name, value) for name, value in (
+        ("keep_history", keep_history), ("require_stable", require_stable), ("verbose", verbose)))
     if desired_iterations is None:
         desired_iterations = max(1, max_iterations // 2)
     desired_iterations = positive_int("desired_iterations", desired_iterations, 1)
