@@ -2,10 +2,13 @@
 and a ``.pvd`` index that is a complete XML file after every state.
 
 meshio's XDMF time-series writer completes its file only when it is
-closed; here every file on disk is complete at any moment. The index grows
-by one write per state at a constant cost: the new entries and the closing
-tags replace the old closing tags in a single write, so the file on disk is
-the old index or the new one, never a part.
+closed; here the index on disk is complete after every state, also when the
+run is killed (``tests/test_kill.py`` kills a writing run with SIGKILL). The
+index grows by one write per state at a constant cost: the new entries and
+the closing tags replace the old closing tags in a single small write, so a
+killed run leaves the old index or the new one. A reader that opens the
+index during that write (ParaView reloading a live run) can see it half
+written and must read again; the VTU a killed run was writing is not listed.
 """
 
 import os
