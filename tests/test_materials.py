@@ -9,7 +9,7 @@ from skfem import MeshHex, MeshLine1, asm
 from ancf_fem import (Beam, Cable, Material, PlanarBeam, RectangularSection, SolidBody, forms,
                       straight_beam, straight_planar_beam)
 from ancf_fem.elements import cable_coordinates
-from ancf_fem.errors import PoissonLockingWarning
+from ancf_fem.errors import ConvergenceError, PoissonLockingWarning
 from ancf_fem.forms.materials import NeoHookean
 from ancf_fem.forms.strain import from_voigt, to_voigt
 from ancf_fem.model.constraints import clamp, free_coordinates
@@ -290,6 +290,39 @@ def test_thermal_strain_keeps_the_discrete_gradient_exact():
     change = body.strain_energy(e) - body.strain_energy(e_n)
     scale = body.strain_energy(e) + body.strain_energy(e_n) + np.abs(f * (e - e_n)).sum()
     assert abs(change - f @ (e - e_n)) < 1e-12 * scale
+
+
+@pytest.mark.parametrize("loop", ["python", "compiled"])
+def test_a_temperature_change_applied_at_once_is_named_and_its_ramp_converges(loop):
+    """A cantilever (nu = 0) heated to a free Green strain theta = alpha_T dT = 1: from e0,
+    where its mechanical strain -1 is far beyond the SVK compression limit -1/3, Newton meets
+    only inverted states. The load factor scales only f_ext (none here), so the solver fails
+    at load level 0; it says that the start is out of equilibrium and how to ramp the cause.
+    Ramped as it says, the solve converges to a stable equilibrium, and to one: ramps of 5
+    and 10 parts agree to 1e-12 of the length (Newton's tolerance). (With nu = 0.3 the clamped
+    root section, held at its reference size, is compressed beyond the limit across the beam:
+    the ramp ends on an unstable equilibrium, which the result's stability reports.)"""
+    mesh = MeshLine1.init_tensor(np.linspace(0.0, 1.0, 4))
+    body = Beam(mesh, straight_beam(mesh), SECTION,
+                Material(E=2.1e11, nu=0.0, rho=7850.0, thermal_expansion=1e-3))
+    free = free_coordinates(body, clamp(body, 0))
+    no_load = np.zeros(body.n_dofs)
+    body.set_temperature_change(1000.0)
+    with pytest.raises(ConvergenceError, match=r"beyond load level 0: .*; e_start is not in "
+                       r"equilibrium at load level 0 \(\|\|f_int\(e_start\)\|\| = .* on the "
+                       r"free coordinates, \|\|f_ext\|\| = 0\): a cause that the load factor does "
+                       r"not scale, such as a temperature change"):
+        solve_static(body.internal_force_and_tangent, body.e0, free, no_load, loop=loop)
+
+    def ramped(parts):
+        e = body.e0
+        for part in range(1, parts + 1):
+            body.set_temperature_change(1000.0 * part / parts)
+            result = solve_static(body.internal_force_and_tangent, e, free, no_load, loop=loop)
+            e = result.e
+        assert result.stability.negative == 0
+        return e
+    assert np.abs(ramped(5) - ramped(10)).max() < 1e-12
 
 
 def cable(axial, dim=2):

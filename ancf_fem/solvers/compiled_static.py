@@ -224,6 +224,7 @@ def solve_compiled(model, assemble, e0, free, f_ext_free, *, initial_step, min_s
     if code == static_newton.START_UNCERTIFIED:
         _check_supports(run.tangent(), free, e0.size, describe_modes)
     force_scale = max(_norm(f_ext_free), _norm(state[1])) or 1.0
+    start = (_norm(state[1]), _norm(f_ext_free), residual_tol * force_scale)
     settings = np.array([min_step, max_step, residual_tol * force_scale, increment_tol,
                          force_scale, divergence_factor, max_iterations, desired_iterations,
                          max_growth, 1.0 if keep_history else 0.0, MAX_BACKTRACKS])
@@ -252,7 +253,7 @@ def solve_compiled(model, assemble, e0, free, f_ext_free, *, initial_step, min_s
         inadmissible = (_refusal(assemble, run.full(state[11]), model, work)
                         if control[5] else "")
         raise _stalled(result, float(clock[0]), float(clock[3]), reason, float(clock[2]),
-                       min_step, inadmissible)
+                       min_step, inadmissible, start)
     result.e = run.full(state[0])
     result.stability = run.counts()
     result.seconds = {"total": stopwatch.seconds()["total"]}

@@ -382,6 +382,10 @@ def solve_static(assemble: Assemble, e_start, free, f_ext, *,
         attempts ended in inadmissible states (``assemble`` raised
         :class:`~ancf_fem.errors.InadmissibleStateError`), the message says
         that no admissible state was found beyond the load level reached.
+        A failure at load level 0 from an ``e_start`` out of equilibrium
+        (f_int(e_start) != 0 on the free coordinates: a temperature change
+        or another cause that the load factor does not scale) says so, and
+        that the cause must be applied in parts.
     UnstableEquilibriumError
         With ``require_stable``, for an unstable or critical equilibrium.
     ValueError, TypeError
@@ -528,6 +532,7 @@ def solve_static(assemble: Assemble, e_start, free, f_ext, *,
                      stopwatch.wrap("linear_solve", block.solve_linear))
 
     result = StaticResult(e, [], [], 0, 0, [] if keep_history else None)
+    start = (_norm(f_int[free_idx]), _norm(f_ext_free), residual_tol * force_scale)
     lam, step = 0.0, initial_step  # step <= max_step
     after_rejection = False
     inadmissible = ""  # the last inadmissible state met since the last accepted step
@@ -559,7 +564,7 @@ def solve_static(assemble: Assemble, e_start, free, f_ext, *,
             print(f"rejected load {target:.6g} (step {step:.3g}): {attempt.failure}")
         if step / 2 < min_step:
             raise _stalled(result, lam, step, attempt.failure, attempt.residual_norm, min_step,
-                           inadmissible)
+                           inadmissible, start)
         step /= 2
         after_rejection = True
     result.e = e
@@ -582,14 +587,26 @@ def _inadmissible_start(error):
                      f"a state that assemble refuses: {error}") from None
 
 
-def _stalled(result, lam, step, failure, residual_norm, min_step, inadmissible):
-    """The ConvergenceError of a failed ``step`` from ``lam`` whose half is below ``min_step``."""
+def _stalled(result, lam, step, failure, residual_norm, min_step, inadmissible, start):
+    """The ConvergenceError of a failed ``step`` from ``lam`` whose half is below ``min_step``.
+
+    ``start`` is (||f_int(e_start)||, ||f_ext||, the residual tolerance) on the free
+    coordinates: a failure at load level 0 from a start out of equilibrium is named as
+    a cause the load factor does not ramp.
+    """
     summary = (f"no admissible state was found beyond load level {lam:.6g}"
                if failure == "inadmissible state" else
                f"load stepping stalled at load level {lam:.6g}")
+    start_force, load, tolerance = start
+    unramped = (
+        f"; e_start is not in equilibrium at load level 0 (||f_int(e_start)|| = "
+        f"{start_force:.3g} on the free coordinates, ||f_ext|| = {load:.3g}): a cause that "
+        "the load factor does not scale, such as a temperature change, strains it at once; "
+        "apply that cause in parts (a temperature change dT as dT / n, 2 dT / n, ..., each "
+        "solved from the last solution)") if lam == 0 and start_force > tolerance else ""
     return ConvergenceError(
         f"{summary}: step {step:.3g} failed ({failure}, residual norm "
-        f"{residual_norm:.3e}) and its half is below min_step={min_step:.3g}"
+        f"{residual_norm:.3e}) and its half is below min_step={min_step:.3g}" + unramped
         + (f"; the attempts beyond it met inadmissible states: {inadmissible}"
            if inadmissible else ""),
         load_level=lam, failed_step=step,
