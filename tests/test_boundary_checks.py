@@ -17,6 +17,7 @@ from ancf_fem.model.cable import Cable
 from ancf_fem.model.moments import nodal_moment, tangent_moment
 from ancf_fem.model.nonlinear_constraints import NonlinearConstraint
 from ancf_fem.model.output import SeriesWriter
+from ancf_fem.model.results import material_point
 from ancf_fem.model.rigid_body import RigidBody
 from ancf_fem.model.solid import SolidBody
 from ancf_fem.solvers import integrate
@@ -70,9 +71,9 @@ def prescribe_with(dofs):
     system.reduce()
 
 
-def distance_with(length):
+def distance_with(length, name=None):
     system, ball = ball_system()
-    system.distance((ball, (0.0, 0.0, 0.0)), (0.0, 0.0, 0.0), length=length)
+    system.distance((ball, (0.0, 0.0, 0.0)), (0.0, 0.0, 0.0), length=length, name=name)
 
 
 def cable_on(points, elements):
@@ -140,6 +141,14 @@ def integrate_with(**options):
 
 
 BAD_CALLS = [
+    ("spherical", joint(lambda s, b, r, c: s.spherical((b, 0), (0, 0, 0), name=3)), TypeError,
+     "name: expected a non-empty str, got int 3"),
+    ("distance", lambda: distance_with(1.0, name=""), TypeError,
+     "name: expected a non-empty str, got str ''"),
+    ("material_point", lambda: material_point(beam_system()[1], beam_system()[1].e0), TypeError,
+     r"where: expected the point \(s, and optionally"),
+    ("set_temperature_change", lambda: beam_system()[1].set_temperature_change(lambda X: "hot"),
+     TypeError, r"change\(X\): expected an array of numbers, got str"),
     ("revolute", joint(lambda s, b, r, c: s.revolute((b, 0), (0, 0, 0), (0, 0, 1),
                                                      eliminate="no")), TypeError,
      "eliminate: expected True or False, got str 'no'"),

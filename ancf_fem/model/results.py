@@ -141,6 +141,9 @@ def material_point(body, e, *where):
     3D), where the result holds the fibre's ``axial_strain``, ``stress`` and
     ``von_mises`` = |stress|.
     """
+    if not where:
+        raise TypeError("where: expected the point (s, and optionally the section point or "
+                        "offset, for a beam or cable; X for a solid), got nothing")
     if isinstance(body, ContinuumBeam):
         s, *section = where
         return _beam_point(body, e, s, section[0] if section else None)

@@ -246,10 +246,17 @@ class System:
         out[:, block] = rows
         return out.tocsr()
 
-    def _add_linear(self, kind, name, A, rhs, eliminate):
-        name = name or f"{kind} {sum(c.kind == kind for c in self.linear)}"
+    def _unused_name(self, name):
+        """``name`` if it is a non-empty str that no constraint of this system has yet."""
+        if not isinstance(name, str) or not name:
+            raise TypeError(f"name: expected a non-empty str, got {type(name).__name__} {name!r}")
         if any(c.name == name for c in self.linear + self.nonlinear):
             raise ValueError(f"name: expected a constraint name not used yet, got {name!r}")
+        return name
+
+    def _add_linear(self, kind, name, A, rhs, eliminate):
+        name = self._unused_name(
+            f"{kind} {sum(c.kind == kind for c in self.linear)}" if name is None else name)
         self.linear.append(LinearConstraint(name, kind, sp.csr_matrix(A), rhs,
                                             flag("eliminate", eliminate)))
         return self.linear[-1]
@@ -414,7 +421,8 @@ class System:
         H = (2 * D.T @ D)[None]
         constraint = QuadraticConstraint(indices, H, (-2 * ground @ D)[None],
                                          [ground @ ground - length**2],
-                                         name or f"distance {len(self.nonlinear)}", "distance")
+                                         f"distance {len(self.nonlinear)}" if name is None else name,
+                                         "distance")
         return self.add_constraint(constraint)
 
     def add_constraint(self, constraint):
@@ -422,9 +430,7 @@ class System:
         if not isinstance(constraint, NonlinearConstraint):
             raise TypeError(f"constraint: expected a NonlinearConstraint, got "
                             f"{type(constraint).__name__}")
-        if any(c.name == constraint.name for c in self.linear + self.nonlinear):
-            raise ValueError(f"name: expected a constraint name not used yet, got "
-                             f"{constraint.name!r}")
+        self._unused_name(constraint.name)
         constraint.indices = index_array("constraint.indices", constraint.indices,
                                          self.n_coordinates)
         self.nonlinear.append(constraint)

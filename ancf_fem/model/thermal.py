@@ -11,6 +11,8 @@ a function of the reference position.
 
 import numpy as np
 
+from ..validation import float_array
+
 
 def temperature_at(change, basis, name="change"):
     """dT at the points of ``basis`` (n_elements, n_points).
@@ -22,7 +24,7 @@ def temperature_at(change, basis, name="change"):
     shape = basis.dx.shape
     if callable(change):
         X = np.asarray(basis.mapping.F(basis.X))
-        values = np.asarray(change(X), dtype=float)
+        values = float_array(f"{name}(X)", change(X))
         if values.shape != shape:
             raise ValueError(f"{name}: expected dT(X) of shape {shape} for X of shape {X.shape}, "
                              f"got shape {values.shape}")
