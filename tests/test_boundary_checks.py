@@ -229,7 +229,7 @@ BAD_CALLS = [
     ("distance", lambda: distance_with(0.0), ValueError, "join them with spherical"),
     ("distance", lambda: distance_with(np.nan), ValueError, "length: expected a finite distance"),
     ("add_load", lambda: beam_system()[0].add_load(np.full(36, np.inf)), ValueError,
-     "load: expected a finite vector"),
+     r"load: expected a finite vector of shape \(36,\), got shape \(36,\) with non-finite"),
 ]
 
 

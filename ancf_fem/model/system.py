@@ -120,7 +120,8 @@ class System:
 
     @property
     def n_coordinates(self):
-        return self._offsets[-1]
+        """N, the number of absolute coordinates of all bodies (a Python int)."""
+        return int(self._offsets[-1])
 
     @property
     def e0(self):
