@@ -311,7 +311,7 @@ def _linear_problem():
 @pytest.mark.parametrize("change, error, name", [
     (dict(e_start=np.zeros((3, 1))), ValueError, "e_start"),
     (dict(e_start=np.array([0.0, np.nan, 2.0])), ValueError, "e_start"),
-    (dict(f_ext=np.zeros(4)), ValueError, "f_ext"),
+    (dict(f_ext=np.zeros(4)), ValueError, "e_start, f_ext"),  # which of the two is not known
     (dict(free=np.array([1, 3])), ValueError, "free"),
     (dict(free=np.array([-1, 2])), ValueError, "free"),
     (dict(free=np.array([1, 1])), ValueError, "free"),
