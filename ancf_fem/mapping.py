@@ -62,7 +62,7 @@ class MappingANCF(Mapping):
     ``ElementVector(element, dim=3)`` that the basis shares. DF is the
     derivative with respect to the local coordinates (xi, x2, x3), so that
     DF = J0 diag(l, 1, 1) with J0 = dX/dx the reference position-gradient
-    matrix (seed eq. 8), and basis gradients are material gradients d/dX:
+    matrix (Shabana (2023), eq. 8), and basis gradients are material gradients d/dX:
     grad of the position field is F = J J0^-1.
 
     A planar element (:class:`~ancf_fem.elements.ElementBeamANCF2232`,

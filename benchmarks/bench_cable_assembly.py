@@ -17,7 +17,7 @@ Prints one JSON object per line:
   (``compile_s``: the force kernel compiles), and the same first call in a
   second fresh process on the filled cache (``cached_s``).
 
-The cable is the planar or 3D steel cantilever of BENCHMARKS.md sec. 1 (L =
+The cable is the planar or 3D steel cantilever of docs/benchmarks.rst sec. 1 (L =
 2, square section 0.1, engineering strain and elastica curvature) in a
 deformed state: the reference plus a random perturbation of 1 % of the
 element length.
@@ -48,7 +48,7 @@ LENGTH = 2.0
 
 
 def cantilever(n_elements, dim):
-    """The straight steel cable of BENCHMARKS.md sec. 1 along x, planar or 3D."""
+    """The straight steel cable of docs/benchmarks.rst sec. 1 along x, planar or 3D."""
     mesh = MeshLine1.init_tensor(np.linspace(0.0, LENGTH, n_elements + 1))
     d = np.eye(dim)[0]
     e0 = cable_coordinates(mesh, lambda x: (np.outer(d, x), np.outer(d, np.ones_like(x))))

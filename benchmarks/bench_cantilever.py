@@ -17,7 +17,7 @@ clamped ones included), ``error``, ``tip``, ``newton_iterations``,
 ``t_solve_s``, ``t_build_s``, ``converged``, ``converges_to`` (and
 ``settings``, ``version``, ``assembler``, ``loop``, ``blas_threads``; our planar cable
 once more with ``solve_static(loop="compiled")``, variant ``"loop=compiled"``); then a line per code checking
-its planar cable on BENCHMARKS.md sec. 1 (L = 2, b = h = 0.1, E = 2.07e11,
+its planar cable on docs/benchmarks.rst sec. 1 (L = 2, b = h = 0.1, E = 2.07e11,
 k = 3: the 12-digit tip of the extensible rod, at 128 and 256 elements); then one
 summary line (``time_to_error``) with, for each (code, element,
 variant), the time to reach 1e-3 L and 1e-6 L and the ratios of our planar
@@ -60,14 +60,14 @@ from ancf_fem.studies.scenes.exudyn_peer import (PEER_ELEMENT, PEER_VARIANTS,  #
                                                  build_cantilever, load_exudyn, peer_skipped_row,
                                                  static_solve)
 
-#: BENCHMARKS.md sec. 1, extensible variant: L = 2, b = h = 0.1, E = 2.07e11, k = 3
+#: docs/benchmarks.rst sec. 1, extensible variant: L = 2, b = h = 0.1, E = 2.07e11, k = 3
 SEC1 = dict(length=2.0, E=2.07e11, side=0.1, tip_displacement=(-0.508537304326, -1.207239854549))
 
 
 def _sec1_line(code, element, meshes):
     """The check line: ``meshes`` are (n_elements, converged, iterations, tip displacement)."""
     reference = np.array(SEC1["tip_displacement"])
-    return {"check": "BENCHMARKS.md sec. 1 extensible (L=2, b=h=0.1, E=2.07e11, k=3)",
+    return {"check": "docs/benchmarks.rst sec. 1 extensible (L=2, b=h=0.1, E=2.07e11, k=3)",
             "code": code, "element": element, "variant": "default",
             "reference_tip_displacement": list(SEC1["tip_displacement"]),
             "meshes": [{"n_elements": n, "converged": converged, "newton_iterations": iterations,
@@ -77,7 +77,7 @@ def _sec1_line(code, element, meshes):
 
 
 def check_ours_sec1(meshes=(128, 256)):
-    """Our planar cable on BENCHMARKS.md sec. 1: tip displacement against the 12-digit value."""
+    """Our planar cable on docs/benchmarks.rst sec. 1: tip displacement against the 12-digit value."""
     L, side = SEC1["length"], SEC1["side"]
     section = RectangularSection(side, side)
     material = Material(E=SEC1["E"], nu=0.0, rho=7850.0)
@@ -96,7 +96,7 @@ def check_ours_sec1(meshes=(128, 256)):
 
 
 def check_exudyn_sec1(exu, meshes=(128, 256)):
-    """Exudyn's default cable on BENCHMARKS.md sec. 1: its tip against the 12-digit value."""
+    """Exudyn's default cable on docs/benchmarks.rst sec. 1: its tip against the 12-digit value."""
     L, E, side = SEC1["length"], SEC1["E"], SEC1["side"]
     ea, ei = E * side**2, E * side**4 / 12
     out = []

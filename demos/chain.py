@@ -1,7 +1,7 @@
 """A chain of flexible links joined by spatial revolute joints, eliminated before the run.
 
 Seed sec. 6.3: the pin joints of a chain (the tracked vehicle of its Fig. 3)
-are linear in the ANCF coordinates, eq. (9), r^a = r^b and equal gradients
+are linear in the ANCF coordinates, Shabana (2023), eq. 9, r^a = r^b and equal gradients
 along the joint axis, so they can be eliminated before the run, e = T q,
 instead of being kept with Lagrange multipliers. This demo builds the same
 chain both ways, integrates both over the same steps and compares the cost

@@ -1,4 +1,4 @@
-"""Inverse dynamics of motion and shape control (seed sec. 5.11, eqs. 10-11) and its round trip.
+"""Inverse dynamics of motion and shape control (Shabana (2023), sec. 5.11, Shabana (2023), eqs. 10-11) and its round trip.
 
 A soft arm on a frictionless horizontal table: a beam L = 1 m with a square
 section 0.02 x 0.02 m, E = 1e8 Pa, nu = 0, rho = 1000 kg/m^3 (default
@@ -9,7 +9,7 @@ may still change its thickness). Gravity acts normal to the table and is
 carried by it, so it is left out.
 
 Motion and shape are prescribed by rheonomic constraints on the nodal
-coordinates (eq. 10), kept with Lagrange multipliers: the root node (all
+coordinates (Shabana (2023), eq. 10), kept with Lagrange multipliers: the root node (all
 12 coordinates) translates by (0.3, 0.2, 0) m and turns by 45 degrees
 about z, and the three gradients of the tip node turn by 45 + 90 degrees,
 which bends the arm by 90 degrees; the tip position is free. Both follow
@@ -21,7 +21,7 @@ orthonormal: the constraints prescribe motion and orientation, and the
 shape through the tip orientation.
 
 Inverse run: generalized-alpha (rho_inf = 0.8) with every step stored.
-The actuation forces are Q_a = -C_sq^T lambda_s (eq. 11) per constraint
+The actuation forces are Q_a = -C_sq^T lambda_s (Shabana (2023), eq. 11) per constraint
 (:func:`~ancf_fem.model.inverse_dynamics.actuation_forces`); the demo also
 reports the force on the root position and the moments sum_k r_xk x Q_k of
 the gradient forces at the root and tip (the virtual work of a rotation
@@ -366,7 +366,7 @@ def plot(out, path):
     forces.plot(t, root[:, 1], label="root force y [N]")
     forces.plot(t, moments(beam, out["e_inverse"], root, 0)[:, 2], label="root moment z [N m]")
     forces.plot(t, moments(beam, out["e_inverse"], tip, -1)[:, 2], label="tip moment z [N m]")
-    forces.set(xlabel="t [s]", title="actuation -C_sq^T lambda_s (eq. 11)")
+    forces.set(xlabel="t [s]", title="actuation -C_sq^T lambda_s (Shabana (2023), eq. 11)")
     forces.legend()
     floor = 1e-17
     errors.semilogy(t, np.maximum(out["round_trip"], floor), label="forward on the table")

@@ -1,6 +1,6 @@
 """Flexible pendulum of Berzeri and Shabana: energy, accuracy and cost of every integrator.
 
-The model, BENCHMARKS.md sec. 5 (L = 1.2 m, A = 0.0018 m^2, I = 1.215e-8 m^4,
+The model, docs/benchmarks.rst sec. 5 (L = 1.2 m, A = 0.0018 m^2, I = 1.215e-8 m^4,
 rho = 5540 kg/m^3, E = 0.7e6 N/m^2, g = 9.81 m/s^2; nu = 0 and a rectangle of
 height 0.009 m in the plane of motion), its integrators, runs and errors are
 :mod:`ancf_fem.studies.scenes.pendulum`: a 3243 beam (default model, 16

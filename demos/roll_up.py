@@ -1,6 +1,6 @@
 """Roll-up of a cantilever under an end moment: the planar cable, the 3D cable and the 3243.
 
-BENCHMARKS.md sec. 2: a cantilever of length L = 1 (L/h = 200) clamped at
+docs/benchmarks.rst sec. 2: a cantilever of length L = 1 (L/h = 200) clamped at
 x = 0 under the tip moment M = lambda 2 pi E I / L rolls up into a circular
 arc of angle 2 pi lambda, closed at lambda = 1. The model, the solves from the
 straight state, the errors against the exact arc and what they measured are

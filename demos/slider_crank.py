@@ -23,11 +23,11 @@ absolute coordinates and eliminated before the run, e = T q + g(t)):
   :meth:`~ancf_fem.model.system.System.prescribed_rotation` about z through
   the origin: all 12 coordinates prescribed (its inertia only enters the drive
   torque);
-* crank pin: the spatial revolute joint of eq. (9) between the rod's node 0
+* crank pin: the spatial revolute joint of Shabana (2023), eq. 9 between the rod's node 0
   and the crank point (a, 0, 0): equal positions and r_x3 = a3 (6 rows);
 * slider: a rigid body of the slider mass whose y, z and orientation are
   fixed (11 rows; only x is free, the guide along the x-axis);
-* piston pin: eq. (9) again, between the rod's last node and the slider.
+* piston pin: Shabana (2023), eq. 9 again, between the rod's last node and the slider.
 
 This set has no redundant rows, which the elimination would refuse: the 35
 rows fix 12 crank coordinates, 11 slider coordinates, and r and r_x3 of the

@@ -1,4 +1,4 @@
-"""Spin-up of a flexible beam (Simo and Vu-Quoc 1987 data, BENCHMARKS.md sec. 5).
+"""Spin-up of a flexible beam (Simo and Vu-Quoc 1987 data, docs/benchmarks.rst sec. 5).
 
 The model is :mod:`ancf_fem.studies.scenes.spin_up`: a beam L = 10 m,
 E = 7e10 Pa, A = 4e-4 m^2, I = 2e-7 m^4, rho = 3000 kg/m^3, no gravity,

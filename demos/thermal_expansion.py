@@ -1,4 +1,4 @@
-"""Boundary conditions and thermal expansion: the seed's Fig. 2 with planar 2232 beams.
+"""Boundary conditions and thermal expansion: Fig. 2 of Shabana (2023) with planar 2232 beams.
 
 Seed sec. 5.10, Fig. 2: a rectangular structure of planar fully parameterized
 ANCF beam elements, heated uniformly, expands into a tapered shape when its
@@ -191,7 +191,7 @@ def main(quick=False, output_dir=None):
 
 
 def plot(shapes, rows, settings, path):
-    """Outlines as in the seed's Fig. 2 (coarsest and finest mesh, first nu) and the widths."""
+    """Outlines as in Fig. 2 of Shabana (2023) (coarsest and finest mesh, first nu) and the widths."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt

@@ -1,7 +1,7 @@
 """Strain energy, internal force and tangent of ANCF cables (gradient-deficient Euler-Bernoulli rods).
 
 A cable is its centreline r(x), x the arc length of the reference centreline (Gerstmayr and
-Shabana 2006; seed sec. 3.3). The state enters as the assembly keyword ``position`` (the
+Shabana 2006; Shabana (2023), sec. 3.3). The state enters as the assembly keyword ``position`` (the
 interpolated field of e) and the reference state as ``reference`` (the field of e0). On a cable
 basis (``ElementVector`` of :class:`~ancf_fem.elements.hermite_cubic.ElementLineHermiteCubic`)
 ``grad[:, 0]`` of such a field is r' = dr/dx and ``hess[:, 0, 0]`` is r'', and dx is the reference

@@ -20,7 +20,7 @@ the positions are
 the second term from the F inside dE/dt (not symmetric). A rigid velocity
 field r' = W r + c with W skew has dF/dt = W F, so F^T dF/dt = F^T W F is
 skew and dE/dt = 0 at every deformed state: rigid-body motion is not damped
-(seed sec. 8.9, "one must ensure that the rigid body modes are not damped
+(Shabana (2023), sec. 8.9, "one must ensure that the rigid body modes are not damped
 out by using proper constitutive models"). The dissipated power is
 f_d(r') = int_V dE/dt : alpha D : dE/dt dV >= 0 for a positive semi-definite
 D. With the locking-relieved split every (law, basis) term carries its own

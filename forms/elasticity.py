@@ -1,7 +1,7 @@
 """Internal force, consistent tangent and strain energy of hyperelastic solids.
 
 With the position field r, F = grad r (material gradient), the
-Green-Lagrange strain E = (F^T F - I)/2 and S = law(E_m) (seed sec. 6.4),
+Green-Lagrange strain E = (F^T F - I)/2 and S = law(E_m) (Shabana (2023), sec. 6.4),
 E_m = E - theta I the mechanical strain. The optional assembly keyword
 ``thermal_strain`` is the field theta = alpha_T dT of a temperature change
 dT (a Green-Lagrange eigenstrain: a free body heated by dT stretches by

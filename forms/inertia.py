@@ -5,7 +5,7 @@ from skfem.helpers import dot
 
 
 def mass(rho):
-    """BilinearForm  M(u, v) = int_V rho u . v dV (rho S^T S for ANCF, seed sec. 5.6).
+    """BilinearForm  M(u, v) = int_V rho u . v dV (rho S^T S for ANCF, Shabana (2023), sec. 5.6).
 
     Works on scalar and vector bases; for a vector basis of the form
     ElementVector(e), M equals kron(M_scalar, I3).

@@ -34,7 +34,7 @@ def gravity(rho, g):
 
 
 def point_force(force):
-    """LinearForm  Q_P(v) = F . v(x_P), i.e. S(x_P)^T F (seed sec. 4.1).
+    """LinearForm  Q_P(v) = F . v(x_P), i.e. S(x_P)^T F (Shabana (2023), sec. 4.1).
 
     Assemble it on a basis with the single quadrature point x_P and dx = 1
     (see :meth:`ancf_fem.Beam.point_basis`).

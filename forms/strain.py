@@ -21,7 +21,7 @@ def voigt_pairs(dim):
 
 
 def green_lagrange(F):
-    """E = (F^T F - I) / 2 for F of shape (d, d, ...), d = 2 or 3 (seed sec. 6.4)."""
+    """E = (F^T F - I) / 2 for F of shape (d, d, ...), d = 2 or 3 (Shabana (2023), sec. 6.4)."""
     C = np.einsum('ki...,kj...->ij...', F, F)
     d = F.shape[0]
     return 0.5 * (C - np.eye(d).reshape((d, d) + (1,) * (F.ndim - 2)))

@@ -125,9 +125,9 @@ def test_without_the_peer_the_script_says_it_skipped_it(monkeypatch, capsys):
     assert [line["n_elements"] for line in lines[:2]] == [2, 4]
     assert [(line["variant"], line["loop"]) for line in lines[:4]] == [
         ("default", "python")] * 2 + [("loop=compiled", "compiled")] * 2
-    # BENCHMARKS.md sec. 1: measured 2.0e-10 m and 1.8e-11 m off the 12-digit tip (O(h^4)).
+    # docs/benchmarks.rst sec. 1: measured 2.0e-10 m and 1.8e-11 m off the 12-digit tip (O(h^4)).
     check = lines[4]
-    assert check["code"] == "ancf_fem" and check["check"].startswith("BENCHMARKS.md sec. 1")
+    assert check["code"] == "ancf_fem" and check["check"].startswith("docs/benchmarks.rst sec. 1")
     assert [m["n_elements"] for m in check["meshes"]] == [128, 256]
     assert check["meshes"][0]["deviation_m"] < 1e-9 and check["meshes"][1]["deviation_m"] < 1e-10
     assert lines[5]["peer"] == "exudyn" and lines[5]["skipped"] is True
@@ -146,6 +146,6 @@ def test_exudyn_planar_cable_rows():
     assert row["n_dofs"] == ours["n_dofs"] == 68
     # Measured 1.16e-5 L at 16 elements (ours 3.9e-7 L): the same limit, a larger error.
     assert 5e-6 < row["error"] < 3e-5
-    # BENCHMARKS.md sec. 1: measured 9.7e-11 m off the 12-digit tip at 256 elements.
+    # docs/benchmarks.rst sec. 1: measured 9.7e-11 m off the 12-digit tip at 256 elements.
     check = bench_cantilever.check_exudyn_sec1(exu, meshes=(256,))
     assert check["meshes"][0]["converged"] and check["meshes"][0]["deviation_m"] < 1e-9

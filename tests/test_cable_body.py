@@ -13,7 +13,7 @@ from ancf_fem.solvers.static import solve_static
 
 STEEL = Material(E=2.07e11, nu=0.3, rho=7850.0)
 SQUARE = RectangularSection(0.1, 0.1)
-# BENCHMARKS.md sec. 1, extensible variant: L = 2, k = 3, |r'| - 1 and the elastica curvature.
+# docs/benchmarks.rst sec. 1, extensible variant: L = 2, k = 3, |r'| - 1 and the elastica curvature.
 LENGTH, ELASTICA_TIP = 2.0, np.array([-0.508537304326, -1.207239854549])
 
 

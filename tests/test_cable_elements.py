@@ -27,7 +27,7 @@ from conftest import central_differences, rotation
 ELEMENTS = {2: ElementCableANCF2222, 3: ElementCableANCF3223}
 MEASURES = [(axial, bending) for axial in cable.AXIAL_STRAINS for bending in cable.CURVATURES]
 
-# BENCHMARKS.md sec. 1, extensible variant: L = 2, b = h = 0.1, E = 2.07e11, k = 3.
+# docs/benchmarks.rst sec. 1, extensible variant: L = 2, b = h = 0.1, E = 2.07e11, k = 3.
 LENGTH, YOUNG, K_LOAD = 2.0, 2.07e11, 3.0
 ELASTICA_TIP = np.array([-0.508537304326, -1.207239854549])  # eps = |r'| - 1, elastica curvature
 GEOMETRIC_TIP = np.array([-0.508923, -1.208400])  # geometric curvature, 6 digits
@@ -115,7 +115,7 @@ def solve_cantilever(dim, n_elements, load, EA, EI, length=LENGTH, clamp="gradie
 
 
 def benchmark_tip(n_elements, dim=2, height=0.1, **kwargs):
-    """BENCHMARKS.md sec. 1 at k = 3: tip displacement of a square section of side ``height``."""
+    """docs/benchmarks.rst sec. 1 at k = 3: tip displacement of a square section of side ``height``."""
     EA, EI = YOUNG * height**2, YOUNG * height**4 / 12
     load = np.zeros(dim)
     load[1] = -K_LOAD * EI / LENGTH**2

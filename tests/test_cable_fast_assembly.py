@@ -47,7 +47,7 @@ def test_tangent_has_a_fixed_pattern_and_is_symmetric(dim):
 
 @pytest.mark.parametrize("dim", [2, 3])
 def test_cantilever_is_unchanged(dim):
-    """BENCHMARKS.md sec. 1 (k = 3) at 16 elements: the compiled tip equals the forms' to 1e-12 L."""
+    """docs/benchmarks.rst sec. 1 (k = 3) at 16 elements: the compiled tip equals the forms' to 1e-12 L."""
     length = 2.0
     body = Cable(*straight_cable(dim, 16, length=length), SQUARE, MATERIAL)
     EI = MATERIAL.E * SQUARE.second_moments[1]

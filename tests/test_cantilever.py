@@ -43,7 +43,7 @@ def test_small_load_tip_deflection_matches_beam_theory():
 
 def test_plain_svk_locks_by_the_continuum_factor_and_ecm_removes_it():
     nu = 0.3
-    locked = (1 + nu) * (1 - 2 * nu) / (1 - nu)  # 0.743 (BENCHMARKS.md sec. 4)
+    locked = (1 + nu) * (1 - 2 * nu) / (1 - nu)  # 0.743 (docs/benchmarks.rst sec. 4)
     textbook = small_load_tip_ratio(nu, elasticity="svk", transverse="gauss")
     assert textbook == pytest.approx(locked, rel=1e-2)
     assert small_load_tip_ratio(nu, elasticity="ecm", transverse="gauss") == pytest.approx(1.0, rel=5e-3)

@@ -17,7 +17,7 @@ def test_chain_demo_quick(tmp_path):
     length = n_links * chain.LINK_LENGTH
     eliminated, multipliers = out["eliminated"], out["multipliers"]
     # 12 coordinates per node; n_links revolute joints (the hinge and n_links - 1 pins) of six
-    # rows each (eq. 9): eliminated, or kept as multiplier rows.
+    # rows each (Shabana (2023), eq. 9): eliminated, or kept as multiplier rows.
     assert eliminated["coordinates"] == multipliers["coordinates"] == 12 * nodes
     assert (eliminated["independent_coordinates"], eliminated["multiplier_rows"]) == (
         12 * nodes - 6 * n_links, 0)

@@ -30,7 +30,7 @@ def test_slider_crank_demo_quick(tmp_path):
     out = slider_crank.main(quick=True, output_dir=tmp_path)
     run = out["run"]
     a, b, omega = slider_crank.CRANK_LENGTH, slider_crank.ROD_LENGTH, slider_crank.OMEGA
-    # Crank 12 + rod 12 per node + slider 12; eliminated: the drive 12, each pin 6 (eq. 9), the
+    # Crank 12 + rod 12 per node + slider 12; eliminated: the drive 12, each pin 6 (Shabana (2023), eq. 9), the
     # guide 11 (the slider keeps x); the orthonormality rows of both bodies become trivial.
     nodes = run["n_elements"] + 1
     assert run["coordinates"] == 24 + 12 * nodes

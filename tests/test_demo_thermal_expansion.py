@@ -1,4 +1,4 @@
-"""The seed's Fig. 2 demo (demos/thermal_expansion.py) in quick mode: clamped tapers, held stays."""
+"""The Fig. 2 of Shabana (2023) demo (demos/thermal_expansion.py) in quick mode: clamped tapers, held stays."""
 
 import sys
 from pathlib import Path

@@ -81,7 +81,7 @@ def deformed(beam, amplitude=0.02, seed=0):
 # The element ---------------------------------------------------------------------------------
 
 def test_shape_functions_interpolate_nodal_coordinates():
-    """r, r_x1, r_x2 at xi = 0 and 1 are the nodal vectors of e (eq. 3 without x3)."""
+    """r, r_x1, r_x2 at xi = 0 and 1 are the nodal vectors of e (Shabana (2023), eq. 3 without x3)."""
     element, lengths = ElementBeamANCF2232(), np.array([0.7])
     e = np.random.default_rng(1).standard_normal(12)
     for node, xi in enumerate((0.0, 1.0)):

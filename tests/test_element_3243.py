@@ -71,7 +71,7 @@ def test_plain_svk_does_not_match_ecm_reference(chrono_beam):
 
 
 def test_shape_functions_interpolate_nodal_coordinates():
-    """r, r_x1, r_x2, r_x3 at xi = 0 and 1 are the nodal vectors of e (seed eq. 3)."""
+    """r, r_x1, r_x2, r_x3 at xi = 0 and 1 are the nodal vectors of e (Shabana (2023), eq. 3)."""
     mesh = MeshLine1.init_tensor(np.array([0.0, 0.7]))
     beam = Beam(mesh, straight_beam(mesh), RectangularSection(0.1, 0.1), Material(1.0, 0.0, 1.0))
     e = np.random.default_rng(1).standard_normal(24)

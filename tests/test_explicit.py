@@ -88,7 +88,7 @@ def energy_drift(result):
 # The transformation and the accuracy ------------------------------------------------------
 
 def test_cholesky_coordinates_match_the_original_equations():
-    """A full mass matrix: y = L^T q integrated with the identity mass matrix (seed eq. 12)
+    """A full mass matrix: y = L^T q integrated with the identity mass matrix (Shabana (2023), eq. 12)
     gives the motion of M q'' = -R(q) integrated directly. DOP853's error is about rtol per
     fast period (measured 4.4e-8 = 1.2 rtol per period at rtol 1e-8 over 3.8 periods); a
     wrong transform (L instead of L^T, or M dropped) is off by O(0.1)."""

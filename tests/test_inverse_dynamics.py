@@ -1,4 +1,4 @@
-"""Inverse dynamics (seed sec. 5.11): actuation forces -C_sq^T lambda_s and their round trip."""
+"""Inverse dynamics (Shabana (2023), sec. 5.11): actuation forces -C_sq^T lambda_s and their round trip."""
 
 import sys
 from pathlib import Path
@@ -91,7 +91,7 @@ def test_actuation_force_is_minus_A_transpose_lambda(inverse):
     assert np.array_equal(np.flatnonzero(np.abs(forces).max(axis=0)), in_plane)
     # The drive is the only constraint with multipliers: Q_a[kept] = -lambda (A = identity rows).
     np.testing.assert_array_equal(forces[:, kept], -result.multipliers)
-    # Sign (eq. 11): the inverse states satisfy M e'' + f_int - f_ext - Q_a = 0 in the free
+    # Sign (Shabana (2023), eq. 11): the inverse states satisfy M e'' + f_int - f_ext - Q_a = 0 in the free
     # coordinates of the guided beam without the drive, to the Newton tolerance.
     _, free_system = model(driven=False)
     T = free_system.reduce().T

@@ -1,4 +1,4 @@
-"""Distributed line loads and the force couple of seed eq. (15)."""
+"""Distributed line loads and the force couple of Shabana (2023), eq. 15."""
 
 import numpy as np
 import pytest

@@ -1,7 +1,7 @@
 """Linearized modal analysis: cantilevers and free beams against Euler-Bernoulli and Timoshenko
 theory, prestress (geometric stiffness, buckling), VTU export of modes, bad input.
 
-The analytic frequencies of BENCHMARKS.md sec. 3: omega_n = (beta_n L)^2 sqrt(EI / (rho A L^4)).
+The analytic frequencies of docs/benchmarks.rst sec. 3: omega_n = (beta_n L)^2 sqrt(EI / (rho A L^4)).
 """
 
 import meshio
@@ -20,7 +20,7 @@ from ancf_fem.solvers.static import solve_static
 
 STEEL = Material(E=2.1e11, nu=0.0, rho=7850.0)
 G = STEEL.E / 2  # nu = 0
-#: beta_n L of the clamped-free and the free-free Euler-Bernoulli beam (BENCHMARKS.md sec. 3).
+#: beta_n L of the clamped-free and the free-free Euler-Bernoulli beam (docs/benchmarks.rst sec. 3).
 CLAMPED_FREE = np.array([1.8751040687, 4.6940911330, 7.8547574382])
 FREE_FREE = np.array([4.7300407449, 7.8532046241, 10.9956078380])
 

@@ -1,4 +1,4 @@
-"""Generalized moments through the spin tensor (seed eqs. 16-19) and the static solver's state loads."""
+"""Generalized moments through the spin tensor (Shabana (2023), eqs. 16-19) and the static solver's state loads."""
 
 import numpy as np
 import pytest
@@ -71,7 +71,7 @@ def test_small_end_moment_gives_the_linear_rotation_and_deflection():
     # Linear theory: deflection M L^2 / (2 EI) = 5e-5, rotation M L / EI = 1e-4. Measured:
     # the section turns by 1e-4 (1 + 1e-10), the nonlinear terms being O(rotation^2) = 1e-8
     # relative; the deflection is 5e-5 (1 + 5e-6), the model's shear and transverse terms.
-    # (The tip tangent r_x1, which takes half of the moment in eq. 19, turns by 1.7e-4 more,
+    # (The tip tangent r_x1, which takes half of the moment in Shabana (2023), eq. 19, turns by 1.7e-4 more,
     # a local effect of the last element that doubles when the elements halve.)
     assert tip[1] == pytest.approx(5e-5, rel=1e-4)
     assert np.arctan2(-section_axis[0], section_axis[1]) == pytest.approx(1e-4, rel=1e-6)

@@ -1,4 +1,4 @@
-"""The rigid body as an ANCF reference node (seed sec. 5.10): mass, energy, momentum, constraints."""
+"""The rigid body as an ANCF reference node (Shabana (2023), sec. 5.10): mass, energy, momentum, constraints."""
 
 import numpy as np
 import pytest

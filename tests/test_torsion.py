@@ -109,7 +109,7 @@ def test_torsion_constant_of_rectangles(ratio, beta):
 
 
 def test_torsion_constant_limits():
-    """A square of side 2 a' gives 2.2492 a'^4 (BENCHMARKS.md sec. 3 rounds it to 2.25 a'^4);
+    """A square of side 2 a' gives 2.2492 a'^4 (docs/benchmarks.rst sec. 3 rounds it to 2.25 a'^4);
     a thin strip a b^3 / 3 (1 - 0.630 b / a) (the 1 - tanh terms vanish there)."""
     half = 0.00635
     assert RectangularSection(2 * half, 2 * half).torsion_constant == pytest.approx(
@@ -166,7 +166,7 @@ def test_the_3333_strip_twists_by_saint_venant_with_the_correction():
 
 
 def test_square_twist_of_the_princeton_beam():
-    """BENCHMARKS.md sec. 3: aluminium, L = 0.508, square 0.5 in, Mx = 10 N m: 5.151679e-2 rad.
+    """docs/benchmarks.rst sec. 3: aluminium, L = 0.508, square 0.5 in, Mx = 10 N m: 5.151679e-2 rad.
 
     The table uses J = 2.25 a^4; the series gives 2.2492 a^4, so T L / (G J)
     is 3.41e-4 larger. With the correction (20 elements) the twist is

@@ -13,8 +13,8 @@ class ElementBeamANCF2232(ElementBeamANCF):
     2 dimensions, 2 nodes, 3 vectors per node, 2 components: 12 coordinates
     e = [e^1, e^2], e^k = [r^k, r_x1^k, r_x2^k] (the planar shear-deformable
     beam of Omar and Shabana 2001, J. Sound Vib. 243, 565-576, with the
-    transverse gradient r_x2 as coordinate; the planar case of seed sec. 3.5
-    and eq. 3: a complete, square 2 x 2 position-gradient matrix
+    transverse gradient r_x2 as coordinate; the planar case of Shabana (2023), sec. 3.5
+    and Shabana (2023), eq. 3: a complete, square 2 x 2 position-gradient matrix
     J = [r_x1, r_x2])::
 
         x2
@@ -24,7 +24,7 @@ class ElementBeamANCF2232(ElementBeamANCF):
 
     The six scalar shape functions, in the local point coordinates (xi, x2),
     xi = x1 / l in [0, 1] and x2 the physical coordinate across the height,
-    are those of eq. (3) without x3:
+    are those of Shabana (2023), eq. 3 without x3:
 
         s1 = 1 - 3 xi^2 + 2 xi^3,  s2 = l (xi - 2 xi^2 + xi^3),  s3 = x2 (1 - xi),
         s4 = 3 xi^2 - 2 xi^3,      s5 = l (-xi^2 + xi^3),        s6 = x2 xi:

@@ -7,7 +7,7 @@ from .hermite_cubic import hermite_cubic
 
 
 class ElementBeamANCF3243(ElementBeamANCF):
-    """Fully parameterized 3D ANCF beam, digit code 3243 (seed paper eq. 2-3).
+    """Fully parameterized 3D ANCF beam, digit code 3243 (Shabana (2023), eq. 2-3).
 
     3 dimensions, 2 nodes, 4 vectors per node, 3 components: 24 coordinates
     e = [e^1, e^2], e^k = [r^k, r_x1^k, r_x2^k, r_x3^k] (Shabana 2023, MSD,
@@ -18,7 +18,7 @@ class ElementBeamANCF3243(ElementBeamANCF):
         +---o================================o---> x1 (length l)
            [r, r_x1, r_x2, r_x3]            [r, r_x1, r_x2, r_x3]
 
-    This is the scalar element with the eight shape functions of eq. (3),
+    This is the scalar element with the eight shape functions of Shabana (2023), eq. 3,
     in the local point coordinates (xi, x2, x3), xi = x1 / l in [0, 1] and x2,
     x3 the physical cross-section coordinates:
 

@@ -24,7 +24,7 @@ class ElementBeamANCF3333(ElementBeamANCF):
     scikit-fem numbers as interior DOFs after the nodal ones (the order of
     the Chrono unit-test element, middle node last; the 3D shear-deformable
     beam of Nachbagauer, Gruber and Gerstmayr, J. Comput. Nonlinear Dyn. 8
-    (2013) 021004, whose planar version is seed ref. 117)::
+    (2013) 021004, whose planar version is ref. 117 of Shabana (2023))::
 
         x2
         |   A (xi = 0)          C (xi = 1/2)         B (xi = 1)

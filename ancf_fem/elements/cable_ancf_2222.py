@@ -10,8 +10,8 @@ class ElementCableANCF2222(ElementVector):
 
     2 dimensions, 2 nodes, 2 vectors per node, 2 components: 8 coordinates
     e = [e^1, e^2], e^k = [r^k, r_x^k] with x the arc length of the reference
-    centreline (Berzeri and Shabana 2000; Gerstmayr and Shabana 2006; seed
-    sec. 3.3: only x is a spatial coordinate, so the position-gradient matrix
+    centreline (Berzeri and Shabana 2000; Gerstmayr and Shabana 2006; Shabana
+    (2023), sec. 3.3: only x is a spatial coordinate, so the position-gradient matrix
     is the single column r_x)::
 
             node 1 (xi = 0)              node 2 (xi = 1)

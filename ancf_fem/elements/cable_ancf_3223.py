@@ -10,7 +10,7 @@ class ElementCableANCF3223(ElementVector):
 
     3 dimensions, 2 nodes, 2 vectors per node, 3 components: 12 coordinates
     e = [e^1, e^2], e^k = [r^k, r_x^k] with x the arc length of the reference
-    centreline (Gerstmayr and Shabana 2006; seed sec. 3.3: gradient-deficient,
+    centreline (Gerstmayr and Shabana 2006; Shabana (2023), sec. 3.3: gradient-deficient,
     the position-gradient matrix is the single column r_x)::
 
             node 1 (xi = 0)              node 2 (xi = 1)

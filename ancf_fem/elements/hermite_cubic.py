@@ -28,7 +28,7 @@ class ElementLineHermiteCubic(Element):
 
     The four shape functions of an element of length l, xi = (x - x_node1) / l,
     are those of the ANCF cable (Gerstmayr and Shabana 2006; the axial part of
-    seed eq. 3)::
+    Shabana (2023), eq. 3)::
 
         s1 = H1(xi),  s2 = l H2(xi),  s3 = H3(xi),  s4 = l H4(xi).
 

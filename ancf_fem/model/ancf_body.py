@@ -212,7 +212,7 @@ class ANCFBody:
         return self._basis((X, np.array([1.0 / abs(detDF)])), elements=np.array([t]))
 
     def point_force(self, s, force, *local, **named):
-        """Generalized force S(x_P)^T F of a force at the body point (seed sec. 4.1)."""
+        """Generalized force S(x_P)^T F of a force at the body point (Shabana (2023), sec. 4.1)."""
         return asm(forms.point_force(self._vector("force", force)),
                    self.point_basis(s, *local, **named))
 

@@ -140,7 +140,7 @@ class Beam(ContinuumBeam):
         self._elasticity(elasticity, transverse, n_axial, n_section, ecm, extra)
 
     def force_couple(self, s, force, section_point):
-        """Generalized force of the couple F at ``section_point`` and -F at its mirror (seed eq. 15).
+        """Generalized force of the couple F at ``section_point`` and -F at its mirror (Shabana (2023), eq. 15).
 
         At a node with section_point (0, x3) it is 2 x3 F on r_x3: a load on
         the section's transverse gradient, not a moment on the rotation

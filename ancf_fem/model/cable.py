@@ -45,7 +45,7 @@ class Cable(ANCFBody):
         Strain measures of :mod:`ancf_fem.forms.cable`: ``"engineering"``
         (default) or ``"green"`` axial strain, ``"elastica"`` (default) or
         ``"geometric"`` curvature. The defaults converge to the extensible
-        elastica of BENCHMARKS.md sec. 1.
+        elastica of docs/benchmarks.rst sec. 1.
     axial_rule
         The quadrature of the axial term, one of
         :data:`~ancf_fem.elements.hermite_cubic.AXIAL_RULES`:

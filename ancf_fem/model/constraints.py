@@ -1,4 +1,4 @@
-"""Boundary conditions on ANCF nodes (seed sec. 5.10), and the free coordinates they leave."""
+"""Boundary conditions on ANCF nodes (Shabana (2023), sec. 5.10), and the free coordinates they leave."""
 
 import numpy as np
 
@@ -34,7 +34,7 @@ def clamp(beam, node=None, *, at=None):
     The node is given by its index ``node`` or by its mesh coordinate ``at``
     (the reference arc length x1). On the 3243, fixing r, r_x1, r_x2, r_x3 at
     their current values keeps the nodal position-gradient matrix J, hence
-    zero strain at the node relative to the fixed state (seed sec. 5.10). The
+    zero strain at the node relative to the fixed state (Shabana (2023), sec. 5.10). The
     3333 carries r, r_x2, r_x3: its clamp holds the position and the section,
     and the slope of the centreline follows from the transverse shear (the
     clamp of a Timoshenko beam). On a cable it fixes r and r_x (which also

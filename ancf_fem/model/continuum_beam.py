@@ -2,7 +2,7 @@
 
 A fully parameterized beam carries the position and the gradients of the
 section field at its nodes, so its strain is the continuum Green-Lagrange
-strain of F = J J0^-1 (seed sec. 6.4), d x d with d = 3 (:class:`~ancf_fem.model.beam.Beam`)
+strain of F = J J0^-1 (Shabana (2023), sec. 6.4), d x d with d = 3 (:class:`~ancf_fem.model.beam.Beam`)
 or d = 2 in plane stress (:class:`~ancf_fem.model.planar_beam.PlanarBeam`).
 This base builds the elastic terms, each a law on its own rule (its
 ``rules``), from the options every such beam offers: plain St.
@@ -264,7 +264,7 @@ class ContinuumBeam(ANCFBody):
 
         J = [r_x1, r_x2, r_x3] at the node (planar: [r_x1, r_x2]), J0 its
         reference value: the rows hold the constant weights w = J0^-1 d of the
-        gradients (eq. 1, 9). The 3333 carries only r_x2, r_x3 at its nodes
+        gradients (Shabana (2023), eq. 1, 9). The 3333 carries only r_x2, r_x3 at its nodes
         (its r_x1 is C0 between elements): there d must lie in the plane of
         the reference section vectors.
         """
@@ -287,6 +287,6 @@ class ContinuumBeam(ANCFBody):
 def _locking_factor(nu, dim):
     """Small-strain tip deflection of the plain law over that of the beam theory.
 
-    3D: (1 + nu)(1 - 2 nu) / (1 - nu) (BENCHMARKS.md sec. 4); plane stress: 1 - nu^2.
+    3D: (1 + nu)(1 - 2 nu) / (1 - nu) (docs/benchmarks.rst sec. 4); plane stress: 1 - nu^2.
     """
     return (1 + nu) * (1 - 2 * nu) / (1 - nu) if dim == 3 else 1 - nu**2

@@ -1,4 +1,4 @@
-"""Builders of the reference nodal coordinates e0 of the beams (seed sec. 5.9, eq. 8).
+"""Builders of the reference nodal coordinates e0 of the beams (Shabana (2023), sec. 5.9, Shabana (2023), eq. 8).
 
 e0 holds the element's nodal vectors at each of its points, point after
 point, in the DOF order of ``ElementVector(element, dim=3)``: 12 numbers

@@ -1,14 +1,14 @@
-"""Inverse dynamics of motion and shape control (seed sec. 5.11, eqs. 10-11), and its round trip.
+"""Inverse dynamics of motion and shape control (Shabana (2023), sec. 5.11, Shabana (2023), eqs. 10-11), and its round trip.
 
 Prescribed nodal positions and gradients, r^k(t) = f_p(t) and
-r_x^k(t) = f_g(t) (eq. 10), kept with Lagrange multipliers
+r_x^k(t) = f_g(t) (Shabana (2023), eq. 10), kept with Lagrange multipliers
 (``System.prescribe(..., eliminate=False)``), are rheonomic constraints
 A e = b(t) with the constant Jacobian C_se = A. In the equations
 
     M e'' + f_int - f_ext + C_e^T lambda = 0
 
 their generalized constraint force, the actuation force that produces the
-prescribed motion and shape, is Q_a = -C_se^T lambda_s = -A^T lambda_s (eq. 11).
+prescribed motion and shape, is Q_a = -C_se^T lambda_s = -A^T lambda_s (Shabana (2023), eq. 11).
 :func:`actuation_forces` evaluates it at the stored states of an integration
 (the inverse run); :class:`TabulatedLoad` hands the table to the same
 system without the prescriptions as a load (the forward run).
@@ -29,7 +29,7 @@ from ..validation import float_array, real
 
 
 def actuation_forces(reduced, result, name):
-    """Generalized actuation forces Q_a = -A^T lambda_s of a prescribed constraint (seed eq. 11).
+    """Generalized actuation forces Q_a = -A^T lambda_s of a prescribed constraint (Shabana (2023), eq. 11).
 
     Parameters
     ----------
@@ -89,7 +89,7 @@ def actuation_forces(reduced, result, name):
                          "there, and between stored states it would be interpolated")
     positions, rows = reduced.multiplier_rows(name)
     A = constraint.A.tocsr()[rows]
-    return -(A.T @ result.multipliers[:, positions].T).T  # eq. (11): Q_a = -C_se^T lambda_s
+    return -(A.T @ result.multipliers[:, positions].T).T  # Shabana (2023), eq. 11: Q_a = -C_se^T lambda_s
 
 
 class TabulatedLoad:

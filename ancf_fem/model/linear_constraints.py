@@ -1,4 +1,4 @@
-"""Linear constraints A e = b(t) and their elimination e = T q + g(t) (seed sec. 5.10, 6.3, eq. 9).
+"""Linear constraints A e = b(t) and their elimination e = T q + g(t) (Shabana (2023), sec. 5.10, 6.3, Shabana (2023), eq. 9).
 
 ANCF joints between nodes (spherical, revolute, rigid connections at a
 discontinuity) and prescribed nodal motions are linear in the absolute

@@ -1,16 +1,16 @@
-"""Generalized moments of fully parameterized ANCF elements (seed sec. 6.6, eqs. 16-19).
+"""Generalized moments of fully parameterized ANCF elements (Shabana (2023), sec. 6.6, Shabana (2023), eqs. 16-19).
 
 A moment is not a free vector on a flexible body: its generalized force
 follows from the spin tensor of the position-gradient matrix
 J = [r_x1 r_x2 r_x3] at the point where it acts, without a polar
 decomposition. With a_l the rows of J^-1 (a_l . r_xm = delta_lm),
 
-    omega = G e' = (1/2) sum_l a_l x r_xl'                      (eqs. 17-18)
+    omega = G e' = (1/2) sum_l a_l x r_xl'                      (Shabana (2023), eqs. 17-18)
 
 which for a rigid rotation r_xl' = w x r_xl gives exactly omega = w, for any
 invertible J (sum_l a_l x (w x r_xl) = 3 w - sum_l r_xl (a_l . w) = 2 w). The
 virtual work M . delta pi = M . G delta e of a moment vector M gives the
-generalized moment Q = G^T M (eq. 19): on r_xl it is (1/2) M x a_l.
+generalized moment Q = G^T M (Shabana (2023), eq. 19): on r_xl it is (1/2) M x a_l.
 
 Q depends on the state through J^-1, so it enters the static solver as a
 ``state_load`` with its Jacobian, and it is not the gradient of a potential
@@ -43,7 +43,7 @@ MOMENT_KINDS = ("dead", "follower")
 
 
 def spin_matrix(J):
-    """G of eq. (18) at a point with the gradient matrix J (3, 3): (3, 9) on (r_x1, r_x2, r_x3).
+    """G of Shabana (2023), eq. 18 at a point with the gradient matrix J (3, 3): (3, 9) on (r_x1, r_x2, r_x3).
 
     delta pi = G delta(r_x1, r_x2, r_x3), G = (1/2) [skew(a_1) skew(a_2) skew(a_3)].
     """
@@ -52,7 +52,7 @@ def spin_matrix(J):
 
 
 def moment_force(J, M, dM=None):
-    """Q = G^T M (eq. 19) on (r_x1, r_x2, r_x3) (9,) and its Jacobian dQ / d(r_x1, r_x2, r_x3) (9, 9).
+    """Q = G^T M (Shabana (2023), eq. 19) on (r_x1, r_x2, r_x3) (9,) and its Jacobian dQ / d(r_x1, r_x2, r_x3) (9, 9).
 
     Q_l = (1/2) M x a_l; with dA = -A dJ A (A = J^-1, column n of J is r_xn),
     dQ_l,i / d(r_xn)_m = -(1/2) A[l, m] (M x a_n)_i. A moment vector that
@@ -99,7 +99,7 @@ def nodal_moment(beam, node, moment, kind="dead"):
     (``state_load=``). J = [r_x1 r_x2 r_x3] at the node is linear in the
     coordinates of an element that holds it, J[:, c] = sum_i x_i ds_i/dx_c
     (x_i the nodal vectors, x_c the physical coordinates), so
-    Q_i = sum_c (ds_i/dx_c) Q_c with Q_c the share of eq. (19) on column c.
+    Q_i = sum_c (ds_i/dx_c) Q_c with Q_c the share of Shabana (2023), eq. 19 on column c.
     For the 3243 J is the nodal [r_x1 r_x2 r_x3]; for the 3333, whose r_x1
     comes from the element's three positions (C0 between elements), it is
     taken in the element to the left of the node (the right one at node 0).

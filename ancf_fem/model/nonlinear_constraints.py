@@ -1,4 +1,4 @@
-"""Constraints kept with Lagrange multipliers (seed sec. 5.11): C(x, t) = 0.
+"""Constraints kept with Lagrange multipliers (Shabana (2023), sec. 5.11): C(x, t) = 0.
 
 A constraint acts on a few coordinates x = e[indices] of the whole system and
 gives its residuals, Jacobian, the multiplier term of the tangent and the

@@ -16,7 +16,7 @@ class PlanarBeam(ContinuumBeam):
 
     The beam lies in the x-y plane; its section has the height h in the
     plane (x2 in [-h/2, h/2]) and the thickness b out of it. F = J J0^-1 is
-    2 x 2, E = (F^T F - I) / 2 (seed sec. 6.4) with Voigt strains (E11, E22,
+    2 x 2, E = (F^T F - I) / 2 (Shabana (2023), sec. 6.4) with Voigt strains (E11, E22,
     2 E12) in the local beam frame [t, n] of the reference (t along r_x1).
 
     Parameters

@@ -338,7 +338,7 @@ class ReducedSystem:
         computed from the equations of the eliminated coordinates,
         A^T lambda = -(M e'' + f_int + f_d - f_ext + C_e^T lambda_kept). With the
         sign of M e'' + ... + C_e^T lambda = 0, the generalized reaction of a
-        constraint is -C_e^T lambda (seed eq. 11). The damping force f_d needs
+        constraint is -C_e^T lambda (Shabana (2023), eq. 11). The damping force f_d needs
         the velocities ``v`` (required when the system has damping components).
         """
         e = self.coordinates(q, t)

@@ -3,7 +3,7 @@
 :func:`material_point` returns, at a point of a body in the state e,
 
 - ``strain``: the Green-Lagrange strain E = (F^T F - I)/2 (d x d, F the
-  deformation gradient at the point; seed sec. 6.4),
+  deformation gradient at the point; Shabana (2023), sec. 6.4),
 - ``stress``: the second Piola-Kirchhoff stress S of the body's law at the
   mechanical strain E - alpha_T dT I,
 - ``cauchy``: sigma = F S F^T / det F,

@@ -1,4 +1,4 @@
-"""A rigid body as an ANCF reference node (seed sec. 5.10).
+"""A rigid body as an ANCF reference node (Shabana (2023), sec. 5.10).
 
 The body has 12 coordinates e = [r, a1, a2, a3]: the position r of its
 reference point and the columns of its orientation matrix A = [a1 a2 a3]. A
@@ -64,7 +64,7 @@ def _rotation(name, value):
 
 
 class RigidBody:
-    """A rigid body on the 12 coordinates e = [r, a1, a2, a3] (seed sec. 5.10).
+    """A rigid body on the 12 coordinates e = [r, a1, a2, a3] (Shabana (2023), sec. 5.10).
 
     ``mass`` m > 0; ``inertia`` the symmetric tensor I_C about the centre of
     mass in body axes; ``centre_of_mass`` c, body coordinates relative to the

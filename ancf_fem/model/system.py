@@ -1,4 +1,4 @@
-"""A multibody system: bodies in absolute coordinates, loads, joints (seed sec. 5.10, 5.11, 6.3).
+"""A multibody system: bodies in absolute coordinates, loads, joints (Shabana (2023), sec. 5.10, 5.11, 6.3).
 
 Each body owns a block of the global coordinates e. Joints that are linear in
 e (fixed and clamped nodes, spherical and revolute joints, rigid connections,
@@ -323,7 +323,7 @@ class System:
                            name, eliminate)
 
     def revolute(self, a, b, axis, name=None, eliminate=True):
-        """Spatial revolute joint, eq. (9): r_a = r_b and equal gradients along ``axis``.
+        """Spatial revolute joint, Shabana (2023), eq. 9: r_a = r_b and equal gradients along ``axis``.
 
         ``axis`` is a reference (global) direction; at each point its image
         J J0^-1 axis is linear in the coordinates (the constant coordinate-line
@@ -336,7 +336,7 @@ class System:
                            ground, name, eliminate)
 
     def rigid_connection(self, a, b, name=None, eliminate=True):
-        """Two points moving as one: equal positions and equal J J0^-1 (gradient transformation, eq. 1).
+        """Two points moving as one: equal positions and equal J J0^-1 (gradient transformation, Shabana (2023), eq. 1).
 
         At a discontinuity (an L-shaped frame) the gradients of the two
         elements differ, but r_x^a = r_y^b (dy/dx) with the constant

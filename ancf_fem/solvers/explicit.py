@@ -1,8 +1,8 @@
-"""Explicit reference integration in Cholesky coordinates (seed sec. 6.2, eq. 12, and sec. 6.9).
+"""Explicit reference integration in Cholesky coordinates (Shabana (2023), sec. 6.2, Shabana (2023), eq. 12, and sec. 6.9).
 
 For a system whose constraints were all eliminated, M q'' + R(q, q', t) = 0
 with M constant. With M = L L^T (Cholesky, once) and the Cholesky coordinates
-y = L^T q, premultiplying by L^{-1} gives (seed eq. 12)
+y = L^T q, premultiplying by L^{-1} gives (Shabana (2023), eq. 12)
 
     y'' = -L^{-1} R(L^{-T} y, L^{-T} y', t),
 
@@ -57,7 +57,7 @@ SYMMETRY_TOL = 1e-10
 
 
 class _Rhs:
-    """(y, y') -> (y', y'') in Cholesky coordinates (seed eq. 12); counts the force calls.
+    """(y, y') -> (y', y'') in Cholesky coordinates (Shabana (2023), eq. 12); counts the force calls.
 
     A state the problem refuses (InadmissibleStateError) gives NaN derivatives,
     and so do the later stages of that attempt: its error estimate is NaN,
@@ -279,7 +279,7 @@ def integrate_explicit(problem: DynamicProblem, q0, v0, t_end: float, *,
         without dense output), or VODE's variable-order (1 to 12) Adams
         predictor-corrector with functional iteration
         (``scipy.integrate.ode("vode", method="adams")``), the explicit Adams
-        family of seed 6.9. Not LSODA: it switches to BDF, which damps.
+        family of Shabana (2023), sec. 6.9. Not LSODA: it switches to BDF, which damps.
     rtol : float in [MIN_RTOL, 1]
         Relative tolerance of the solver's local error control.
     atol : float > 0 or array_like of shape (2 n_coordinates,), optional

@@ -1,6 +1,6 @@
 """Peer rows: our planar cable pendulum against Exudyn's, time to error in the same run.
 
-The flexible pendulum of Berzeri and Shabana (BENCHMARKS.md sec. 5,
+The flexible pendulum of Berzeri and Shabana (docs/benchmarks.rst sec. 5,
 :mod:`~ancf_fem.studies.scenes.pendulum`) with the planar cable: L = 1.2 m,
 A = 0.0018 m^2, I = 1.215e-8 m^4, rho = 5540 kg/m^3, E = 0.7e6 N/m^2
 (EA = 1260 N, EI = 8.505e-3 N m^2, rho A = 9.972 kg/m), gravity 9.81 m/s^2

@@ -142,9 +142,9 @@ def roll_up_section(mode: Mode, out: Path) -> Section:
         ("element", "lambda", "tip error / L", "shape error / L", "Newton", "solve [s]"),
         [(r["element"], f"{r['lambda']:g}", sci(r["tip_error"]), sci(r["shape_error"]),
           r["newton_iterations"], fixed(r["seconds"], 3)) for r in rows])
-    text = f"""BENCHMARKS.md sec. 2 (`ancf_fem.studies.scenes.roll_up`): a cantilever (L = 1,
+    text = f"""docs/benchmarks.rst sec. 2 (`ancf_fem.studies.scenes.roll_up`): a cantilever (L = 1,
 L/h = 200, nu = 0) on {n} elements under the tip moment M = lambda 2 pi EI / L, a generalized
-moment on the cables' tip tangent and on the 3243's nodal gradients (seed eq. 19). The exact
+moment on the cables' tip tangent and on the 3243's nodal gradients (Shabana (2023), eq. 19). The exact
 solution is a circular arc of angle 2 pi lambda, closed at lambda = 1. The shape error is the
 largest distance of the nodes from the exact arc at the same arc length. Times: median of
 {mode.repeats} solve(s) from the straight state.

@@ -1,4 +1,4 @@
-"""The models the studies run, one module per scene, each citing its benchmark (BENCHMARKS.md).
+"""The models the studies run, one module per scene, each citing its benchmark (docs/benchmarks.rst).
 
 * :mod:`~ancf_fem.studies.scenes.pendulum`: the flexible pendulum of Berzeri
   and Shabana (sec. 5), 3243 beam or planar 2222 cable, its integrators,

@@ -3,7 +3,7 @@
 The beam (also that of ``demos/cantilever.py``): L = 1, square section 0.01 x 0.01
 (L/h = 100), E = 2.1e11, nu = 0, so EA = 2.1e7 and EI = E I3 = 175; clamped
 at x = 0 and loaded at the tip by the dead force (0, -P) with
-k = P L^2 / EI = 3 (BENCHMARKS.md sec. 1, here at L/h = 100), over a mesh
+k = P L^2 / EI = 3 (docs/benchmarks.rst sec. 1, here at L/h = 100), over a mesh
 series (:data:`MESHES`, :data:`QUICK_MESHES`). Every element that can model
 it (:data:`ELEMENTS`, :func:`build`):
 

@@ -13,7 +13,7 @@ The default is the rule of the pendulum scene's cable (``axial_rule="gauss5"``,
   :func:`peer_skipped_row`, the row that says so;
 * :func:`build_cantilever`: the clamped cable under a dead tip force in its
   ``SystemContainer`` (the beam of the k = 3 cantilever of
-  :mod:`~ancf_fem.studies.scenes.cantilever`, or BENCHMARKS.md sec. 1's), and
+  :mod:`~ancf_fem.studies.scenes.cantilever`, or docs/benchmarks.rst sec. 1's), and
   :func:`static_solve`: ``SolveStatic`` with its defaults
   (:data:`STATIC_SETTINGS`) and the sparse LU.
 

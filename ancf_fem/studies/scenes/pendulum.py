@@ -1,6 +1,6 @@
 """Flexible pendulum of Berzeri and Shabana: the model, its integrators, runs and errors.
 
-The data of BENCHMARKS.md sec. 5: L = 1.2 m, A = 0.0018 m^2, I = 1.215e-8 m^4,
+The data of docs/benchmarks.rst sec. 5: L = 1.2 m, A = 0.0018 m^2, I = 1.215e-8 m^4,
 rho = 5540 kg/m^3, E = 0.7e6 N/m^2, g = 9.81 m/s^2. The benchmark gives no
 Poisson ratio and no section shape; here nu = 0 and a rectangle of height
 h = sqrt(12 I / A) = 0.009 m in the plane of motion (the section axis x2 = +y)

@@ -1,14 +1,14 @@
 """Roll-up of a cantilever under an end moment: the planar cable, the 3D cable and the 3243.
 
-BENCHMARKS.md sec. 2: a cantilever of length L = 1 clamped at x = 0 under the
+docs/benchmarks.rst sec. 2: a cantilever of length L = 1 clamped at x = 0 under the
 moment M = lambda 2 pi E I / L about z at its tip. The inextensible rod bends
 into a circular arc of angle phi = 2 pi lambda, radius L / phi: the tip is at
 (L sin(phi)/phi, L (1 - cos(phi))/phi), back at the clamp for lambda = 1.
 Steel-like E = 2.1e11, nu = 0, a square section of side h = L / 200.
 
-The moment is a generalized moment (seed sec. 6.6, ``ancf_fem.model.moments``):
+The moment is a generalized moment (Shabana (2023), sec. 6.6, ``ancf_fem.model.moments``):
 on the cables Q = M x r' / |r'|^2 on the tip tangent, on the 3243 Q = G^T M
-through the spin tensor of the nodal gradients (eq. 19). With M normal to the
+through the spin tensor of the nodal gradients (Shabana (2023), eq. 19). With M normal to the
 plane of bending a moment that follows the section is the same vector, so the
 dead moment does roll the beam up (a couple of two dead forces would not). Each
 lambda is solved from the straight state with ``solve_static`` (the cables

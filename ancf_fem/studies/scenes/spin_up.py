@@ -1,4 +1,4 @@
-"""Spin-up of a flexible beam (Simo and Vu-Quoc 1987 data, BENCHMARKS.md sec. 5): the model.
+"""Spin-up of a flexible beam (Simo and Vu-Quoc 1987 data, docs/benchmarks.rst sec. 5): the model.
 
 A beam L = 10 m, E = 7e10 Pa, A = 4e-4 m^2, I = 2e-7 m^4, rho = 3000 kg/m^3
 (EA = 2.8e7 N, EI = 1.4e4 N m^2, rho A = 1.2 kg/m), no gravity, is clamped

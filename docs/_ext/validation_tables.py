@@ -1,0 +1,106 @@
+"""Sphinx extension: the validation page's tables, generated from the CSVs of a recorded report run.
+
+``docs/validation/`` holds the CSVs that ``python -m ancf_fem.studies.report`` wrote in one
+run and ``provenance.md``, which says which run (commit, date, machine). At every build this
+extension reads them and writes ``docs/_generated/validation_tables.rst`` (not committed),
+which ``validation.rst`` includes: the numbers on the page are the run's, never typed.
+"""
+
+import csv
+import math
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent.parent
+DATA = HERE / "validation"
+OUT = HERE / "_generated" / "validation_tables.rst"
+
+
+def rows(name):
+    with open(DATA / name, newline="") as file:
+        return list(csv.DictReader(file))
+
+
+def number(text, digits=3):
+    """A CSV value as printed: blank for a missing value, ``digits`` significant digits."""
+    if text in ("", "nan", "None"):
+        return ""
+    value = float(text)
+    return "" if math.isnan(value) else f"{value:.{digits}g}"
+
+
+def table(header, body):
+    """An RST list-table."""
+    lines = [".. list-table::", "   :header-rows: 1", ""]
+    for row in [header] + body:
+        lines.append("   * - " + str(row[0]))
+        lines.extend(f"     - {cell}" for cell in row[1:])
+    return "\n".join(lines) + "\n"
+
+
+def cantilever():
+    """Tip error against the reference, by element (columns) and number of elements (rows)."""
+    series = {}
+    for row in rows("cantilever.csv"):
+        name = row["element"] if row["code"] == "ancf_fem" else f"{row['code']} {row['element']}"
+        if row["variant"] != "default":
+            name += f" ({row['variant']})"
+        series.setdefault(name, {})[int(row["n_elements"])] = row
+    names = list(series)
+    sizes = sorted({n for values in series.values() for n in values})
+    body = [[n] + [number(series[name][n]["error"]) if n in series[name] else "" for name in names]
+            for n in sizes]
+    converges = {name: next(iter(series[name].values()))["converges_to"] for name in names}
+    notes = "".join(f"- {name}: against the {target}\n" for name, target in converges.items())
+    return table(["elements"] + names, body) + "\n" + notes
+
+
+def roll_up():
+    body = [[r["element"], r["lambda"], number(r["tip_error"]), r["newton_iterations"],
+             number(r["seconds"], 2)] for r in rows("roll_up.csv")]
+    return table(["element", "lambda", "tip error / L", "Newton iterations", "seconds"], body)
+
+
+def solids():
+    body = [[r["case"], r["model"], r["mesh"], r["n_dofs"], number(r["error_vs_reference"]),
+             number(r["error_vs_timoshenko"]), number(r["seconds"], 2)] for r in rows("solids.csv")]
+    return table(["case", "model", "mesh", "coordinates", "vs the finest Hex2", "vs Timoshenko",
+                  "seconds"], body)
+
+
+def modal():
+    body = [[r["model"], r["mesh"], r["n_dofs"], number(r["f1_over_euler_bernoulli"], 5),
+             number(r["error"]), r["reference"]] for r in rows("modal.csv")]
+    return table(["model", "mesh", "coordinates", "f1 / f1 Euler-Bernoulli",
+                  "f1 error vs the reference", "reference"], body)
+
+
+SECTIONS = (
+    ("Cantilever under a tip load (k = 3)",
+     "The tip error / L of the static cantilever of :doc:`benchmarks` sec. 1 against the "
+     "model each element converges to: the cables against the extensible elastica (12 digits), "
+     "the shear-deformable beams against the Richardson limit of their own series.", cantilever),
+    ("Roll-up under an end moment",
+     "The tip error / L of the roll-up (:doc:`benchmarks` sec. 2) at 32 elements against the "
+     "circular arc of the inextensible rod.", roll_up),
+    ("ANCF beams against Lagrange solids",
+     "The end deflection of a cantilever under an end-face shear traction, relative to the "
+     "finest Hex2 solid of its case and to Timoshenko's small-load formula "
+     "(``ancf_fem.studies.cantilever_solids``).", solids),
+    ("Free-beam frequencies",
+     "The first bending frequency of a free-free beam, L/h = 20, against Euler-Bernoulli "
+     "(:doc:`benchmarks` sec. 3) and the finest Hex2 solid.", modal),
+)
+
+
+def write_tables(app=None):
+    """Write the tables file (the builder-inited hook; also callable alone)."""
+    parts = [(DATA / "provenance.md").read_text().strip(), ""]
+    for title, sentence, build in SECTIONS:
+        parts += [title, "~" * len(title), "", sentence, "", build()]
+    OUT.parent.mkdir(exist_ok=True)
+    OUT.write_text("\n".join(parts) + "\n")
+
+
+def setup(app):
+    app.connect("builder-inited", write_tables)
+    return {"parallel_read_safe": True}
