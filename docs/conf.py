@@ -19,9 +19,11 @@ extensions = [
     "sphinx.ext.mathjax",
     "numpydoc",
     "sphinx_gallery.gen_gallery",
+    "myst_parser",  # the how-to pages, the report and the code map are Markdown
     "validation_tables",  # docs/_ext: the validation page's tables from the recorded CSVs
 ]
 
+myst_heading_anchors = 3
 autosummary_generate = True
 autodoc_default_options = {"members": True, "inherited-members": False}
 numpydoc_show_class_members = False  # autosummary lists the members once
@@ -41,7 +43,7 @@ html_theme = "pydata_sphinx_theme"
 html_title = f"ancf_fem {release}"
 html_theme_options = {"navigation_with_keys": False, "show_toc_level": 2}
 html_static_path = []
-exclude_patterns = ["_build", "_generated", "**.ipynb_checkpoints"]
+exclude_patterns = ["_build", "_generated", "validation", "**.ipynb_checkpoints"]
 
 
 def escape_bars(app, what, name, obj, options, lines):
