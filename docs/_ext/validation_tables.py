@@ -28,6 +28,14 @@ def number(text, digits=3):
     return "" if math.isnan(value) else f"{value:.{digits}g}"
 
 
+def short(element):
+    """``ElementCableANCF2222`` as ``cable 2222``, ``ElementBeamANCF3243`` as ``beam 3243``."""
+    for prefix, word in (("ElementCableANCF", "cable"), ("ElementBeamANCF", "beam")):
+        if element.startswith(prefix):
+            return f"{word} {element[len(prefix):]}"
+    return element
+
+
 def table(header, body):
     """An RST list-table."""
     lines = [".. list-table::", "   :header-rows: 1", ""]
@@ -41,7 +49,8 @@ def cantilever():
     """Tip error against the reference, by element (columns) and number of elements (rows)."""
     series = {}
     for row in rows("cantilever.csv"):
-        name = row["element"] if row["code"] == "ancf_fem" else f"{row['code']} {row['element']}"
+        name = short(row["element"]) if row["code"] == "ancf_fem" else \
+            f"{row['code']} {row['element']}"
         if row["variant"] != "default":
             name += f" ({row['variant']})"
         series.setdefault(name, {})[int(row["n_elements"])] = row
@@ -77,8 +86,7 @@ def modal():
 SECTIONS = (
     ("Cantilever under a tip load (k = 3)",
      "The tip error / L of the static cantilever of :doc:`benchmarks` sec. 1 against the "
-     "model each element converges to: the cables against the extensible elastica (12 digits), "
-     "the shear-deformable beams against the Richardson limit of their own series.", cantilever),
+     "model each element converges to, listed below the table.", cantilever),
     ("Roll-up under an end moment",
      "The tip error / L of the roll-up (:doc:`benchmarks` sec. 2) at 32 elements against the "
      "circular arc of the inextensible rod.", roll_up),
