@@ -2,8 +2,11 @@
 
 import contextlib
 import csv
+import importlib.metadata
 import importlib.util
 import io
+import json
+import re
 import sys
 import time
 
@@ -44,6 +47,22 @@ def test_quick_report_writes_every_section_and_its_files(quick):
         assert (out / name).stat().st_size > 0, name
         assert f"]({name})" in text  # linked (CSV) or shown (PNG) in report.md
     print(f"quick report: {seconds:.1f} s")  # measured 28 s with the dynamics hook, 13 s without
+
+
+def test_the_header_and_provenance_json_record_the_run(quick):
+    """Commit, versions (a missing peer named as not installed), CPU, threads, workers."""
+    out, path, _, _ = quick
+    record = json.loads((out / "provenance.json").read_text())
+    assert set(record) == {"commit", "versions", "python", "machine", "cpu", "cpus",
+                           "blas_threads", "numba_threads", "workers"}
+    assert record["versions"]["ancf_fem"] == importlib.metadata.version("ancf_fem")
+    assert record["commit"] is None or re.fullmatch(r"[0-9a-f]{12}(-dirty)?", record["commit"])
+    header = path.read_text().split("## Summary", 1)[0]
+    assert f"- commit: {record['commit']}" in header or "not a git checkout" in header
+    for name, version in record["versions"].items():
+        assert (f"{name} {version}" if version else f"{name} not installed") in header
+    assert f"BLAS {record['blas_threads']} (OPENBLAS_NUM_THREADS), numba " in header
+    assert f"workers: {record['workers']}," in header
 
 
 def test_hooks_are_used_or_reported_as_skipped(quick):

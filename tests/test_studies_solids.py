@@ -87,7 +87,7 @@ def test_slender_bar_ancf_solid_and_timoshenko_agree(slender):
         assert abs(result.end_displacement[2]) < 1e-9 * result.deflection  # no out-of-plane bending
 
 
-def test_stubby_bar_difference_is_reported(capsys):
+def test_stubby_bar_difference_has_the_sign_and_order_of_theory():
     """nu = 0.3, small load: the solid is stiffer than the 3243, and more so in the stubby bar.
 
     The 3243 with ECM represents plane sections that may stretch and shear
@@ -101,19 +101,13 @@ def test_stubby_bar_difference_is_reported(capsys):
     for 5x the h/L).
     The warping the clamp suppresses and the uniform (not parabolic) end
     traction add O((h / L)^2). So theory gives the sign (3243 above the
-    solid) and the order (stubby difference ~5x the slender one); the
-    value itself is printed, not asserted.
+    solid) and the order (stubby difference ~5x the slender one), which is
+    what is asserted; the values are those above.
     """
     differences = {}
     for case, beam_mesh, solid_mesh in ((STUBBY, 32, (16, 4, 4)),
                                         (Cantilever(20.0, 0.3, 3e-4), 32, (40, 2, 2))):
         beam = solve(case, beam_model(case, beam_mesh, "ecm-nodal"))
         solid = solve(case, solid_model(case, "hex2", solid_mesh))
-        timoshenko = case.timoshenko_deflection()
         differences[case.slenderness] = beam.deflection / solid.deflection - 1
-        with capsys.disabled():
-            print(f"\nL/h = {case.slenderness:g}, nu = 0.3, k = 3e-4: deflection / Timoshenko: "
-                  f"3243 ECM-nodal {beam_mesh}: {beam.deflection / timoshenko:.5f}, Hex2 "
-                  f"{'x'.join(map(str, solid_mesh))}: {solid.deflection / timoshenko:.5f}; "
-                  f"3243 / Hex2 - 1 = {differences[case.slenderness]:+.4f}")
     assert 0 < differences[20.0] < differences[4.0]

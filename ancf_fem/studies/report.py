@@ -85,13 +85,13 @@ from __future__ import annotations
 
 import argparse
 import datetime
-import importlib.metadata
+import json
 import os
-import platform
 import sys
 import time
 from pathlib import Path
 
+from .provenance import run_provenance
 from .report_hooks import HOOKS, Hook
 from .report_parts import DEFAULT_REPEATS, MODES, Mode, Section, SummaryRow, markdown_table
 from .report_scenes import cantilever_section, roll_up_section
@@ -134,14 +134,23 @@ def run_report(out, mode: Mode, sections=SECTIONS, emit=print) -> Path:
 
 
 def _markdown(out, mode, done, summary, total) -> str:
-    """report.md: the header, the summary, then every section with its files."""
-    versions = ", ".join(f"{name} {_version(name)}" for name in ("numpy", "scipy", "scikit-fem"))
-    blas = os.environ.get("OPENBLAS_NUM_THREADS", "default (not set)")
+    """report.md: the header with the run's provenance, the summary, then every section."""
+    record = run_provenance()
+    (out / "provenance.json").write_text(json.dumps(record, indent=1) + "\n")
+    versions = ", ".join(f"{name} {version}" if version else f"{name} not installed"
+                         for name, version in record["versions"].items())
     parts = [f"""# ancf_fem report
 
 Mode `{mode.name}`, written {datetime.datetime.now().isoformat(timespec="seconds")} in
-{total:.1f} s on {platform.machine()} ({os.cpu_count()} CPUs), Python {platform.python_version()},
-{versions}; OPENBLAS_NUM_THREADS = {blas}. Every timing is serial, in one process.
+{total:.1f} s.
+
+- commit: {record["commit"] or "not a git checkout (an installed package)"}
+- versions: {versions}
+- machine: {record["machine"]}, {record["cpu"]}, {record["cpus"]} CPUs, Python {record["python"]}
+- threads: BLAS {record["blas_threads"]} (OPENBLAS_NUM_THREADS), numba {record["numba_threads"]}
+  (its kernels are serial); workers: {record["workers"]}, every case in turn in one process
+
+The same record is in `provenance.json`.
 
 ## Summary
 
@@ -154,13 +163,6 @@ Mode `{mode.name}`, written {datetime.datetime.now().isoformat(timespec="seconds
         parts.append(f"## {number}. {section.title}\n\n{section.text.rstrip()}\n"
                      + (f"\nFiles ({seconds:.1f} s):\n{listing}\n" if section.files else ""))
     return "\n".join(parts)
-
-
-def _version(distribution) -> str:
-    try:
-        return importlib.metadata.version(distribution)
-    except importlib.metadata.PackageNotFoundError:
-        return "?"
 
 
 def _parser() -> argparse.ArgumentParser:
