@@ -126,6 +126,19 @@ def write_comparison(folder, rows, quick):
                                report.SummaryRow("b", "error 0.002", "0.25 s"))
 
 
+def test_a_skipped_row_says_why_in_the_summary(tmp_path, monkeypatch):
+    """An optional peer that is not installed: its row says so, with no empty cells."""
+    hook = _hook_module(tmp_path, monkeypatch, "probe_skipped", '''
+def comparison(quick):
+    return [{"model": "ours", "error": 1e-3, "seconds": 0.5},
+            {"model": "peer", "error": None, "seconds": None, "skipped": True,
+             "reason": "peer is not installed"}]
+''')
+    section = hook.section(report.MODES["default"], tmp_path)
+    assert section.summary == (report.SummaryRow("ours", "error 0.001", "0.5 s"),
+                               report.SummaryRow("peer", "skipped: peer is not installed", "-"))
+
+
 def test_a_hook_shows_the_columns_it_names(tmp_path, monkeypatch):
     hook = _hook_module(tmp_path, monkeypatch, "probe_columns", '''
 COMPARISON_COLUMNS = ("model", "error")

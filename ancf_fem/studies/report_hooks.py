@@ -61,10 +61,17 @@ class Hook:
             f".\n\n{table}\n"
         summary = ()
         if all({"model", "error", "seconds"} <= row.keys() for row in rows):
-            summary = tuple(SummaryRow(str(model), f"error {cell(group[-1]['error'])}",
-                                       f"{cell(group[-1]['seconds'])} s")
+            summary = tuple(_summary_row(model, group[-1])
                             for model, group in grouped(rows, lambda r: r["model"]).items())
         return Section(self.title, text, tuple(files), summary)
+
+
+def _summary_row(model, row) -> SummaryRow:
+    """The summary line of a model's last row; a skipped one (an optional peer that is not
+    installed) says why instead of showing empty cells."""
+    if row.get("skipped"):
+        return SummaryRow(str(model), f"skipped: {row.get('reason', 'no reason given')}", "-")
+    return SummaryRow(str(model), f"error {cell(row['error'])}", f"{cell(row['seconds'])} s")
 
 
 def _hook_rows(call, results) -> list[dict]:
