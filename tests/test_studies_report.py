@@ -188,7 +188,9 @@ def test_default_folder_and_modes():
 
 @pytest.mark.parametrize("argv, named", [
     (["--bogus"], "--bogus"), (["--quick", "--full"], "--full"), (["--out"], "--out"),
-    (["--repeats", "2"], "--repeats")])
+    (["--repeats", "2"], "--repeats"), (["--workers", "0"], "--workers: expected an integer >= 1"),
+    (["--workers", "two"], "--workers"), (["--workers", "2", "--scheduler", "tcp://x:1"],
+                                           "--scheduler")])
 def test_bad_arguments_exit_naming_them(argv, named, capsys):
     with pytest.raises(SystemExit) as exit:
         report.main(argv)

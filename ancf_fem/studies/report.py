@@ -1,6 +1,7 @@
 """The report: every study in one folder, with ``report.md``, the PNG plots, the CSVs and a summary.
 
     python -m ancf_fem.studies.report [--out DIR] [--quick | --full]
+                                      [--workers N | --scheduler ADDRESS]
 
 writes ``DIR`` (``report/`` by default) and prints the summary table: one
 line per (section, model) with its headline number (the error at the finest
@@ -14,13 +15,22 @@ level, or the time to reach 1e-3 L) and its cost. Three modes:
 * ``--full``: as the default, with the whole sweep of
   :mod:`ancf_fem.studies.cantilever_solids` (every case, model and mesh).
 
-Every timing is taken serially in this process (two runs sharing the 2
-cores of a small machine distort each other's times), with one BLAS thread:
+The sections are independent cases of a sweep (:mod:`ancf_fem.studies.sweep`):
+``--workers N`` runs them on a local dask.distributed cluster of N processes,
+each with one thread and one BLAS thread, so that a section runs alone in
+its process (default: one process per CPU when dask is installed, the
+``sweeps`` extra; in turn in this process otherwise or with ``--workers 1``);
+``--scheduler ADDRESS`` on a running dask cluster. Every section writes its
+files as it ends and ``sweep.jsonl`` records it; the CSVs are those of a
+serial run but for their timing columns. Sections sharing a small machine's
+cores slow each other down a little (memory bandwidth): ``--workers 1``
+gives the quietest timings. In this process the BLAS threads are one too:
 run as a script, the module restarts itself with ``OPENBLAS_NUM_THREADS=1``
 (and the OpenMP and MKL counterparts) unless the caller set it, since
 ``python -m`` has imported numpy (through ``ancf_fem``) before this module
-runs, too late for the variable to take effect. ``report.md`` records the
-BLAS threads it ran with.
+runs, too late for the variable to take effect. ``report.md`` and
+``provenance.json`` record the commit, the versions, the CPU, the threads and
+the workers.
 
 Sections
 --------
@@ -96,6 +106,7 @@ from .report_hooks import HOOKS, Hook
 from .report_parts import DEFAULT_REPEATS, MODES, Mode, Section, SummaryRow, markdown_table
 from .report_scenes import cantilever_section, roll_up_section
 from .report_solids import SOLIDS_QUICK, SOLIDS_SUBSET, solids_section
+from .sweep import Case, Failure, dask_available, run_cases
 
 __all__ = ["DEFAULT_REPEATS", "HOOKS", "Hook", "MODES", "Mode", "SECTIONS", "SOLIDS_QUICK",
            "SOLIDS_SUBSET", "Section", "SummaryRow", "cantilever_section", "main",
@@ -110,32 +121,51 @@ SECTIONS = (cantilever_section, roll_up_section, solids_section,
             *(hook.section for hook in HOOKS))
 
 
-def run_report(out, mode: Mode, sections=SECTIONS, emit=print) -> Path:
+def run_report(out, mode: Mode, sections=SECTIONS, emit=print, workers=1, scheduler=None) -> Path:
     """Run ``sections`` into the folder ``out``, write ``report.md``, ``emit`` the summary table.
 
-    Returns the path of ``report.md``.
+    The sections are the independent cases of a sweep (:func:`~ancf_fem.studies.sweep.run_cases`):
+    in turn in this process (``workers=1``), on a local dask cluster of ``workers`` processes
+    with one thread and one BLAS thread each, or on the cluster at ``scheduler``. Each section
+    writes its files as it ends, and ``sweep.jsonl`` gets a line per ended section; a section
+    that raises is reported as failed and the others go on. Returns the path of ``report.md``.
     """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
+    stream = out / "sweep.jsonl"
+    stream.unlink(missing_ok=True)
     start = time.perf_counter()
-    done = []
-    for section in sections:
-        begin = time.perf_counter()
-        done.append((section(mode, out), time.perf_counter() - begin))
+    cases = [Case(_title(section), section, (mode, out)) for section in sections]
+    results = run_cases(cases, workers=workers, scheduler=scheduler, stream=stream)
+    done = [(_failed(result) if isinstance(result, Failure) else result) for result in results]
     total = time.perf_counter() - start
     summary = markdown_table(("section", "model", "headline", "cost"),
                              [(s.title, row.model, row.headline, row.cost)
-                              for s, _ in done for row in s.summary])
+                              for s in done for row in s.summary])
+    ended = {entry["index"]: entry["seconds"] for entry in map(json.loads, stream.open())}
     path = out / "report.md"
-    path.write_text(_markdown(out, mode, done, summary, total))
+    runner = f"the cluster at {scheduler}" if scheduler is not None else workers
+    path.write_text(_markdown(out, mode, list(zip(done, (ended[k] for k in range(len(done))))),
+                              summary, total, runner))
     emit(summary)
     emit(f"wrote {path} ({total:.1f} s)")
     return path
 
 
-def _markdown(out, mode, done, summary, total) -> str:
+def _title(section) -> str:
+    """A section function's title before it runs: a hook's, else the function's name."""
+    return getattr(getattr(section, "__self__", None), "title", None) or section.__name__
+
+
+def _failed(failure: Failure) -> Section:
+    """The section of a case that raised: its error and traceback, a summary line saying so."""
+    return Section(failure.name, f"Failed: `{failure.error}`\n\n```\n{failure.traceback}```\n",
+                   (), (SummaryRow("-", "failed", "-"),))
+
+
+def _markdown(out, mode, done, summary, total, workers) -> str:
     """report.md: the header with the run's provenance, the summary, then every section."""
-    record = run_provenance()
+    record = run_provenance(workers)
     (out / "provenance.json").write_text(json.dumps(record, indent=1) + "\n")
     versions = ", ".join(f"{name} {version}" if version else f"{name} not installed"
                          for name, version in record["versions"].items())
@@ -148,7 +178,7 @@ Mode `{mode.name}`, written {datetime.datetime.now().isoformat(timespec="seconds
 - versions: {versions}
 - machine: {record["machine"]}, {record["cpu"]}, {record["cpus"]} CPUs, Python {record["python"]}
 - threads: BLAS {record["blas_threads"]} (OPENBLAS_NUM_THREADS), numba {record["numba_threads"]}
-  (its kernels are serial); workers: {record["workers"]}, every case in turn in one process
+  (its kernels are serial); workers: {record["workers"]}, {_workers_note(record["workers"])}
 
 The same record is in `provenance.json`.
 
@@ -165,6 +195,12 @@ The same record is in `provenance.json`.
     return "\n".join(parts)
 
 
+def _workers_note(workers) -> str:
+    if workers == 1:
+        return "every section in turn in one process"
+    return "one section at a time per worker process, with one thread and one BLAS thread"
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="python -m ancf_fem.studies.report", description=__doc__.splitlines()[0])
@@ -175,6 +211,13 @@ def _parser() -> argparse.ArgumentParser:
                       help="the test-suite mode: short series, one run each (under a minute)")
     size.add_argument("--full", action="store_true",
                       help="the long series: the whole ANCF-against-solids sweep")
+    parallel = parser.add_mutually_exclusive_group()
+    parallel.add_argument("--workers", type=int, default=None, metavar="N",
+                          help="run the sections on a local dask cluster of N processes "
+                               "(default: one per CPU if dask.distributed is installed, "
+                               "else 1: in turn in this process)")
+    parallel.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                          help="run the sections on the dask cluster at ADDRESS")
     return parser
 
 
@@ -185,7 +228,12 @@ def main(argv=None) -> Path:
     if args.out.exists() and not args.out.is_dir():
         parser.error(f"--out: expected a folder, got the existing file {args.out}")
     mode = MODES["quick" if args.quick else "full" if args.full else "default"]
-    return run_report(args.out, mode)
+    if args.workers is not None and args.workers < 1:
+        parser.error(f"--workers: expected an integer >= 1, got {args.workers}")
+    if args.workers is not None and args.workers > 1 and not dask_available():
+        parser.error("--workers: more than 1 needs dask.distributed (pip install -e .[sweeps])")
+    workers = args.workers or ((os.cpu_count() or 1) if dask_available() else 1)
+    return run_report(args.out, mode, workers=workers, scheduler=args.scheduler)
 
 
 def _restart_with_one_blas_thread():
