@@ -28,7 +28,7 @@ import math
 import numpy as np
 import pytest
 
-from ancf_fem.studies import read_csv
+from ancf_fem.studies import observed_orders, read_csv
 from ancf_fem.studies.dynamics import (ENERGY_REFERENCE, NEWTON_TOL, DynamicsCase, Model,
                                        cases, file_stem, is_energy_study, work_precision,
                                        write_work_precision)
@@ -55,6 +55,11 @@ def test_quick_mode_runs_every_affordable_integrator(studies):
         {"pendulum 2222, DOP853", "pendulum 2222, adams"}
 
 
+def last_order(study):
+    """The observed order between the two finest levels (not checked asymptotic)."""
+    return observed_orders(study.column("error"), study.column("h"))[-1]
+
+
 @pytest.mark.parametrize("model", ["pendulum 3243", "pendulum 2222", "spin-up 3243"])
 def test_implicit_integrators_are_second_order(studies, model):
     """Observed orders of the tip error within [1.7, 2.6], of the energy error within [1.9, 2.1]
@@ -63,10 +68,12 @@ def test_implicit_integrators_are_second_order(studies, model):
         name = f"{model}, {integrator}"
         if name not in studies:
             continue
-        assert 1.7 <= studies[name].rows[-1].order <= 2.6, name
+        assert 1.7 <= last_order(studies[name]) <= 2.6, name
         energy = studies.get(f"{name}, energy")
         if energy is not None and integrator != "energy-conserving":
-            assert 1.9 <= energy.rows[-1].order <= 2.1, name
+            assert 1.9 <= last_order(energy) <= 2.1, name
+        # two levels are no checked asymptotic range: the studies report no order
+        assert all(math.isnan(row.order) for row in studies[name].rows), name
 
 
 def test_energy_conserving_energy_error_is_at_the_newton_tolerance(studies):

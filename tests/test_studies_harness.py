@@ -14,8 +14,8 @@ import numpy as np
 import pytest
 
 from ancf_fem.solvers.static import solve_static
-from ancf_fem.studies import (Reference, Row, Sample, Stopwatch, Study, observed_orders, plot,
-                              read_csv, run_study, write_csv)
+from ancf_fem.studies import (Reference, Row, Sample, Stopwatch, Study, asymptotic_orders,
+                              observed_orders, plot, read_csv, run_study, write_csv)
 from ancf_fem.studies.scenes import cantilever
 
 EPS = np.finfo(float).eps
@@ -136,6 +136,27 @@ def test_trapezoidal_rule_orders_match_its_exact_error_law():
     np.testing.assert_allclose(study.column("order")[1:], 2.0, rtol=0, atol=2e-3)
 
 
+def test_asymptotic_orders_need_three_levels_on_one_power_law_above_the_floor():
+    h = 2.0 ** -np.arange(6)
+    clean = 0.5 * h**2
+    np.testing.assert_allclose(asymptotic_orders(clean, h)[1:], 2.0, rtol=1e-12)
+    assert math.isnan(asymptotic_orders(clean, h)[0])
+    assert np.isnan(asymptotic_orders(clean[:2], h[:2])).all()  # two levels: unchecked
+    # a model difference reached: e = h^2 + 1e-3 flattens, and its orders drift below 2
+    drifting = h**2 + 1e-3
+    kept = asymptotic_orders(drifting, h)
+    assert np.all(np.isnan(kept[-2:])) and 1.7 < kept[1] <= 2.0
+    # round-off: errors below the floor give no order
+    floored = np.maximum(clean, 1e-15) * (1 + 0.3 * np.array([0, 0, 0, 1, -1, 1]))
+    assert np.isnan(asymptotic_orders(floored, h, floor=1e-13)[-1])
+
+
+def test_a_tolerance_series_reports_no_order():
+    case = replace(PowerLaw(), measure="rtol")
+    study = run_study(case, np.array(case.a0), repeats=0, progress=False)
+    assert all(math.isnan(row.order) for row in study.rows)
+
+
 def test_observed_orders_of_zero_errors_are_nan():
     orders = observed_orders([1.0, 0.25, 0.0, 0.0], [1.0, 0.5, 0.25, 0.125])
     np.testing.assert_array_equal(orders, [np.nan, 2.0, np.nan, np.nan])
@@ -229,14 +250,15 @@ def test_planar_cable_cantilever_converges_at_fourth_order():
     # The tip of the cable converges at O(h^4) to the extensible elastica (measured orders
     # 3.86, 4.00, 3.98 from 2 to 16 elements). The elastica is accurate to 1e-13 and Newton
     # stops at increments below 1e-10 |e|, both far below the finest error (4e-7 L), so the
-    # orders deviate from 4 by the next terms of the error only: 0.14 at 2 -> 4 elements, hence
-    # 0.2 there and 0.05 on the finer pairs.
+    # orders deviate from 4 by the next terms of the error only: 0.14 at 2 -> 4 elements, more
+    # than ORDER_AGREEMENT from the next pair's, so that pair is not reported (outside the
+    # checked asymptotic range), and 0.05 on the finer pairs.
     case = CableCantilever()
     reference = np.array(cantilever.reference_tip()) / cantilever.LENGTH
     study = run_study(case, Reference.exact(reference, "extensible elastica"), repeats=1,
                       progress=False)
     orders = study.column("order")
-    assert abs(orders[1] - 4) < 0.2
+    assert math.isnan(orders[1])
     np.testing.assert_allclose(orders[2:], 4.0, rtol=0, atol=0.05)
     assert study.reference == "extensible elastica"
     assert study.column("n_dofs").tolist() == [4 * (n + 1) for n in case.levels]

@@ -8,8 +8,8 @@ run (and the demos and benchmarks import) are :mod:`ancf_fem.studies.scenes`;
 """
 
 from ..solvers.timing import Stopwatch
-from .harness import (PHASES, Case, Reference, Row, Sample, Study, observed_orders, plot,
-                      read_csv, run_study, write_csv)
+from .harness import (PHASES, Case, Reference, Row, Sample, Study, asymptotic_orders,
+                      observed_orders, plot, read_csv, run_study, write_csv)
 
 __all__ = ["PHASES", "Case", "Reference", "Row", "Sample", "Stopwatch", "Study",
-           "observed_orders", "plot", "read_csv", "run_study", "write_csv"]
+           "asymptotic_orders", "observed_orders", "plot", "read_csv", "run_study", "write_csv"]

@@ -97,7 +97,8 @@ import numpy as np
 from ..solvers import Scheme, integrate, integrate_explicit
 from ..solvers.timing import Stopwatch
 from ..validation import positive_int
-from .harness import Reference, Sample, Study, observed_orders, run_study, write_csv
+from .harness import (TOLERANCE_MEASURES, Reference, Sample, Study, asymptotic_orders,
+                      run_study, write_csv)
 from .scenes import pendulum, spin_up
 
 __all__ = ["ENERGY_REFERENCE", "FAILED", "FULL", "QUICK", "DynamicsCase", "Model", "cases", "file_stem",
@@ -106,6 +107,9 @@ __all__ = ["ENERGY_REFERENCE", "FAILED", "FULL", "QUICK", "DynamicsCase", "Model
 
 #: The reference label of the energy-error studies: the error is |E(t) - E(0)| at its largest.
 ENERGY_REFERENCE = "E(0)"
+#: The round-off level of the energy errors (relative to m g L / 2): no order below it; the
+#: energy-conserving scheme's errors are 1e-17 to 4e-17.
+ENERGY_FLOOR = 1e-13
 #: The start of the ``reference`` of a study whose runs failed (:func:`work_precision`).
 FAILED = "failed: "
 #: DOP853's relative tolerance in the pendulums' reference runs (the demo's).
@@ -334,7 +338,8 @@ def is_energy_study(study: Study) -> bool:
 def _energy_study(case: DynamicsCase, tips: Study) -> Study:
     """The energy errors the case recorded, in the rows (and with the costs) of its tip study."""
     errors = [case.energy_errors[row.level] for row in tips.rows]
-    orders = observed_orders(errors, tips.column("h"))
+    orders = (np.full(len(errors), np.nan) if tips.measure in TOLERANCE_MEASURES
+              else asymptotic_orders(errors, tips.column("h"), ENERGY_FLOOR))
     rows = tuple(replace(row, error=error, order=float(order))
                  for row, error, order in zip(tips.rows, errors, orders))
     return Study(f"{tips.name}, energy", tips.measure, ENERGY_REFERENCE, math.nan, rows)

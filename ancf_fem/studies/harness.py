@@ -11,8 +11,10 @@ iterations and the seconds spent in assembly and in linear solves.
   exact or Richardson-extrapolated from the three finest levels (labelled
   ``"richardson"``, with the order it fitted);
 * ``order``: the observed order log(e_{k-1} / e_k) / log(h_{k-1} / h_k) from the
-  previous level (:func:`observed_orders`), with the actual ratio of the
-  case's ``h``;
+  previous level, with the actual ratio of the case's ``h``, where the range is
+  checked asymptotic (:func:`asymptotic_orders`: above the case's
+  ``error_floor``, if it has one, and on one power law over three levels);
+  NaN elsewhere, and for tolerance levels (:data:`TOLERANCE_MEASURES`);
 * ``peak_memory_bytes``: the peak of the memory traced by ``tracemalloc``
   during the run above what was allocated at its start: Python objects and
   numpy arrays (numpy reports its buffers to tracemalloc), not the memory
@@ -60,8 +62,8 @@ from tqdm import tqdm
 
 from ..validation import float_array, number_in, positive_int
 
-__all__ = ["Case", "PHASES", "Reference", "Row", "Sample", "Study", "observed_orders", "plot",
-           "read_csv", "run_study", "write_csv"]
+__all__ = ["Case", "PHASES", "Reference", "Row", "Sample", "Study", "asymptotic_orders",
+           "observed_orders", "plot", "read_csv", "run_study", "write_csv"]
 
 #: The phases a case may report in ``Sample.seconds``; the rest of a run's time is ``t_rest_s``.
 PHASES = ("assembly", "linear_solve")
@@ -109,7 +111,9 @@ class Case(Protocol):
     ``"dt"``), ``levels`` lists the refinement levels (at least two, ``h``
     decreasing; any objects ``ast.literal_eval`` reads back from their
     ``repr`` round-trip through CSV), ``run(level)`` returns a :class:`Sample`.
-    For ``run_study(parallel=...)`` the case must be picklable.
+    An optional ``error_floor`` is the round-off level of its errors: no order is
+    reported below it (:func:`asymptotic_orders`). For ``run_study(parallel=...)``
+    the case must be picklable.
     """
 
     name: str
@@ -228,6 +232,33 @@ def observed_orders(errors, h) -> np.ndarray:
     return orders
 
 
+#: Two consecutive observed orders that differ by at most this follow one power law.
+ORDER_AGREEMENT = 0.1
+#: Measures whose levels are tolerances, not mesh or step sizes: they have no order.
+TOLERANCE_MEASURES = ("rtol",)
+
+
+def asymptotic_orders(errors, h, floor=0.0) -> np.ndarray:
+    """The observed orders (:func:`observed_orders`) where the range is checked asymptotic; NaN elsewhere.
+
+    The order between levels k - 1 and k is kept when both errors are above ``floor`` (the
+    round-off level of the quantity) and it agrees within :data:`ORDER_AGREEMENT` with the
+    order of a neighbouring pair that is above the floor too: three levels on one power law.
+    A series of two levels, or orders that drift (a model difference or round-off reached),
+    report none.
+    """
+    orders = observed_orders(errors, h)
+    errors = np.asarray(errors, dtype=float)
+    valid = np.zeros(orders.shape, dtype=bool)
+    valid[1:] = (errors[:-1] > floor) & (errors[1:] > floor) & np.isfinite(orders[1:])
+    kept = np.full(orders.shape, np.nan)
+    for k in np.flatnonzero(valid):
+        if any(0 < j < orders.size and valid[j] and abs(orders[j] - orders[k]) <= ORDER_AGREEMENT
+               for j in (k - 1, k + 1)):
+            kept[k] = orders[k]
+    return kept
+
+
 def run_study(case: Case, reference="richardson", *, repeats: int = 3, parallel=False,
               progress: bool = True) -> Study:
     """Run ``case`` at each of its levels; the :class:`Study` of errors, orders, costs.
@@ -261,9 +292,11 @@ def run_study(case: Case, reference="richardson", *, repeats: int = 3, parallel=
         h = np.array([sample.h for sample, _ in accuracy])
         reference, errors = _errors(case, levels, [sample for sample, _ in accuracy], reference)
         timings = [_timed_runs(case, level, repeats, bar) for level in levels]
+    orders = (np.full(len(levels), np.nan) if case.measure in TOLERANCE_MEASURES
+              else asymptotic_orders(errors, h, getattr(case, "error_floor", 0.0)))
     rows = tuple(Row(level, s.n_dofs, s.h, error, float(order), s.iterations, peak, *split)
                  for level, (s, peak), error, order, split
-                 in zip(levels, accuracy, errors, observed_orders(errors, h), timings))
+                 in zip(levels, accuracy, errors, orders, timings))
     return Study(case.name, case.measure, reference.label, reference.order, rows)
 
 

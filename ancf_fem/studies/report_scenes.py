@@ -10,7 +10,7 @@ import math
 import statistics
 from pathlib import Path
 
-from .harness import observed_orders
+from .harness import asymptotic_orders
 from .report_parts import (Mode, Section, SummaryRow, fixed, grouped, markdown_table, plot_errors,
                            sci, write_rows_csv)
 from .scenes import cantilever, roll_up
@@ -41,8 +41,8 @@ def cantilever_section(mode: Mode, out: Path) -> Section:
     groups = grouped(rows, lambda row: (row["code"], row["element"], row["variant"]))
     for group in groups.values():
         errors = [math.nan if row["error"] is None else row["error"] for row in group]
-        for row, order in zip(group, observed_orders(errors, [1.0 / row["n_elements"]
-                                                               for row in group])):
+        for row, order in zip(group, asymptotic_orders(errors, [1.0 / row["n_elements"]
+                                                                 for row in group])):
             row["order"] = float(order)
     reach = cantilever.time_to_error(rows)
 
