@@ -65,6 +65,15 @@ def test_the_header_and_provenance_json_record_the_run(quick):
     assert f"workers: {record['workers']}," in header
 
 
+def test_every_hook_section_opens_with_what_it_measures(quick):
+    _, path, _, _ = quick
+    text = path.read_text()
+    for number, hook in enumerate(report.HOOKS, len(IMPLEMENTED) + 1):
+        assert hook.about, hook.title
+        if _available(hook):
+            assert text.split(f"## {number}. {hook.title}\n\n", 1)[1].startswith(hook.about)
+
+
 def test_hooks_are_used_or_reported_as_skipped(quick):
     out, path, printed, _ = quick
     text = path.read_text()

@@ -25,13 +25,15 @@ class Hook:
 
     ``title`` is the section's heading, ``module`` the module to import,
     ``function`` the function that returns the results; ``slug`` names the
-    subfolder (and the CSV) of its files.
+    subfolder (and the CSV) of its files; ``about`` is the sentence that opens
+    the section: what it measures, against what.
     """
 
     title: str
     module: str
     function: str
     slug: str
+    about: str = ""
 
     def section(self, mode: Mode, out: Path) -> Section:
         """The hook's section: its results as a table and its files; or a line saying it skipped."""
@@ -56,7 +58,7 @@ class Hook:
                      (written.values() if isinstance(written, Mapping) else written)]
         shown = getattr(module, f"{self.function.upper()}_COLUMNS", columns)
         table = markdown_table(shown, [[cell(row.get(key)) for key in shown] for row in rows])
-        text = f"From `{call}(quick={quick})`" + (
+        text = (f"{self.about}\n\n" if self.about else "") + f"From `{call}(quick={quick})`" + (
             "" if writer is None else f" and `{self.module}.write_{self.function}`") + \
             f".\n\n{table}\n"
         summary = ()
@@ -91,9 +93,21 @@ def _hook_rows(call, results) -> list[dict]:
 
 
 HOOKS = (
-    Hook("Modal comparison", "ancf_fem.studies.free_beam_modes", "compare", "modal"),
-    Hook("Pendulum and spin-up", "ancf_fem.studies.dynamics", "work_precision", "dynamics"),
-    Hook("Peers", "ancf_fem.studies.peers", "peer_comparison", "peers"),
+    Hook("Modal comparison", "ancf_fem.studies.free_beam_modes", "compare", "modal",
+         "The first two bending frequencies of a free-free beam (L/h = 20) with 3243 elements "
+         "and Hex2 solids, against Euler-Bernoulli (docs/benchmarks.rst sec. 3); `error` is f1 "
+         "against the finest Hex2 mesh, the continuum reference, whose shear and rotary inertia "
+         "Euler-Bernoulli lacks."),
+    Hook("Pendulum and spin-up", "ancf_fem.studies.dynamics", "work_precision", "dynamics",
+         "Work-precision of the integrators on the flexible pendulum and the spin-up "
+         "(docs/benchmarks.rst sec. 5): each study halves the time step (`dt`) or tightens the "
+         "tolerance (`rtol`), and its `error` is the tip error / L against a DOP853 reference "
+         "of the same model (rtol 1e-12), or, in the energy rows, the largest |E(t) - E(0)| / "
+         "(m g L / 2); `order` is given only over a checked asymptotic range."),
+    Hook("Peers", "ancf_fem.studies.peers", "peer_comparison", "peers",
+         "The planar cable pendulum in ancf_fem and in the peer code Exudyn (the optional "
+         "extra `peers`): each code against a fine reference of its own model, the time to "
+         "reach an error, and the difference of the two models."),
 )
 
 
