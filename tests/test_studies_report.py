@@ -168,11 +168,18 @@ def test_a_hook_with_studies_and_no_writer(tmp_path, monkeypatch):
     rows = tuple(Row(level, 10 * level, 1 / level, 10.0**-level, 1.0, 3, 0, 0.1, 0.2, 0.3, 0.6)
                  for level in (1, 2))
     importlib.import_module("probe_studies").STUDIES = [
-        Study("model x", "h", "exact", float("nan"), rows)]
+        Study("model x", "dt", "exact", float("nan"), rows),
+        Study("model y", "rtol", "exact", float("nan"), rows)]
     section = hook.section(report.MODES["full"], tmp_path)
     assert section.files == (tmp_path / "probe" / "probe.csv",)
     assert "comparison(quick=False)" in section.text
-    assert section.summary == (report.SummaryRow("model x", "error 0.01", "0.6 s"),)
+    assert section.summary == (report.SummaryRow("model x", "error 0.01", "0.6 s"),
+                               report.SummaryRow("model y", "error 0.01", "0.6 s"))
+    # steps and tolerances in columns of their own, each blank in the other's rows
+    header, *lines = (tmp_path / "probe" / "probe.csv").read_text().splitlines()
+    assert header == "model,reference,dt,n_dofs,error,order,iterations,seconds,rtol"
+    assert lines[0].split(",")[2] == "1" and lines[0].split(",")[-1] == ""
+    assert lines[2].split(",")[2] == "" and lines[2].split(",")[-1] == "1"
 
 
 def test_hooks_skip_a_missing_module_or_function_and_check_results(tmp_path, monkeypatch):

@@ -77,12 +77,14 @@ def _summary_row(model, row) -> SummaryRow:
 
 
 def _hook_rows(call, results) -> list[dict]:
-    """A hook's results as table rows: its dicts, or one row per level of each harness Study."""
+    """A hook's results as table rows: its dicts, or one row per level of each harness Study
+    (the level in a column named by the study's measure, such as ``dt`` or ``rtol``)."""
     if isinstance(results, (str, bytes)) or not isinstance(results, Sequence) or not results:
         raise TypeError(f"{call}: expected a non-empty list of dicts or of Studies, got "
                         f"{results!r:.200}")
     if all(isinstance(result, Study) for result in results):
-        return [{"model": study.name, "reference": study.reference, "level": row.level,
+        # the level under its measure's name: time steps and tolerances in columns of their own
+        return [{"model": study.name, "reference": study.reference, study.measure: row.level,
                  "n_dofs": row.n_dofs, "error": row.error, "order": row.order,
                  "iterations": row.iterations, "seconds": row.t_total_s}
                 for study in results for row in study.rows]
