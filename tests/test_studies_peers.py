@@ -79,7 +79,8 @@ def test_time_to_error_ratios_divide_our_time_by_exudyns(quick_rows):
     assert len(reach) == 3 * len(targets)
     ours = {row["target"]: row for row in reach if row["code"] == "ancf_fem"}
     for row in reach:
-        assert row["error"] == row["target"] and row["reached"]
+        assert row["error"] is None and row["n_steps"] is None and row["reached"]
+        assert 50 < row["steps_to_target"] < 100 and row["steps_first"] == 100
         assert row["t_first_s"] >= row["seconds"] * (1 - 1e-12)  # interpolated below it
         if row["code"] == "exudyn":
             assert row["ratio_ours"] == pytest.approx(

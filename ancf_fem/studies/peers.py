@@ -116,12 +116,14 @@ factorizations, ours; Jacobian updates, Exudyn), ``seconds`` and
 same keys, with ``error`` the estimate of its own error (None for DOP853)
 and ``method``. A model-difference row: ``variant``, ``tip_ancf_fem``,
 ``tip_exudyn``, ``error`` (the difference / L), ``reference_errors``. A
-time-to-error row: ``code``, ``variant``, ``target``, ``reached``,
-``seconds`` (interpolated), ``n_steps`` (interpolated), ``t_first_s`` and
-``n_steps_first`` (the first step below the target), ``method`` and, on the
-Exudyn rows, ``ratio_ours`` and ``ratio_ours_first`` (our time / theirs);
-its ``error`` is the target, so that the report's summary line of a model
-(its last row) reads as the time to reach the last target.
+time-to-error row: ``code``, ``variant``, ``target`` (the error / L to reach),
+``reached``, ``seconds`` (interpolated), ``steps_to_target`` (the number of
+steps at which the interpolated error meets the target, a real number),
+``t_first_s`` and ``steps_first`` (the first run below the target), ``method``
+and, on the Exudyn rows, ``ratio_ours`` and ``ratio_ours_first`` (our time /
+theirs). Its ``error`` and ``n_steps`` are None: those columns hold measured
+runs only (every row has the same keys), and the report's summary line of such
+a row reads as the time to reach its target.
 
     python -m ancf_fem.studies.peers [--quick] [--profile]
 
@@ -442,7 +444,7 @@ def time_to_error_rows(rows, targets=TARGETS) -> list[dict]:
     ``time_to_error`` orders and interpolates a code's rows by
     ``n_elements``; here the refinement is the number of steps, so the rows go
     in with ``n_elements`` = ``n_steps`` and its answers come out as
-    ``n_steps`` and ``n_steps_first``.
+    ``steps_to_target`` and ``steps_first``.
     """
     runs = [{**row, "n_elements": row["n_steps"]} for row in rows if row.get("kind") == "run"]
     summary = time_to_error(runs, targets, ours=OUR_ELEMENT, peer=PEER_ELEMENT)
@@ -453,9 +455,9 @@ def time_to_error_rows(rows, targets=TARGETS) -> list[dict]:
             line = {"study": "pendulum", "kind": "time to error", "code": entry["code"],
                     "variant": entry["variant"],
                     "model": f"{entry['code']} {entry['element']} {entry['variant']}",
-                    "target": target, "error": target, "reached": reach["reached"],
-                    "seconds": reach["t_solve_s"], "n_steps": reach["n_elements"],
-                    "t_first_s": reach["t_first_s"], "n_steps_first": reach["n_elements_first"],
+                    "target": target, "error": None, "n_steps": None, "reached": reach["reached"],
+                    "seconds": reach["t_solve_s"], "steps_to_target": reach["n_elements"],
+                    "t_first_s": reach["t_first_s"], "steps_first": reach["n_elements_first"],
                     "method": reach["method"].replace("elements", "steps")}
             if entry["code"] == "exudyn":
                 ratio = summary["ratios"][target_key(target)][
@@ -544,7 +546,8 @@ def step_series(n_elements=SERIES["n_elements"], steps=SERIES["steps"], t_end=SE
 
 #: The columns of the report's table of :func:`peer_comparison` (peers.csv keeps every key).
 PEER_COMPARISON_COLUMNS = ("kind", "model", "h", "n_steps", "error", "seconds",
-                           "newton_iterations", "jacobians", "target", "ratio_ours")
+                           "newton_iterations", "jacobians", "target", "steps_to_target",
+                           "ratio_ours")
 
 
 def peer_comparison(quick=False) -> list[dict]:
