@@ -240,3 +240,14 @@ def test_solids_are_timed_repeatedly_only_when_short(first_seconds, solves, monk
     assert len(calls) == solves
     # The median of 0.2, 0.2, 0.3 s; a long first solve is its own time.
     assert result.seconds == (0.2 if solves == 3 else 2.0)
+
+
+def test_the_beams_distance_to_the_elastica_is_not_called_an_error(quick):
+    """The shear-deformable beams converge to their own model: at the finest mesh their
+    distance to the elastica is labelled as error and model difference, the cables' as error."""
+    _, _, printed, _ = quick
+    lines = {line.split(" | ")[1]: line for line in printed.splitlines() if "Cantilever" in line}
+    assert "| error " in lines["ElementCableANCF2222"]
+    for beam in ("ElementBeamANCF2232", "ElementBeamANCF3243", "ElementBeamANCF3333"):
+        assert "from the elastica (error and model difference)" in lines[beam]
+        assert "| error " not in lines[beam]

@@ -65,8 +65,8 @@ def cantilever_section(mode: Mode, out: Path) -> Section:
         out / "cantilever.png", "median solve time [s]")
 
     table = markdown_table(
-        ("code", "element", "variant", "elements", "DOFs", "error / L", "order", "Newton",
-         "solve [ms]"),
+        ("code", "element", "variant", "elements", "DOFs", "|tip - elastica| / L", "order",
+         "Newton", "solve [ms]"),
         [(r["code"], r["element"], r["variant"], r["n_elements"], r["n_dofs"], sci(r["error"]),
           fixed(r["order"], 2), r["newton_iterations"], fixed(1e3 * r["t_solve_s"], 2))
          for r in rows])
@@ -87,15 +87,17 @@ def cantilever_section(mode: Mode, out: Path) -> Section:
         ratios = f"\nTime ratios of our planar cable to Exudyn's:{ratios}\n"
     text = f"""The beam of `demos/cantilever.py` (L = 1, square section 0.01, L/h = 100, E = 2.1e11,
 nu = 0) clamped at x = 0 under the dead tip force k = P L^2 / EI = 3, solved by `solve_static` with
-its defaults for every element of `ancf_fem.studies.scenes.cantilever`. The error is
-|r_tip - r_ref| / L against the extensible elastica with the same EA and EI; the order is
-log(e_(k-1) / e_k) / log(h_(k-1) / h_k) between consecutive meshes; times are the median of
+its defaults for every element of `ancf_fem.studies.scenes.cantilever`. The table gives
+|r_tip - r_ref| / L against the extensible elastica with the same EA and EI: the error of the
+cables, which converge to it, and error plus model difference for the shear-deformable beams,
+which converge to their own model; the order is log(e_(k-1) / e_k) / log(h_(k-1) / h_k), given
+only over a checked asymptotic range (three meshes on one power law); times are the median of
 {mode.repeats} solve(s) (the model build excluded), one BLAS thread. {peer}
 
 {table}
 
 What each element converges to (the beams' shear-deformable model levels off at about 7e-5 L
-from the elastica, so their order falls to 0 there):
+from the elastica: a model difference, not an error, and no order there):
 
 {limits}
 
@@ -111,9 +113,18 @@ around the target; "-" where no mesh reached it):
         summary.append(SummaryRow(
             " ".join(k for k in (entry["code"], entry["element"], entry["variant"])
                      if k not in ("ancf_fem", "default")),
-            f"{sci(finest['error'])} L at {finest['n_elements']} el.",
+            _headline(finest),
             "; ".join(f"{t} L in {_reached(entry[t])}" for t in targets)))
     return Section("Cantilever (elastica)", text, (csv_path, reach_path, png), tuple(summary))
+
+
+def _headline(finest) -> str:
+    """The finest mesh's distance to the elastica: an error where the element converges to it;
+    otherwise its error and its model's difference to the elastica together."""
+    at = f"{sci(finest['error'])} L at {finest['n_elements']} el."
+    if finest["converges_to"] == "extensible elastica":
+        return f"error {at}"
+    return f"{at} from the elastica (error and model difference)"
 
 
 def _reached(reach) -> str:
