@@ -151,6 +151,14 @@ def test_asymptotic_orders_need_three_levels_on_one_power_law_above_the_floor():
     assert np.isnan(asymptotic_orders(floored, h, floor=1e-13)[-1])
 
 
+def test_timed_rows_report_their_repeats_and_spread():
+    case = PowerLaw()
+    three = run_study(case, np.array(case.a0), repeats=3, progress=False)
+    assert all(row.repeats == 3 and 0 <= row.t_spread_s < math.inf for row in three.rows)
+    one = run_study(case, np.array(case.a0), repeats=1, progress=False)
+    assert all(row.repeats == 1 and math.isnan(row.t_spread_s) for row in one.rows)
+
+
 def test_a_tolerance_series_reports_no_order():
     case = replace(PowerLaw(), measure="rtol")
     study = run_study(case, np.array(case.a0), repeats=0, progress=False)

@@ -177,7 +177,7 @@ def test_a_hook_with_studies_and_no_writer(tmp_path, monkeypatch):
                                report.SummaryRow("model y", "error 0.01", "0.6 s"))
     # steps and tolerances in columns of their own, each blank in the other's rows
     header, *lines = (tmp_path / "probe" / "probe.csv").read_text().splitlines()
-    assert header == "model,reference,dt,n_dofs,error,order,iterations,seconds,rtol"
+    assert header == "model,reference,dt,n_dofs,error,order,iterations,seconds,repeats,spread_s,rtol"
     assert lines[0].split(",")[2] == "1" and lines[0].split(",")[-1] == ""
     assert lines[2].split(",")[2] == "" and lines[2].split(",")[-1] == "1"
 

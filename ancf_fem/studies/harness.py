@@ -25,7 +25,9 @@ iterations and the seconds spent in assembly and in linear solves.
   ``t_rest_s = t_total_s - t_assembly_s - t_linear_solve_s``: ``repeats``
   serial runs in this process after the accuracy runs, the split of the run
   whose total is the median (the lower median for an even count), so that the
-  split sums to the total. The harness times ``case.run(level)`` as a whole
+  split sums to the total; ``repeats`` is their number and ``t_spread_s`` the
+  largest total less the smallest (NaN for fewer than two runs), so a
+  median's scatter is in the row. The harness times ``case.run(level)`` as a whole
   (model build, solve and postprocessing); the case reports the two phases it
   measured inside (:class:`~ancf_fem.solvers.timing.Stopwatch`,
   ``StaticResult.seconds``). A phase the case does not report is NaN, and so
@@ -202,6 +204,8 @@ class Row:
     t_linear_solve_s: float
     t_rest_s: float
     t_total_s: float
+    repeats: int = 0
+    t_spread_s: float = math.nan
 
 
 @dataclass(frozen=True)
@@ -410,10 +414,11 @@ def _accuracy_runs(case, levels, workers, bar) -> list[tuple[Sample, int]]:
     return runs
 
 
-def _timed_runs(case, level, repeats, bar) -> tuple[float, float, float, float]:
-    """(assembly, linear solve, rest, total) seconds of the median of ``repeats`` runs."""
+def _timed_runs(case, level, repeats, bar) -> tuple:
+    """(assembly, linear solve, rest, total) seconds of the median of ``repeats`` runs, then
+    ``repeats`` and the spread (largest less smallest total; NaN for fewer than two)."""
     if repeats == 0:
-        return (math.nan,) * 4
+        return (math.nan,) * 4 + (0, math.nan)
     runs = []
     for _ in range(repeats):
         start = time.perf_counter()
@@ -427,7 +432,9 @@ def _timed_runs(case, level, repeats, bar) -> tuple[float, float, float, float]:
                          f"most the run's {total:.6g} s, got {dict(seconds)}")
     phases = [seconds.get(phase, math.nan) for phase in PHASES]
     rest = max(total - sum(phases), 0.0) if seconds.keys() >= set(PHASES) else math.nan
-    return (*phases, rest, total)
+    totals = [run[0] for run in runs]
+    spread = max(totals) - min(totals) if repeats > 1 else math.nan
+    return (*phases, rest, total, repeats, spread)
 
 
 _COLUMNS = ("case", "measure", "reference", "reference_order") + tuple(f.name for f in fields(Row))
@@ -478,7 +485,8 @@ def read_csv(path) -> Study:
                      iterations=int(line["iterations"]) if line["iterations"] else None,
                      peak_memory_bytes=int(line["peak_memory_bytes"]),
                      **{name: float(line[name]) for name in
-                        ("t_assembly_s", "t_linear_solve_s", "t_rest_s", "t_total_s")})
+                        ("t_assembly_s", "t_linear_solve_s", "t_rest_s", "t_total_s",
+                         "t_spread_s")}, repeats=int(line["repeats"]))
                  for line in lines)
     first = lines[0]
     return Study(first["case"], first["measure"], first["reference"],

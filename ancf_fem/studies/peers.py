@@ -550,9 +550,13 @@ PEER_COMPARISON_COLUMNS = ("kind", "model", "h", "n_steps", "error", "seconds",
                            "ratio_ours")
 
 
-def peer_comparison(quick=False) -> list[dict]:
-    """The report's hook: :func:`pendulum_rows` with :data:`QUICK` or :data:`FULL`."""
-    return pendulum_rows(**(QUICK if quick else FULL))
+def peer_comparison(quick=False, repeats=None) -> list[dict]:
+    """The report's hook: :func:`pendulum_rows` with :data:`QUICK` or :data:`FULL` (their
+    ``repeats`` unless ``repeats`` is given)."""
+    settings = dict(QUICK if quick else FULL)
+    if repeats is not None:
+        settings["repeats"] = positive_int("repeats", repeats, 1)
+    return pendulum_rows(**settings)
 
 
 # ----------------------------------------------------------------------------------------------

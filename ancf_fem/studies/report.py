@@ -58,9 +58,10 @@ is used when its module exists (``importlib.util.find_spec``) and has its
 function; otherwise report.md says that the section was skipped and why.
 A hook calls
 
-    results = <module>.<function>(quick=<bool>)
+    results = <module>.<function>(quick=<bool>[, repeats=<the mode's repeats>])
 
-with ``quick`` true except in ``--full``. ``results`` is a non-empty list of
+with ``quick`` true except in ``--full``, and ``repeats`` (the timed runs per row,
+whose median and spread the rows report) if the function takes it. ``results`` is a non-empty list of
 harness :class:`~ancf_fem.studies.harness.Study` objects (one table row per
 level: the study's name as ``model``, ``error``, ``order``, ``t_total_s`` as
 ``seconds``) or of dicts (one table row each). If the module has

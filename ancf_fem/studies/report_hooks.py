@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import importlib
 import importlib.util
+import inspect
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -44,7 +45,9 @@ class Hook:
         if compute is None:
             return _skipped(self.title, f"`{self.module}` has no `{self.function}` yet")
         call, quick = f"{self.module}.{self.function}", not mode.full
-        results = compute(quick=quick)
+        # a function that times repeated runs takes the mode's repeats: medians with a spread
+        timed = "repeats" in inspect.signature(compute).parameters
+        results = compute(quick=quick, repeats=mode.repeats) if timed else compute(quick=quick)
         rows = _hook_rows(call, results)
         columns = tuple(dict.fromkeys(key for row in rows for key in row))
         folder = out / self.slug
@@ -90,7 +93,8 @@ def _hook_rows(call, results) -> list[dict]:
         # the level under its measure's name: time steps and tolerances in columns of their own
         return [{"model": study.name, "reference": study.reference, study.measure: row.level,
                  "n_dofs": row.n_dofs, "error": row.error, "order": row.order,
-                 "iterations": row.iterations, "seconds": row.t_total_s}
+                 "iterations": row.iterations, "seconds": row.t_total_s,
+                 "repeats": row.repeats, "spread_s": row.t_spread_s}
                 for study in results for row in study.rows]
     if all(isinstance(result, Mapping) for result in results):
         return [dict(result) for result in results]
