@@ -148,6 +148,15 @@ def comparison(quick):
                                report.SummaryRow("peer", "skipped: peer is not installed", "-"))
 
 
+def test_a_model_difference_row_is_not_called_an_error(tmp_path, monkeypatch):
+    hook = _hook_module(tmp_path, monkeypatch, "probe_difference", '''
+def comparison(quick):
+    return [{"model": "ours - peer", "kind": "model difference", "error": 2e-7, "seconds": None}]
+''')
+    section = hook.section(report.MODES["default"], tmp_path)
+    assert section.summary == (report.SummaryRow("ours - peer", "model difference 2e-07", "-"),)
+
+
 def test_a_hook_shows_the_columns_it_names(tmp_path, monkeypatch):
     hook = _hook_module(tmp_path, monkeypatch, "probe_columns", '''
 COMPARISON_COLUMNS = ("model", "error")

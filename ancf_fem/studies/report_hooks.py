@@ -73,14 +73,17 @@ class Hook:
 
 def _summary_row(model, row) -> SummaryRow:
     """The summary line of a model's last row; a skipped one (an optional peer that is not
-    installed) says why instead of showing empty cells, a time-to-error one its target."""
+    installed) says why instead of showing empty cells, a time-to-error one its target, a
+    model-difference one is named so (it is no error), and an untimed one has no cost."""
     if row.get("skipped"):
         return SummaryRow(str(model), f"skipped: {row.get('reason', 'no reason given')}", "-")
     if row.get("target") is not None:  # a time-to-error row: the time to reach its target
         reached = "reached" if row.get("reached", True) else "not reached"
         return SummaryRow(str(model), f"error {cell(row['target'])} {reached}",
                           f"{cell(row['seconds'])} s")
-    return SummaryRow(str(model), f"error {cell(row['error'])}", f"{cell(row['seconds'])} s")
+    what = "model difference" if row.get("kind") == "model difference" else "error"
+    cost = "-" if row["seconds"] is None else f"{cell(row['seconds'])} s"
+    return SummaryRow(str(model), f"{what} {cell(row['error'])}", cost)
 
 
 def _hook_rows(call, results) -> list[dict]:

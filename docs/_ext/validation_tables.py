@@ -1,12 +1,14 @@
 """Sphinx extension: the validation page's tables, generated from the CSVs of a recorded report run.
 
 ``docs/validation/`` holds the CSVs that ``python -m ancf_fem.studies.report`` wrote in one
-run and ``provenance.md``, which says which run (commit, date, machine). At every build this
+run and its ``provenance.json`` (commit, versions, machine, threads, workers), with the
+command and the date added. At every build this
 extension reads them and writes ``docs/_generated/validation_tables.rst`` (not committed),
 which ``validation.rst`` includes: the numbers on the page are the run's, never typed.
 """
 
 import csv
+import json
 import math
 from pathlib import Path
 
@@ -100,9 +102,24 @@ SECTIONS = (
 )
 
 
+def provenance():
+    """The recorded run's provenance (its ``provenance.json``) as a sentence and a list."""
+    record = json.loads((DATA / "provenance.json").read_text())
+    versions = ", ".join(f"{name} {version}" if version else f"{name} not installed"
+                         for name, version in record["versions"].items())
+    return "\n".join([
+        f"Recorded with ``{record['command']}`` on {record['date']}:", "",
+        f"- commit: {record['commit'] or 'not a git checkout'}",
+        f"- versions: {versions}",
+        f"- machine: {record['machine']}, {record['cpu']}, {record['cpus']} CPUs, "
+        f"Python {record['python']}",
+        f"- threads: BLAS {record['blas_threads']}, numba {record['numba_threads']}; "
+        f"workers: {record['workers']}", ""])
+
+
 def write_tables(app=None):
     """Write the tables file (the builder-inited hook; also callable alone)."""
-    parts = [(DATA / "provenance.md").read_text().strip(), ""]
+    parts = [provenance()]
     for title, sentence, build in SECTIONS:
         parts += [title, "~" * len(title), "", sentence, "", build()]
     OUT.parent.mkdir(exist_ok=True)
