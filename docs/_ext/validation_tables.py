@@ -87,8 +87,10 @@ def modal():
 
 SECTIONS = (
     ("Cantilever under a tip load (k = 3)",
-     "The tip error / L of the static cantilever of :doc:`benchmarks` sec. 1 against the "
-     "model each element converges to, listed below the table.", cantilever),
+     "The distance of the tip to the extensible elastica, / L, for the static cantilever of "
+     ":doc:`benchmarks` sec. 1: the error of the cables, which converge to it, and error plus "
+     "model difference of the shear-deformable beams, which converge to their own model (each "
+     "element's limit below the table).", cantilever),
     ("Roll-up under an end moment",
      "The tip error / L of the roll-up (:doc:`benchmarks` sec. 2) at 32 elements against the "
      "circular arc of the inextensible rod.", roll_up),
