@@ -118,7 +118,7 @@ def plot_errors(panels, path, time_label, ylabel="error / L"):
         from matplotlib.figure import Figure
     except ImportError:
         raise ImportError("the report needs matplotlib (pip install -e .[demos])") from None
-    figure = Figure(figsize=(11.0, 4.0 * len(panels)), layout="constrained")
+    figure = Figure(figsize=(13.0, 4.0 * len(panels)), layout="constrained")
     axes = figure.subplots(len(panels), 2, squeeze=False)
     for (title, series), (by_dofs, by_seconds) in zip(panels, axes):
         for label, points in series.items():
@@ -127,10 +127,16 @@ def plot_errors(panels, path, time_label, ylabel="error / L"):
                 dofs, errors, seconds = zip(*shown)
                 by_dofs.loglog(dofs, errors, "o-", ms=3, label=label)
                 by_seconds.loglog(seconds, errors, "o-", ms=3, label=label)
-        by_dofs.set(xlabel="degrees of freedom", ylabel=ylabel, title=title)
+        by_dofs.set(xlabel="degrees of freedom", ylabel=ylabel)
         by_seconds.set(xlabel=time_label, ylabel=ylabel)
+        if len(panels) == 1:  # over both axes, not running over the panel
+            figure.suptitle(title)
+        else:
+            by_dofs.set_title(title, loc="left")
         for ax in (by_dofs, by_seconds):
             ax.grid(True, which="both", alpha=0.3)
-        by_seconds.legend(fontsize="x-small")
+        # outside the axes, so that no line hides under it
+        by_seconds.legend(fontsize="small", loc="upper left", bbox_to_anchor=(1.02, 1.0),
+                          borderaxespad=0.0)
     figure.savefig(path, dpi=110)
     return Path(path)

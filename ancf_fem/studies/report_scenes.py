@@ -58,7 +58,7 @@ def cantilever_section(mode: Mode, out: Path) -> Section:
                                  "t_solve_s", "n_elements_first", "t_first_s", "method"),
                                 reach_rows)
     png = plot_errors(
-        [("k = 3 cantilever, L/h = 100: tip error / L against the extensible elastica",
+        [("k = 3 cantilever, L/h = 100: the tip's distance to the extensible elastica / L",
           {" ".join(k for k in key if k != "default"):
            [(r["n_dofs"], r["error"], r["t_solve_s"]) for r in group]
            for key, group in groups.items()})],
