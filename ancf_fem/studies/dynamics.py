@@ -99,6 +99,7 @@ from ..solvers.timing import Stopwatch
 from ..validation import positive_int
 from .harness import (TOLERANCE_MEASURES, Reference, Sample, Study, asymptotic_orders,
                       run_study, write_csv)
+from .report_parts import at_least_a_decade
 from .scenes import pendulum, spin_up
 
 __all__ = ["ENERGY_REFERENCE", "FAILED", "FULL", "QUICK", "DynamicsCase", "Model", "cases", "file_stem",
@@ -433,8 +434,15 @@ def plot_work_precision(studies, path, title: str) -> Path:
                         label=f"{label} ({study.measure})")
         axes.set(xlabel="wall time per run [s] (median)", title=model)
         axes.grid(True, which="both", alpha=0.3)
-        if axes.has_data():
-            axes.legend(fontsize="small")
+        at_least_a_decade(axes)
+    # one legend for all panels, below them: no line hides under it
+    entries = {}
+    for axes in panels:
+        for handle, label in zip(*axes.get_legend_handles_labels()):
+            entries.setdefault(label, handle)
+    if entries:
+        figure.legend(entries.values(), entries.keys(), loc="outside lower center", ncols=3,
+                      fontsize="small")
     panels[0].set_ylabel("energy error max|E(t) - E(0)| / (m g L / 2)"
                          if all(map(is_energy_study, studies)) else "tip error at t_end / L")
     figure.suptitle(title)

@@ -16,7 +16,9 @@ from pathlib import Path
 import numpy as np
 
 __all__ = ["DEFAULT_REPEATS", "MODES", "Mode", "Section", "SummaryRow", "cell", "fixed",
-           "grouped", "markdown_table", "plot_errors", "sci", "signed", "write_rows_csv"]
+           "at_least_a_decade", "draw_errors", "grouped", "markdown_table", "plot_errors", "sci",
+           "signed",
+           "write_rows_csv"]
 
 #: Timed runs per level outside ``--quick`` (the median is reported).
 DEFAULT_REPEATS = 3
@@ -108,11 +110,33 @@ def cell(value) -> str:
     return str(value)
 
 
-def plot_errors(panels, path, time_label, ylabel="error / L"):
+def at_least_a_decade(ax):
+    """Widen a log axis's limits about their geometric middle to a decade where they span less."""
+    for get, put in ((ax.get_xlim, ax.set_xlim), (ax.get_ylim, ax.set_ylim)):
+        low, high = get()
+        if 0 < low < high < 10 * low:
+            middle = np.sqrt(low * high)
+            put(middle / np.sqrt(10), middle * np.sqrt(10))
+
+
+def draw_errors(ax, x, values, label):
+    """A log-log line of |values| against ``x``: filled markers where a value is positive, open
+    ones where it is negative (the sign a log axis cannot show)."""
+    sizes = np.abs(np.asarray(values, dtype=float))
+    line, = ax.loglog(x, sizes, "-", label=label)
+    for position, size, value in zip(x, sizes, values):
+        ax.plot(position, size, "o", ms=4, color=line.get_color(),
+                markerfacecolor=line.get_color() if value > 0 else "none")
+    return line
+
+
+def plot_errors(panels, path, time_label, ylabel="error / L", signed=False):
     """One row per panel: error against DOFs and against seconds, one line per series (log-log).
 
     ``panels`` is a list of (title, {label: [(n_dofs, error, seconds), ...]});
-    points with a missing, zero or non-finite error are left out.
+    points with a missing, zero or non-finite error are left out. With ``signed`` the errors
+    may be negative: the axes show their size, filled markers the positive ones and open
+    markers the negative ones, so the sign is not lost.
     """
     try:
         from matplotlib.figure import Figure
@@ -122,11 +146,12 @@ def plot_errors(panels, path, time_label, ylabel="error / L"):
     axes = figure.subplots(len(panels), 2, squeeze=False)
     for (title, series), (by_dofs, by_seconds) in zip(panels, axes):
         for label, points in series.items():
-            shown = [(d, e, t) for d, e, t in points if e is not None and np.isfinite(e) and e > 0]
+            shown = [(d, t, e) for d, e, t in points
+                     if e is not None and np.isfinite(e) and (e != 0 if signed else e > 0)]
             if shown:
-                dofs, errors, seconds = zip(*shown)
-                by_dofs.loglog(dofs, errors, "o-", ms=3, label=label)
-                by_seconds.loglog(seconds, errors, "o-", ms=3, label=label)
+                dofs, seconds, values = zip(*shown)
+                draw_errors(by_dofs, dofs, values, label)
+                draw_errors(by_seconds, seconds, values, label)
         by_dofs.set(xlabel="degrees of freedom", ylabel=ylabel)
         by_seconds.set(xlabel=time_label, ylabel=ylabel)
         if len(panels) == 1:  # over both axes, not running over the panel
@@ -135,6 +160,7 @@ def plot_errors(panels, path, time_label, ylabel="error / L"):
             by_dofs.set_title(title, loc="left")
         for ax in (by_dofs, by_seconds):
             ax.grid(True, which="both", alpha=0.3)
+            at_least_a_decade(ax)
         # outside the axes, so that no line hides under it
         by_seconds.legend(fontsize="small", loc="upper left", bbox_to_anchor=(1.02, 1.0),
                           borderaxespad=0.0)

@@ -132,12 +132,13 @@ def solids_section(mode: Mode, out: Path) -> Section:
     csv_path = write_rows_csv(out / "solids.csv", columns, rows)
     cases = grouped(rows, lambda row: row["case"])
     png = plot_errors(
-        [(name, {model: [(r["n_dofs"], abs(r["error_vs_reference"]), r["seconds"])
+        [(name, {model: [(r["n_dofs"], r["error_vs_reference"], r["seconds"])
                          for r in group]
                  for model, group in grouped(case_rows, lambda r: r["model"]).items()})
          for name, case_rows in cases.items()],
         out / "solids.png", "median solve time [s]",
-        ylabel="|deflection error| against the finest Hex2")
+        ylabel="|deflection error| vs the finest Hex2\n(filled: above it, open: below)",
+        signed=True)
     table = markdown_table(
         ("case", "model", "mesh", "DOFs", "deflection / L", "vs finest Hex2", "vs Timoshenko",
          "Newton", "solve [s]"),

@@ -121,25 +121,41 @@ def solve_series(quick=False):
 
 
 def plot(shapes, rows, path):
-    """The shape sequence of each element against the exact arcs, and the tip errors."""
+    """The shape sequence of each element against the exact arcs (dotted), and the tip errors.
+
+    A grid of two columns, readable at the size it is shown: one panel per element, then the
+    tip error against lambda, where elements with equal errors (the two cables) are told
+    apart by their markers and line styles.
+    """
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    figure, axes = plt.subplots(1, len(shapes) + 1, figsize=(5 * (len(shapes) + 1), 4.5))
+    n_panels = len(shapes) + 1
+    n_rows = (n_panels + 1) // 2
+    figure, axes = plt.subplots(n_rows, 2, figsize=(10, 4.2 * n_rows), squeeze=False,
+                                layout="constrained")
+    axes = axes.ravel()
     s = np.linspace(0.0, LENGTH, 200)
     for ax, (element, by_lambda) in zip(axes, shapes.items()):
         for lam, nodes in by_lambda.items():
             exact = exact_arc(s, lam)
             ax.plot(exact[:, 0], exact[:, 1], "k:", lw=0.8)
             ax.plot(nodes[:, 0], nodes[:, 1], "o-", ms=2, label=f"lambda = {lam:g}")
-        ax.set(title=element, xlabel="x", ylabel="y", aspect="equal")
-        ax.legend(fontsize="small")
-    for element in shapes:
+        ax.set(title=element, xlabel="x [m]", ylabel="y [m]", aspect="equal")
+        ax.legend(fontsize="small", loc="upper left", bbox_to_anchor=(1.02, 1.0))
+    errors = axes[len(shapes)]
+    styles = ("o-", "s--", "^-.", "v:")
+    for k, element in enumerate(shapes):
         own = [row for row in rows if row["element"] == element]
-        axes[-1].semilogy([row["lambda"] for row in own], [row["tip_error"] for row in own],
-                          "o-", label=element)
-    axes[-1].set(title="tip error / L (exact arcs dotted)", xlabel="lambda")
-    axes[-1].legend(fontsize="small")
-    figure.tight_layout()
-    figure.savefig(path, dpi=150)
+        errors.semilogy([row["lambda"] for row in own], [row["tip_error"] for row in own],
+                        styles[k % len(styles)], ms=6 - k, label=element)
+    errors.set(title="tip error / L against the exact arc", xlabel="lambda",
+               ylabel="tip error / L")
+    errors.grid(True, which="both", alpha=0.3)
+    errors.legend(fontsize="small", loc="upper left", bbox_to_anchor=(1.02, 1.0))
+    for ax in axes[n_panels:]:
+        ax.set_visible(False)
+    figure.suptitle("Roll-up under an end moment: the shapes against the exact arcs (dotted), "
+                    "and the tip errors")
+    figure.savefig(path, dpi=110)
     plt.close(figure)
