@@ -1,10 +1,12 @@
-"""The report's plots follow the field's conventions: a decade at least on log axes, signs kept."""
+"""The report's plots follow the field's conventions (a decade at least on log axes, signs
+kept), and its timed rows carry their repeats and spread."""
 
 import math
 
 from matplotlib.figure import Figure
 
-from ancf_fem.studies.report_parts import at_least_a_decade, draw_errors, plot_errors
+from ancf_fem.studies.report_parts import (at_least_a_decade, draw_errors, median_and_spread,
+                                          plot_errors)
 
 
 def test_a_log_axis_spans_a_decade_at_least():
@@ -29,3 +31,9 @@ def test_signed_errors_keep_their_sign_in_the_markers(tmp_path):
               "below": [(10, -2e-2, 1e-3), (20, -2e-3, 2e-3)]}
     assert plot_errors([("case", series)], tmp_path / "signed.png", "seconds",
                        signed=True).stat().st_size > 0
+
+
+def test_a_timed_row_has_its_median_repeats_and_spread():
+    assert median_and_spread([3.0, 1.0, 2.0]) == {"seconds": 2.0, "repeats": 3, "spread_s": 2.0}
+    single = median_and_spread([1.5])
+    assert single["seconds"] == 1.5 and single["repeats"] == 1 and math.isnan(single["spread_s"])

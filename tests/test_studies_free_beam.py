@@ -20,3 +20,11 @@ def test_ancf_and_solid_agree_below_euler_bernoulli():
     # The second pair: Euler-Bernoulli 2.7565 times the first; the continuum 2.2 % lower.
     second = rows[("ElementBeamANCF3243", 32)]["f2_over_euler_bernoulli"]
     assert second == pytest.approx((BETA_L[1] / BETA_L[0]) ** 2 * 0.98, rel=5e-3)
+
+
+def test_repeated_timings_give_the_same_frequencies_and_their_spread():
+    once = compare(quick=True)
+    twice = compare(quick=True, repeats=2)
+    for a, b in zip(once, twice):
+        assert (a["f1_hz"], a["f2_hz"]) == (b["f1_hz"], b["f2_hz"])  # the same computation
+        assert a["repeats"] == 1 and b["repeats"] == 2 and b["spread_s"] >= 0

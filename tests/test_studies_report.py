@@ -260,3 +260,10 @@ def test_the_beams_distance_to_the_elastica_is_not_called_an_error(quick):
     for beam in ("ElementBeamANCF2232", "ElementBeamANCF3243", "ElementBeamANCF3333"):
         assert "from the elastica (error and model difference)" in lines[beam]
         assert "| error " not in lines[beam]
+
+
+def test_the_roll_up_rows_carry_their_repeats(quick):
+    out, _, _, _ = quick
+    with open(out / "roll_up.csv", newline="") as file:
+        rows = list(csv.DictReader(file))
+    assert all(row["repeats"] == "1" and row["spread_s"] == "nan" for row in rows)  # quick: one run

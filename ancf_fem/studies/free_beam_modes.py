@@ -40,6 +40,7 @@ from ..model.section import RectangularSection
 from ..model.solid import SolidBody
 from ..model.system import System
 from ..solvers.modal import modal_analysis
+from .report_parts import median_and_spread
 
 LENGTH, HEIGHT = 1.0, 0.05
 #: beta_n L of the first two free-free bending modes.
@@ -90,8 +91,9 @@ def bending_frequencies(body):
     return (elastic[0], elastic[2]), reduced.n_coordinates, seconds
 
 
-def compare(quick=False, nu=0.0):
-    """Rows (dicts): model, mesh, n_dofs, f1 and f2 [Hz], their ratios to Euler-Bernoulli, seconds.
+def compare(quick=False, nu=0.0, repeats=1):
+    """Rows (dicts): model, mesh, n_dofs, f1 and f2 [Hz], their ratios to Euler-Bernoulli, seconds
+    (the median of ``repeats`` runs, with ``repeats`` and their ``spread_s``).
 
     ``error`` is f1 / f1_ref - 1 against the finest Hex2 mesh of the run (named in
     ``reference``), the continuum reference.
@@ -103,12 +105,13 @@ def compare(quick=False, nu=0.0):
     for model, build, series in (("ElementBeamANCF3243", beam, meshes[0]),
                                  ("ElementVector(ElementHex2())", solid, meshes[1])):
         for mesh in series:
-            (f1, f2), n_dofs, seconds = bending_frequencies(build(mesh, material))
+            runs = [bending_frequencies(build(mesh, material)) for _ in range(repeats)]
+            (f1, f2), n_dofs, _ = runs[0]
             rows.append({"model": model, "mesh": mesh, "nu": nu, "n_dofs": int(n_dofs),
                          "f1_hz": float(f1), "f2_hz": float(f2),
                          "f1_over_euler_bernoulli": float(f1 / reference[0]),
                          "f2_over_euler_bernoulli": float(f2 / reference[0]),
-                         "seconds": seconds})
+                         **median_and_spread(seconds for _, _, seconds in runs)})
     finest = rows[-1]
     for row in rows:
         row["error"] = row["f1_hz"] / finest["f1_hz"] - 1

@@ -10,14 +10,15 @@ from __future__ import annotations
 
 import csv
 import math
+import statistics
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 __all__ = ["DEFAULT_REPEATS", "MODES", "Mode", "Section", "SummaryRow", "cell", "fixed",
-           "at_least_a_decade", "draw_errors", "grouped", "markdown_table", "plot_errors", "sci",
-           "signed",
+           "at_least_a_decade", "draw_errors", "grouped", "markdown_table", "median_and_spread",
+           "plot_errors", "sci", "signed",
            "write_rows_csv"]
 
 #: Timed runs per level outside ``--quick`` (the median is reported).
@@ -62,6 +63,14 @@ class Section:
     text: str
     files: tuple[Path, ...] = ()
     summary: tuple[SummaryRow, ...] = ()
+
+
+def median_and_spread(times) -> dict:
+    """``seconds`` (the median of ``times``), ``repeats`` and ``spread_s`` (largest less smallest,
+    NaN for a single time): a timed row's columns."""
+    times = list(times)
+    return {"seconds": statistics.median(times), "repeats": len(times),
+            "spread_s": max(times) - min(times) if len(times) > 1 else math.nan}
 
 
 def grouped(rows, key) -> dict:

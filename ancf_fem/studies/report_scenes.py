@@ -7,12 +7,11 @@ Each is a section function ``section(mode, out) -> Section`` of
 from __future__ import annotations
 
 import math
-import statistics
 from pathlib import Path
 
 from .harness import asymptotic_orders
-from .report_parts import (Mode, Section, SummaryRow, fixed, grouped, markdown_table, plot_errors,
-                           sci, write_rows_csv)
+from .report_parts import (Mode, Section, SummaryRow, fixed, grouped, markdown_table,
+                           median_and_spread, plot_errors, sci, write_rows_csv)
 from .scenes import cantilever, roll_up
 from .scenes.exudyn_peer import PEER_VARIANTS, load_exudyn
 
@@ -144,10 +143,11 @@ def roll_up_section(mode: Mode, out: Path) -> Section:
     roll_up.plot(result["shapes"], result["rows"], out / "roll_up.png")
     rows, n = result["rows"], result["n_elements"]
     for row in rows:
-        row["seconds"] = statistics.median(
-            [row["seconds"]] + [roll_up.solve(row["element"], n, row["lambda"])[2]
-                                for _ in range(mode.repeats - 1)])
-    columns = ("element", "lambda", "tip_error", "shape_error", "newton_iterations", "seconds")
+        times = [row["seconds"]] + [roll_up.solve(row["element"], n, row["lambda"])[2]
+                                    for _ in range(mode.repeats - 1)]
+        row.update(median_and_spread(times))
+    columns = ("element", "lambda", "tip_error", "shape_error", "newton_iterations", "seconds",
+               "repeats", "spread_s")
     csv_path = write_rows_csv(out / "roll_up.csv", columns, rows)
     table = markdown_table(
         ("element", "lambda", "tip error / L", "shape error / L", "Newton", "solve [s]"),
@@ -158,7 +158,7 @@ L/h = 200, nu = 0) on {n} elements under the tip moment M = lambda 2 pi EI / L, 
 moment on the cables' tip tangent and on the 3243's nodal gradients (Shabana (2023), eq. 19). The exact
 solution is a circular arc of angle 2 pi lambda, closed at lambda = 1. The shape error is the
 largest distance of the nodes from the exact arc at the same arc length. Times: median of
-{mode.repeats} solve(s) from the straight state.
+{mode.repeats} solve(s) from the straight state (the CSV has their spread, largest less smallest).
 
 {table}
 
