@@ -87,3 +87,21 @@ def test_the_command_line_refuses_workers_without_dask(monkeypatch, capsys):
         report.main(["--quick", "--workers", "2"])
     assert exit.value.code == 2
     assert "--workers: more than 1 needs dask.distributed" in capsys.readouterr().err
+
+
+class Failing:
+    """A harness case whose finest level raises."""
+
+    name, measure, levels = "failing", "h", (1, 2, 4)
+
+    def run(self, level):
+        from ancf_fem.studies import Sample
+        if level == 4:
+            raise ValueError("the finest level fails")
+        return Sample(value=1.0 / level, n_dofs=level, h=1.0 / level)
+
+
+def test_a_failed_parallel_accuracy_run_is_raised_with_its_level():
+    from ancf_fem.studies import run_study
+    with pytest.raises(RuntimeError, match=r"^failing at 4 failed: ValueError: the finest level"):
+        run_study(Failing(), 0.0, repeats=0, parallel=2, progress=False)

@@ -34,7 +34,8 @@ iterations and the seconds spent in assembly and in linear solves.
   is the rest.
 
 The accuracy runs (one per level: the value, the iterations and the memory)
-may run in parallel processes (``parallel``); the timed runs never do, since
+may run in parallel, on a local dask.distributed cluster (``parallel``; the
+``sweeps`` extra); the timed runs never do, since
 two runs sharing the 2 cores of a small machine distort each other's times.
 For the same reason run timed studies with one BLAS thread
 (``OPENBLAS_NUM_THREADS=1`` before numpy is imported): with the default two
@@ -53,7 +54,6 @@ import os
 import time
 import tracemalloc
 from collections.abc import Mapping, Sequence
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import astuple, dataclass, field, fields, replace
 from pathlib import Path
 from typing import Any, Protocol
@@ -63,6 +63,7 @@ from scipy.optimize import brentq
 from tqdm import tqdm
 
 from ..validation import float_array, number_in, positive_int
+from . import sweep
 
 __all__ = ["Case", "PHASES", "Reference", "Row", "Sample", "Study", "asymptotic_orders",
            "observed_orders", "plot", "read_csv", "run_study", "write_csv"]
@@ -279,7 +280,8 @@ def run_study(case: Case, reference="richardson", *, repeats: int = 3, parallel=
         sweep without timings (the time columns are NaN).
     parallel : bool or int >= 1
         Worker processes for the accuracy runs: False or 1 runs them here,
-        True on ``os.cpu_count()`` processes, an int on that many.
+        True on ``os.cpu_count()`` processes, an int on that many (a local
+        dask cluster: :func:`~ancf_fem.studies.sweep.run_cases`).
     progress : bool
         A tqdm progress bar over the runs on stderr (silent when stderr is
         not a terminal).
@@ -397,20 +399,21 @@ def _accuracy_run(case, level) -> tuple[Sample, int]:
 
 
 def _accuracy_runs(case, levels, workers, bar) -> list[tuple[Sample, int]]:
-    """:func:`_accuracy_run` of every level, here or on ``workers`` processes (finest first)."""
+    """:func:`_accuracy_run` of every level, here or on a local dask cluster of ``workers``
+    processes (:func:`~ancf_fem.studies.sweep.run_cases`, the finest level submitted first)."""
     if workers == 1:
         runs = []
         for level in levels:
             runs.append(_accuracy_run(case, level))
             bar.update()
         return runs
-    runs = [None] * len(levels)
-    with ProcessPoolExecutor(max_workers=min(workers, len(levels))) as pool:
-        futures = {pool.submit(_accuracy_run, case, level): i
-                   for i, level in reversed(list(enumerate(levels)))}
-        for future in as_completed(futures):
-            runs[futures[future]] = future.result()
-            bar.update()
+    cases = [sweep.Case(f"{case.name} at {level!r}", _accuracy_run, (case, level))
+             for level in reversed(levels)]
+    runs = sweep.run_cases(cases, workers=min(workers, len(levels)))[::-1]
+    bar.update(len(levels))
+    for run in runs:
+        if isinstance(run, sweep.Failure):
+            raise RuntimeError(f"{run.name} failed: {run.error}\n{run.traceback}")
     return runs
 
 
