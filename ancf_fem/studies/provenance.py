@@ -10,7 +10,7 @@ import platform
 import subprocess
 from pathlib import Path
 
-__all__ = ["blas_threads", "package_version", "run_provenance"]
+__all__ = ["blas_threads", "describe", "package_version", "run_provenance"]
 
 #: The distributions whose versions a run records (None where not installed).
 DISTRIBUTIONS = ("ancf_fem", "numpy", "scipy", "scikit-fem", "numba", "exudyn")
@@ -75,3 +75,17 @@ def run_provenance(workers=1):
             "blas_threads": blas_threads(),
             "numba_threads": _numba_threads(),
             "workers": workers}
+
+
+def describe(record, workers_note=""):
+    """The lines of a Markdown (or RST) list that say what :func:`run_provenance` recorded;
+    ``workers_note`` is appended to the workers' count."""
+    versions = ", ".join(f"{name} {version}" if version else f"{name} not installed"
+                         for name, version in record["versions"].items())
+    workers = f"{record['workers']}" + (f", {workers_note}" if workers_note else "")
+    return [f"- commit: {record['commit'] or 'not a git checkout (an installed package)'}",
+            f"- versions: {versions}",
+            f"- machine: {record['machine']}, {record['cpu']}, {record['cpus']} CPUs, "
+            f"Python {record['python']}",
+            f"- threads: BLAS {record['blas_threads']} (OPENBLAS_NUM_THREADS), numba "
+            f"{record['numba_threads']} (its kernels are serial); workers: {workers}"]

@@ -102,7 +102,7 @@ import sys
 import time
 from pathlib import Path
 
-from .provenance import run_provenance
+from .provenance import describe, run_provenance
 from .report_hooks import HOOKS, Hook
 from .report_parts import DEFAULT_REPEATS, MODES, Mode, Section, SummaryRow, markdown_table
 from .report_scenes import cantilever_section, roll_up_section
@@ -168,18 +168,13 @@ def _markdown(out, mode, done, summary, total, workers) -> str:
     """report.md: the header with the run's provenance, the summary, then every section."""
     record = run_provenance(workers)
     (out / "provenance.json").write_text(json.dumps(record, indent=1) + "\n")
-    versions = ", ".join(f"{name} {version}" if version else f"{name} not installed"
-                         for name, version in record["versions"].items())
+    lines = "\n".join(describe(record, _workers_note(record["workers"])))
     parts = [f"""# ancf_fem report
 
 Mode `{mode.name}`, written {datetime.datetime.now().isoformat(timespec="seconds")} in
 {total:.1f} s.
 
-- commit: {record["commit"] or "not a git checkout (an installed package)"}
-- versions: {versions}
-- machine: {record["machine"]}, {record["cpu"]}, {record["cpus"]} CPUs, Python {record["python"]}
-- threads: BLAS {record["blas_threads"]} (OPENBLAS_NUM_THREADS), numba {record["numba_threads"]}
-  (its kernels are serial); workers: {record["workers"]}, {_workers_note(record["workers"])}
+{lines}
 
 The same record is in `provenance.json`.
 

@@ -12,6 +12,8 @@ import json
 import math
 from pathlib import Path
 
+from ancf_fem.studies.provenance import describe
+
 HERE = Path(__file__).resolve().parent.parent
 DATA = HERE / "validation"
 OUT = HERE / "_generated" / "validation_tables.rst"
@@ -107,16 +109,8 @@ SECTIONS = (
 def provenance():
     """The recorded run's provenance (its ``provenance.json``) as a sentence and a list."""
     record = json.loads((DATA / "provenance.json").read_text())
-    versions = ", ".join(f"{name} {version}" if version else f"{name} not installed"
-                         for name, version in record["versions"].items())
-    return "\n".join([
-        f"Recorded with ``{record['command']}`` on {record['date']}:", "",
-        f"- commit: {record['commit'] or 'not a git checkout'}",
-        f"- versions: {versions}",
-        f"- machine: {record['machine']}, {record['cpu']}, {record['cpus']} CPUs, "
-        f"Python {record['python']}",
-        f"- threads: BLAS {record['blas_threads']}, numba {record['numba_threads']}; "
-        f"workers: {record['workers']}", ""])
+    return "\n".join([f"Recorded with ``{record['command']}`` on {record['date']}:", "",
+                      *describe(record), ""])
 
 
 def write_tables(app=None):
