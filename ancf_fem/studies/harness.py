@@ -417,6 +417,12 @@ def _accuracy_runs(case, levels, workers, bar) -> list[tuple[Sample, int]]:
     return runs
 
 
+def spread(times) -> float:
+    """The scatter of repeated timings: the largest less the smallest, NaN for fewer than two."""
+    times = list(times)
+    return max(times) - min(times) if len(times) > 1 else math.nan
+
+
 def _timed_runs(case, level, repeats, bar) -> tuple:
     """(assembly, linear solve, rest, total) seconds of the median of ``repeats`` runs, then
     ``repeats`` and the spread (largest less smallest total; NaN for fewer than two)."""
@@ -435,9 +441,7 @@ def _timed_runs(case, level, repeats, bar) -> tuple:
                          f"most the run's {total:.6g} s, got {dict(seconds)}")
     phases = [seconds.get(phase, math.nan) for phase in PHASES]
     rest = max(total - sum(phases), 0.0) if seconds.keys() >= set(PHASES) else math.nan
-    totals = [run[0] for run in runs]
-    spread = max(totals) - min(totals) if repeats > 1 else math.nan
-    return (*phases, rest, total, repeats, spread)
+    return (*phases, rest, total, repeats, spread([run[0] for run in runs]))
 
 
 _COLUMNS = ("case", "measure", "reference", "reference_order") + tuple(f.name for f in fields(Row))

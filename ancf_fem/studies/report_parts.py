@@ -16,6 +16,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .harness import spread
+
 __all__ = ["DEFAULT_REPEATS", "MODES", "Mode", "Section", "SummaryRow", "cell", "fixed",
            "at_least_a_decade", "draw_errors", "grouped", "markdown_table", "median_and_spread",
            "plot_errors", "sci", "signed",
@@ -69,8 +71,7 @@ def median_and_spread(times) -> dict:
     """``seconds`` (the median of ``times``), ``repeats`` and ``spread_s`` (largest less smallest,
     NaN for a single time): a timed row's columns."""
     times = list(times)
-    return {"seconds": statistics.median(times), "repeats": len(times),
-            "spread_s": max(times) - min(times) if len(times) > 1 else math.nan}
+    return {"seconds": statistics.median(times), "repeats": len(times), "spread_s": spread(times)}
 
 
 def grouped(rows, key) -> dict:
