@@ -53,7 +53,7 @@ def flag(name, value):
 def optional_callable(name, value):
     """Return ``value`` if it is None or callable, else raise TypeError."""
     if value is not None and not callable(value):
-        raise TypeError(f"{name}: expected a callable, got {type(value).__name__}")
+        raise TypeError(f"{name}: expected a callable or None, got {type(value).__name__}")
     return value
 
 

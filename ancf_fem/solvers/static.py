@@ -23,7 +23,7 @@ from ..errors import (ConvergenceError, InadmissibleStateError, UnconstrainedMod
                      UnstableEquilibriumError)
 from ..stability import Inertia, inertia, zero_modes
 from ..threads import with_blas_thread_policy
-from ..validation import flag, index_array, number_in, positive_int, vector
+from ..validation import flag, index_array, number_in, optional_callable, positive_int, vector
 from .sparse_lu import OrderedLU
 from .timing import Stopwatch
 
@@ -483,6 +483,7 @@ def solve_static(assemble: Assemble, e_start, free, f_ext, *,
     max_growth = number_in("max_growth", max_growth, 1.0, closed_low=True)
     divergence_factor = number_in("divergence_factor", divergence_factor, 1.0)
     max_iterations = positive_int("max_iterations", max_iterations, 1)
+    optional_callable("state_load", state_load)
     keep_history, require_stable, verbose = (flag(name, value) for name, value in (
         ("keep_history", keep_history), ("require_stable", require_stable), ("verbose", verbose)))
     if desired_iterations is None:
@@ -519,9 +520,6 @@ def solve_static(assemble: Assemble, e_start, free, f_ext, *,
     block = _FreeBlock(free_idx, n, dense)
     _check_supports(block(K), free_idx, n, describe_modes)
     if state_load is not None:
-        if not callable(state_load):
-            raise TypeError("state_load: expected a callable or None, got "
-                            f"{type(state_load).__name__}")
         state_load = stopwatch.wrap("assembly", state_load)
     force_scale = max(_norm(f_ext_free), _norm(f_int[free_idx]),
                       _norm(_assemble_checked(state_load, e, "state_load")[0][free_idx])
