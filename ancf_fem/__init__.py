@@ -3,16 +3,16 @@
 from .elements import (ElementBeamANCF2232, ElementBeamANCF3243, ElementCableANCF2222,
                        ElementCableANCF3223)
 from .mapping import MappingANCF
-from .model.beam import Beam
-from .model.cable import Cable
+from .model.bodies.beam import Beam
+from .model.bodies.cable import Cable
 from .model.geometry import (circular_arc, curved_beam, curved_planar_beam, straight_beam,
                              straight_planar_beam)
 from .model.material import Material
-from .model.planar_beam import PlanarBeam
-from .model.rigid_body import RigidBody
-from .model.section import PlanarSection, RectangularSection, timoshenko_shear_factor
-from .model.solid import SolidBody
-from .model.system import System
+from .model.bodies.planar_beam import PlanarBeam
+from .model.bodies.rigid_body import RigidBody
+from .model.sections.rectangle import PlanarSection, RectangularSection, timoshenko_shear_factor
+from .model.bodies.solid import SolidBody
+from .model.system.system import System
 
 __all__ = [
     "Beam", "Cable", "ElementBeamANCF2232", "ElementBeamANCF3243", "ElementCableANCF2222",

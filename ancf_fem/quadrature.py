@@ -3,7 +3,7 @@
 Points have three rows (xi, x2, x3) with xi in [0, 1]; the axial weights sum
 to 1, the section weights to the section area, so with the mapping's
 detDF = l det(J0) the weights integrate over the element volume. With a
-:class:`~ancf_fem.model.section.PlanarSection` (one row x2 across the height,
+:class:`~ancf_fem.model.sections.rectangle.PlanarSection` (one row x2 across the height,
 weights summing to the area b h) the same functions give the rules (xi, x2)
 of a planar beam, whose degree counts are those below without x3.
 """

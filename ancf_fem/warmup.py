@@ -18,15 +18,15 @@ import numpy as np
 from skfem import ElementHex1, ElementVector, MeshHex, MeshLine1
 
 from .elements import cable_coordinates
-from .model.beam import Beam
-from .model.cable import Cable
-from .model.damping import KelvinVoigt
+from .model.bodies.beam import Beam
+from .model.bodies.cable import Cable
+from .model.loads.damping import KelvinVoigt
 from .model.geometry import straight_beam, straight_planar_beam
 from .model.material import Material
-from .model.planar_beam import PlanarBeam
-from .model.section import RectangularSection
-from .model.solid import SolidBody
-from .model.system import System
+from .model.bodies.planar_beam import PlanarBeam
+from .model.sections.rectangle import RectangularSection
+from .model.bodies.solid import SolidBody
+from .model.system.system import System
 from .solvers import integrate
 
 

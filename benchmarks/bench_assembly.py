@@ -64,9 +64,9 @@ from scipy.sparse.linalg import splu  # noqa: E402
 from skfem import ElementHex2, ElementVector, MeshHex, MeshLine1  # noqa: E402
 
 from ancf_fem import Beam, Material, RectangularSection, SolidBody, straight_beam  # noqa: E402
-from ancf_fem.model.assembly import assemble_elastic_forms  # noqa: E402
-from ancf_fem.model.constraints import clamp, free_coordinates  # noqa: E402
-from ancf_fem.model.damping import KelvinVoigt  # noqa: E402
+from ancf_fem.model.assembly.reference import assemble_elastic_forms  # noqa: E402
+from ancf_fem.model.system.supports import clamp, free_coordinates  # noqa: E402
+from ancf_fem.model.loads.damping import KelvinVoigt  # noqa: E402
 from ancf_fem.stability import inertia  # noqa: E402
 from ancf_fem.studies.provenance import blas_threads  # noqa: E402
 

@@ -38,7 +38,7 @@ from skfem import MeshLine1
 from ancf_fem import Material, RectangularSection
 from ancf_fem.elements import cable_coordinates
 from ancf_fem.kernels import cable as kernels
-from ancf_fem.model.cable import Cable
+from ancf_fem.model.bodies.cable import Cable
 
 from bench_assembly import cold_and_cached, median_seconds  # benchmarks/ is the script's folder
 

@@ -51,8 +51,8 @@ from skfem import MeshLine1  # noqa: E402
 
 from ancf_fem import Material, RectangularSection  # noqa: E402
 from ancf_fem.elements import cable_coordinates  # noqa: E402
-from ancf_fem.model.cable import Cable  # noqa: E402
-from ancf_fem.model.constraints import free_coordinates  # noqa: E402
+from ancf_fem.model.bodies.cable import Cable  # noqa: E402
+from ancf_fem.model.system.supports import free_coordinates  # noqa: E402
 from ancf_fem.solvers.static import solve_static  # noqa: E402
 from ancf_fem.studies.scenes.cantilever import (ELEMENTS, MESHES, QUICK_MESHES, build,  # noqa: E402
                                                 run_exudyn, run_ours, target_key, time_to_error)
@@ -126,7 +126,7 @@ def profile_solve(element="ElementCableANCF2222", n_elements=16, solves=20):
     stats = pstats.Stats(profile).stats
     total = _bucket(stats, "solvers/static.py", "solve_static")
     buckets = {
-        "internal force and tangent (body)": _bucket(stats, "model/ancf_body.py",
+        "internal force and tangent (body)": _bucket(stats, "model/bodies/ancf_body.py",
                                                      "internal_force_and_tangent"),
         "stability: inertia of K_ff (start and result)": _bucket(stats, "ancf_fem/stability.py",
                                                                  "inertia"),

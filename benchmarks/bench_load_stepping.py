@@ -37,7 +37,7 @@ import numpy as np
 from skfem import MeshLine1
 
 from ancf_fem import Beam, Material, RectangularSection, circular_arc, straight_beam
-from ancf_fem.model.constraints import clamp, free_coordinates
+from ancf_fem.model.system.supports import clamp, free_coordinates
 from ancf_fem.solvers.static import ConvergenceError, solve_static
 
 MATERIAL = Material(E=2.1e11, nu=0.3, rho=7850.0)

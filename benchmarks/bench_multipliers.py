@@ -27,7 +27,7 @@ import time
 import numpy as np
 
 from ancf_fem import System
-from ancf_fem.model.rigid_body import RigidBody
+from ancf_fem.model.bodies.rigid_body import RigidBody
 from ancf_fem.solvers import Scheme, integrate
 
 LENGTH, WIDTH, MASS = 0.5, 0.05, 1.0

@@ -30,7 +30,7 @@ from scipy.sparse.linalg import splu
 from skfem import MeshLine1
 
 from ancf_fem import Beam, Material, RectangularSection, straight_beam
-from ancf_fem.model.constraints import clamp, free_coordinates
+from ancf_fem.model.system.supports import clamp, free_coordinates
 from ancf_fem.solvers.sparse_lu import OrderedLU
 from ancf_fem.studies.cantilever_solids import Cantilever, solid_model
 

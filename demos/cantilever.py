@@ -25,9 +25,9 @@ import numpy as np
 from skfem import MeshLine1
 
 from ancf_fem import Beam, straight_beam
-from ancf_fem.model.constraints import clamp, free_coordinates
+from ancf_fem.model.system.supports import clamp, free_coordinates
 from ancf_fem.elastica import elastica_tip_load
-from ancf_fem.model.io import write_vtu
+from ancf_fem.model.output.vtu import write_vtu
 from ancf_fem.solvers.static import solve_static
 from ancf_fem.studies.scenes.cantilever import LENGTH, MATERIAL, SECTION
 

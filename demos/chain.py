@@ -37,7 +37,7 @@ the demo). Both variants run the compiled step loop (the multipliers on the
 saddle matrix, by band LU); before it 0.0095 and 0.0117 s, and with the
 numpy fast path before the compiled kernels 0.0384 and 0.0405 s. The
 internal forces of the 12 links are one batch, one kernel call per elastic
-term (:mod:`ancf_fem.model.system_assembly`), which both variants pay alike
+term (:mod:`ancf_fem.model.assembly.system`), which both variants pay alike
 and which is most of the step; the multipliers add the constraint values of
 the kept rows and a larger saddle-point factorization. The node positions of
 the two runs differ by at most 1.0e-14 m (3.4e-15 of the chain length), far

@@ -22,14 +22,14 @@ shape through the tip orientation.
 
 Inverse run: generalized-alpha (rho_inf = 0.8) with every step stored.
 The actuation forces are Q_a = -C_sq^T lambda_s (Shabana (2023), eq. 11) per constraint
-(:func:`~ancf_fem.model.inverse_dynamics.actuation_forces`); the demo also
+(:func:`~ancf_fem.model.system.inverse_dynamics.actuation_forces`); the demo also
 reports the force on the root position and the moments sum_k r_xk x Q_k of
 the gradient forces at the root and tip (the virtual work of a rotation
 dtheta of a node is dtheta . sum_k r_xk x Q_k).
 
 Forward run: the same beam on the table without the prescriptions, loaded
 by the tabulated actuation forces
-(:class:`~ancf_fem.model.inverse_dynamics.TabulatedLoad`), same scheme,
+(:class:`~ancf_fem.model.system.inverse_dynamics.TabulatedLoad`), same scheme,
 steps and start state. It solves, step by step, the equations that the
 inverse states satisfy (the loads are evaluated at t_{n+1}), so it
 reproduces the motion to the Newton tolerance. Errors are the largest
@@ -98,9 +98,9 @@ import scipy.linalg
 from skfem import MeshLine1
 
 from ancf_fem import Beam, Material, RectangularSection, System, straight_beam
-from ancf_fem.model.constraints import clamp
-from ancf_fem.model.inverse_dynamics import TabulatedLoad, actuation_forces
-from ancf_fem.model.rigid_modes import skew
+from ancf_fem.model.system.supports import clamp
+from ancf_fem.model.system.inverse_dynamics import TabulatedLoad, actuation_forces
+from ancf_fem.model.system.rigid_modes import skew
 from ancf_fem.solvers import Scheme, integrate
 
 LENGTH = 1.0

@@ -63,7 +63,7 @@ and where constraints stay as multipliers, which the explicit integrators
 cannot take.
 
 The same pendulum with the planar cable (``element="2222"``, the scene's
-:class:`~ancf_fem.model.cable.Cable`: 16 elements, 68 coordinates, 66 after
+:class:`~ancf_fem.model.bodies.cable.Cable`: 16 elements, 68 coordinates, 66 after
 the pin, the axial term on 5 Gauss points: the scene's docstring says why)
 runs every integrator but the energy-conserving scheme, which has no
 exact discrete gradient of the cable's strain energy
@@ -110,7 +110,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ancf_fem.model.output import SeriesWriter
+from ancf_fem.model.output.series import SeriesWriter
 from ancf_fem.studies.scenes.pendulum import (CABLE_STEPS, ELEMENTS, ENERGY_SCALE, EXPLICIT,
                                               FULL, LENGTH, QUICK, build, energy_error,
                                               implicit_integrators, reference_tip, simulate,

@@ -18,9 +18,9 @@ a consistent start and the ramp excites little free vibration; T_s = 0.05 s
 Model (all in the x-y plane, axes along z; every joint is linear in the
 absolute coordinates and eliminated before the run, e = T q + g(t)):
 
-* crank: a :class:`~ancf_fem.model.rigid_body.RigidBody` (reference node at the
+* crank: a :class:`~ancf_fem.model.bodies.rigid_body.RigidBody` (reference node at the
   pivot, centre of mass at a / 2) driven as a whole by
-  :meth:`~ancf_fem.model.system.System.prescribed_rotation` about z through
+  :meth:`~ancf_fem.model.system.system.System.prescribed_rotation` about z through
   the origin: all 12 coordinates prescribed (its inertia only enters the drive
   torque);
 * crank pin: the spatial revolute joint of Shabana (2023), eq. 9 between the rod's node 0

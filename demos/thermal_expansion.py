@@ -61,7 +61,7 @@ from skfem import MeshLine1
 
 from ancf_fem import (Material, PlanarBeam, PlanarSection, RectangularSection,
                       straight_planar_beam)
-from ancf_fem.model.constraints import clamp, clamp_position, free_coordinates
+from ancf_fem.model.system.supports import clamp, clamp_position, free_coordinates
 from ancf_fem.solvers.static import solve_static
 
 LENGTH, HEIGHT = 1.0, 0.25

@@ -307,7 +307,7 @@ def axial_damping_force(EA, alpha, measure="engineering"):
     u is the velocity field (keyword ``velocity``) at the state ``position``:
     the viscous part of EA (eps_m + alpha eps_m'). The reference path of the
     axial part of
-    :meth:`~ancf_fem.model.cable_assembly.CableAssembler.damping_forces`.
+    :meth:`~ancf_fem.model.assembly.cable.CableAssembler.damping_forces`.
     """
     EA, measure = _stiffness("EA", EA), _choice("measure", measure, AXIAL_STRAINS)
     alpha = damping_coefficient(alpha)
@@ -325,7 +325,7 @@ def bending_damping_force(EI, alpha, measure="elastica"):
     As :func:`axial_damping_force` for the curvature. A planar cable's kappa
     does not change under rigid motions, so this does not damp them; a 3D
     curved cable's curvature vector turns with them, which is why
-    :class:`~ancf_fem.model.damping.KelvinVoigt` takes planar cables only.
+    :class:`~ancf_fem.model.loads.damping.KelvinVoigt` takes planar cables only.
     """
     EI, measure = _stiffness("EI", EI), _choice("measure", measure, CURVATURES)
     alpha = damping_coefficient(alpha)

@@ -211,7 +211,7 @@ def torsion_correction(E, nu, J, second_moments, k2=1.0, k3=1.0):
     a twist stores G J phi'^2 / 2. It consists of two laws of this module:
     ``along_x3`` with (c - 1) k3 G on 2 E12 and ``along_x2`` with
     (c - 1) k2 G on 2 E13 (local frame), each integrated over the axis with
-    the section rule :meth:`~ancf_fem.model.section.RectangularSection.slope_rule`
+    the section rule :meth:`~ancf_fem.model.sections.rectangle.RectangularSection.slope_rule`
     along x3 or x2, for which sum w f^2 = I f_axis^2 for every linear f:
     the squared cross slope alone. The section-constant shear strains, the
     parallel slopes and all other strains keep their energy, so bending and
@@ -247,7 +247,7 @@ def torsion_correction(E, nu, J, second_moments, k2=1.0, k3=1.0):
         Young's modulus and Poisson ratio, G = E / (2 (1 + nu)).
     J
         Torsion constant, e.g. the Saint-Venant constant
-        :attr:`~ancf_fem.model.section.RectangularSection.torsion_constant`.
+        :attr:`~ancf_fem.model.sections.rectangle.RectangularSection.torsion_constant`.
     second_moments
         (I2, I3) = (int x3^2 dA, int x2^2 dA).
     k2, k3

@@ -13,13 +13,13 @@ from skfem import ElementQuad1, ElementVector, MeshHex, MeshLine1
 
 from ancf_fem import Beam, Material, RectangularSection, System, straight_beam
 from ancf_fem.elements import cable_coordinates
-from ancf_fem.model.cable import Cable
-from ancf_fem.model.moments import nodal_moment, tangent_moment
-from ancf_fem.model.nonlinear_constraints import NonlinearConstraint
-from ancf_fem.model.output import SeriesWriter
-from ancf_fem.model.results import material_point
-from ancf_fem.model.rigid_body import RigidBody
-from ancf_fem.model.solid import SolidBody
+from ancf_fem.model.bodies.cable import Cable
+from ancf_fem.model.loads.moments import nodal_moment, tangent_moment
+from ancf_fem.model.system.nonlinear_constraints import NonlinearConstraint
+from ancf_fem.model.output.series import SeriesWriter
+from ancf_fem.model.output.results import material_point
+from ancf_fem.model.bodies.rigid_body import RigidBody
+from ancf_fem.model.bodies.solid import SolidBody
 from ancf_fem.solvers import integrate
 from ancf_fem.solvers.static import solve_static
 
@@ -250,7 +250,7 @@ def inverted(e):
 def test_results_refuse_the_states_and_points_the_forces_refuse():
     """material_point at an inverted state raises as the forces do (it reported stress 0)."""
     from ancf_fem.errors import InadmissibleStateError
-    from ancf_fem.model.results import material_point
+    from ancf_fem.model.output.results import material_point
     system, beam = beam_system()
     with pytest.raises(InadmissibleStateError):
         beam.internal_force(inverted(beam.e0))

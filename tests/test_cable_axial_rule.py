@@ -12,7 +12,7 @@ from skfem import MeshLine1
 from ancf_fem.elements import cable_coordinates, cable_quadrature
 from ancf_fem.elements.hermite_cubic import AXIAL_RULES
 from ancf_fem.forms.cable import AXIAL_STRAINS
-from ancf_fem.model.cable import Cable
+from ancf_fem.model.bodies.cable import Cable
 from ancf_fem.studies.scenes import pendulum
 
 from test_kernels_cable import (ALPHA, MATERIAL, REFERENCES, SQUARE, damping_forms, deformed,

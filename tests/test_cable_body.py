@@ -7,7 +7,7 @@ from skfem import MeshLine1
 
 from ancf_fem import Beam, Material, RectangularSection, System, straight_beam
 from ancf_fem.elements import cable_coordinates
-from ancf_fem.model.cable import Cable
+from ancf_fem.model.bodies.cable import Cable
 from ancf_fem.solvers import EnergyConserving, Scheme, integrate
 from ancf_fem.solvers.static import solve_static
 
@@ -125,7 +125,7 @@ def test_bad_cables_are_refused():
 
 def test_clamps_work_on_cables_and_planar_bodies():
     """clamp and clamp_position read the body's Dofs, whatever the dimension."""
-    from ancf_fem.model.constraints import clamp, clamp_position
+    from ancf_fem.model.system.supports import clamp, clamp_position
     mesh = MeshLine1.init_tensor(np.linspace(0.0, 1.0, 3))
     cable = Cable(mesh, cable_coordinates(mesh, lambda x: (np.vstack([x, 0 * x]),
                                                             np.vstack([1 + 0 * x, 0 * x]))),

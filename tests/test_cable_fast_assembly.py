@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 from ancf_fem.forms.cable import AXIAL_STRAINS, STRAIGHT_TOLERANCE
-from ancf_fem.model.cable import Cable
-from ancf_fem.model.cable_assembly import GREEN
+from ancf_fem.model.bodies.cable import Cable
+from ancf_fem.model.assembly.cable import GREEN
 from ancf_fem.solvers.static import solve_static
 
 from test_cable_elements import straight_cable

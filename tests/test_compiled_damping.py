@@ -9,7 +9,7 @@ tangent). As in tests/test_compiled_loop.py the states agree to round-off, the c
 import numpy as np
 import pytest
 
-from ancf_fem.model.damping import KelvinVoigt
+from ancf_fem.model.loads.damping import KelvinVoigt
 from ancf_fem.solvers import EnergyConserving, integrate
 
 from test_compiled_loop import assert_same_run, beam_pendulum, both_loops, cable_pendulum, spun_beam

@@ -18,8 +18,8 @@ from skfem import ElementHex1, ElementVector, MeshHex, MeshLine1
 
 from ancf_fem import Beam, Material, RectangularSection, System, straight_beam
 from ancf_fem.elements import cable_coordinates
-from ancf_fem.model.cable import Cable
-from ancf_fem.model.solid import SolidBody
+from ancf_fem.model.bodies.cable import Cable
+from ancf_fem.model.bodies.solid import SolidBody
 from ancf_fem.solvers import EnergyConserving, Scheme, integrate
 from ancf_fem.solvers.dynamics_result import Checkpoint
 from dynamics_problems import Pendulum

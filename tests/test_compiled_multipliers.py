@@ -14,8 +14,8 @@ from skfem import MeshLine1
 
 from ancf_fem import Material, System
 from ancf_fem.elements import cable_coordinates
-from ancf_fem.model.cable import Cable
-from ancf_fem.model.rigid_body import RigidBody
+from ancf_fem.model.bodies.cable import Cable
+from ancf_fem.model.bodies.rigid_body import RigidBody
 from ancf_fem.solvers import EnergyConserving, Scheme, integrate
 from ancf_fem.solvers.dynamics_result import Checkpoint
 

@@ -13,8 +13,8 @@ from skfem import MeshHex
 
 from ancf_fem import Material
 from ancf_fem.errors import InadmissibleStateError
-from ancf_fem.model.cable import Cable
-from ancf_fem.model.solid import SolidBody
+from ancf_fem.model.bodies.cable import Cable
+from ancf_fem.model.bodies.solid import SolidBody
 from ancf_fem.solvers import compiled_static
 from ancf_fem.solvers.static import (ConvergenceError, UnconstrainedModesError,
                                      UnstableEquilibriumError, solve_static)

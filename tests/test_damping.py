@@ -15,8 +15,8 @@ from skfem import MeshHex, MeshLine1, asm
 from ancf_fem import (Beam, Cable, Material, PlanarBeam, RectangularSection, RigidBody, SolidBody,
                       System, curved_planar_beam, forms, straight_beam, timoshenko_shear_factor)
 from ancf_fem.elements import cable_coordinates
-from ancf_fem.model.damping import KelvinVoigt, assemble_damping_forms
-from ancf_fem.model.rigid_modes import skew
+from ancf_fem.model.loads.damping import KelvinVoigt, assemble_damping_forms
+from ancf_fem.model.system.rigid_modes import skew
 from ancf_fem.solvers import EnergyConserving, Scheme, integrate, integrate_explicit
 
 from conftest import DATA, ELEMENTS, MODELS, central_differences, curved, deformed, straight
@@ -455,7 +455,7 @@ def test_a_3d_cable_is_refused():
 def test_damped_planar_cable_pendulum_dissipates():
     """A soft planar cable released horizontally on a pin: with rho_inf = 1 (no numerical
     dissipation beyond O(h^2)) the damped run ends with less energy than the undamped one."""
-    from ancf_fem.model.system import System
+    from ancf_fem.model.system.system import System
     energies = {}
     for alpha in (0.0, 0.05):
         cable = planar_cable(4)

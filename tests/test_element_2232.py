@@ -13,7 +13,7 @@ from ancf_fem.elastica import elastica_tip_load
 from ancf_fem.errors import InadmissibleStateError
 from ancf_fem.forms.materials import LinearElasticLaw, plane_stress_voigt
 from ancf_fem.forms.strain import from_voigt, to_voigt, voigt_pairs
-from ancf_fem.model.constraints import clamp, free_coordinates
+from ancf_fem.model.system.supports import clamp, free_coordinates
 from ancf_fem.solvers.static import solve_static
 
 from conftest import central_differences
@@ -514,7 +514,7 @@ def test_bad_laws_are_named():
         forms.st_venant_kirchhoff(1.0, 0.3, plane_stress=True).stress(np.zeros((3, 3, 1)))
     with pytest.raises(ValueError, match="dim: expected 2 or 3"):
         voigt_pairs(4)
-    from ancf_fem.model.continuum_assembly import ContinuumAssembler
+    from ancf_fem.model.assembly.continuum import ContinuumAssembler
     beam = straight()
     with pytest.raises(ValueError, match="law: expected a law for 2D strains on this 2D body"):
         ContinuumAssembler(beam.dofs.element_dofs, beam.n_dofs, beam.mapping.nodal,

@@ -6,7 +6,7 @@ from skfem import CellBasis, ElementVector, MeshLine1, condense, solve
 
 from ancf_fem import (Beam, ElementBeamANCF3243, Material, RectangularSection,
                       straight_beam, timoshenko_shear_factor)
-from ancf_fem.model.constraints import clamp
+from ancf_fem.model.system.supports import clamp
 from ancf_fem.quadrature import beam_quadrature
 
 from conftest import DATA

@@ -11,9 +11,9 @@ from skfem import MeshLine1
 from ancf_fem import (Beam, ElementCableANCF2222, Material, RectangularSection, straight_beam,
                       timoshenko_shear_factor)
 from ancf_fem.elements import ElementBeamANCF3243, ElementBeamANCF3333
-from ancf_fem.model.constraints import clamp, free_coordinates
+from ancf_fem.model.system.supports import clamp, free_coordinates
 from ancf_fem.model.geometry import beam_points
-from ancf_fem.model.moments import nodal_moment
+from ancf_fem.model.loads.moments import nodal_moment
 from ancf_fem.solvers.static import solve_static
 
 from conftest import DATA, central_differences, curved, deformed, straight
@@ -201,7 +201,7 @@ def test_bad_input():
 def test_revolute_pendulum_keeps_its_energy_with_the_energy_conserving_scheme():
     """A System body: a 3333 pendulum on a revolute joint about its section axis r_x3 = z
     (the direction rows of the section vectors), released horizontally under gravity."""
-    from ancf_fem.model.system import System
+    from ancf_fem.model.system.system import System
     from ancf_fem.solvers import EnergyConserving, integrate
     from test_energy_conserving import energy_bound
     mesh = MeshLine1.init_tensor(np.linspace(0.0, 1.0, 3))

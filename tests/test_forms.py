@@ -80,7 +80,7 @@ def test_tangent_is_symmetric(element, build, model):
 @pytest.mark.parametrize("model", sorted(MODELS))
 def test_clamped_reference_tangent_is_positive_definite(element, build, model):
     """No zero-energy or indefinite modes, also with split integration rules."""
-    from ancf_fem.model.constraints import clamp
+    from ancf_fem.model.system.supports import clamp
     beam = build(element=ELEMENTS[element], **MODELS[model])
     K = beam.internal_force_and_tangent(beam.e0)[1].toarray()
     free = beam.basis.complement_dofs(clamp(beam, 0))

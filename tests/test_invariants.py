@@ -24,7 +24,7 @@ from skfem import ElementHex1, ElementVector, MeshHex, MeshLine1
 from ancf_fem import (Beam, Material, PlanarBeam, RectangularSection, RigidBody, SolidBody,
                       System, straight_beam, straight_planar_beam)
 from ancf_fem.elements import cable_coordinates
-from ancf_fem.model.cable import Cable
+from ancf_fem.model.bodies.cable import Cable
 from ancf_fem.solvers import integrate
 from ancf_fem.solvers.energy_conserving import EnergyConserving
 from ancf_fem.solvers.explicit import integrate_explicit

@@ -8,8 +8,8 @@ import pytest
 from skfem import MeshLine1
 
 from ancf_fem import Beam, Material, RectangularSection, System, straight_beam
-from ancf_fem.model.constraints import clamp
-from ancf_fem.model.inverse_dynamics import TabulatedLoad, actuation_forces
+from ancf_fem.model.system.supports import clamp
+from ancf_fem.model.system.inverse_dynamics import TabulatedLoad, actuation_forces
 from ancf_fem.solvers import Scheme, integrate
 
 sys.path.insert(0, str(Path(__file__).parents[1] / "demos"))

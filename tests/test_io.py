@@ -10,11 +10,11 @@ from skfem import (ElementHex0, ElementHex1, ElementHex2, ElementHexS2, ElementV
 
 from ancf_fem import PlanarBeam, RectangularSection, System, straight_planar_beam
 from ancf_fem.elements import cable_coordinates
-from ancf_fem.model.cable import Cable
-from ancf_fem.model.io import beam_volume_mesh, deformed_mesh, volume_mesh, write_vtu
-from ancf_fem.model.output import SeriesWriter
-from ancf_fem.model.rigid_body import RigidBody
-from ancf_fem.model.solid import SolidBody
+from ancf_fem.model.bodies.cable import Cable
+from ancf_fem.model.output.vtu import beam_volume_mesh, deformed_mesh, volume_mesh, write_vtu
+from ancf_fem.model.output.series import SeriesWriter
+from ancf_fem.model.bodies.rigid_body import RigidBody
+from ancf_fem.model.bodies.solid import SolidBody
 
 from conftest import ELEMENTS, SECTION, STEEL, deformed, rotation, straight
 
@@ -345,7 +345,7 @@ def test_series_writer_continues_a_restarted_run(tmp_path):
 def test_series_index_costs_the_same_at_every_state(tmp_path, monkeypatch):
     """The index is written whole once; after that each state writes only its entry and the
     closing tags (constant cost, where rewriting the index cost 79 ms per state at 5e4 states)."""
-    import ancf_fem.model.output as output
+    import ancf_fem.model.output.series as output
     writes = []
     pwrite = output.os.pwrite
     monkeypatch.setattr(output.os, "pwrite",

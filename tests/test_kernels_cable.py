@@ -17,7 +17,7 @@ from ancf_fem import Material, RectangularSection
 from ancf_fem.errors import InadmissibleStateError
 from ancf_fem.forms.cable import axial_damping_force, bending_damping_force
 from ancf_fem.kernels import cable as kernels
-from ancf_fem.model.cable import Cable
+from ancf_fem.model.bodies.cable import Cable
 
 from conftest import central_differences, rotation
 from test_cable_elements import MEASURES, arc_cable, rigidly_moved, straight_cable

@@ -13,8 +13,8 @@ from skfem import MeshLine1
 
 from ancf_fem import Beam, Material, RectangularSection, System, straight_beam
 from ancf_fem.kernels.constraints import constraint_hessian, constraint_rows
-from ancf_fem.model.nonlinear_constraints import QuadraticConstraint
-from ancf_fem.model.rigid_body import RigidBody
+from ancf_fem.model.system.nonlinear_constraints import QuadraticConstraint
+from ancf_fem.model.bodies.rigid_body import RigidBody
 
 TOL = 1e-14
 

@@ -57,8 +57,8 @@ from skfem import ElementHex1, ElementHex2, ElementHexS2, ElementVector, MeshHex
 
 from ancf_fem import Material, SolidBody
 from ancf_fem.errors import PoissonLockingWarning
-from ancf_fem.model.assembly import elastic_form_energy
-from ancf_fem.model.damping import KelvinVoigt, assemble_damping_forms
+from ancf_fem.model.assembly.reference import elastic_form_energy
+from ancf_fem.model.loads.damping import KelvinVoigt, assemble_damping_forms
 
 from conftest import ELEMENTS, curved, deformed, rotation, straight
 import test_element_2232 as planar

@@ -3,7 +3,7 @@
 Each law of :mod:`ancf_fem.kernels.laws` (S and dS/dE in Voigt form, the
 energy density W) is compared with the law object of
 :mod:`ancf_fem.forms.materials` it is compiled from
-(:func:`~ancf_fem.model.continuum_assembly.compiled_law`), on random
+(:func:`~ancf_fem.model.assembly.continuum.compiled_law`), on random
 symmetric strains: moderate ones (entries up to 0.2) and a few large ones
 (E = (F^T F - I)/2 with F = I + G, entries of G up to about 1.5).
 
@@ -32,7 +32,7 @@ from ancf_fem.forms.strain import to_voigt, voigt_pairs
 from ancf_fem.kernels.dense import determinant, invert
 from ancf_fem.kernels.laws import (LINEAR, NEO_HOOKEAN, NEO_HOOKEAN_PLANE_STRESS, energy_density,
                                    stress_and_moduli, voigt_pair)
-from ancf_fem.model.continuum_assembly import compiled_law
+from ancf_fem.model.assembly.continuum import compiled_law
 
 from conftest import SECTION
 

@@ -23,7 +23,7 @@ import meshio
 import numpy as np
 import pytest
 
-from ancf_fem.model.output import SeriesWriter
+from ancf_fem.model.output.series import SeriesWriter
 from ancf_fem.solvers import integrate
 
 TESTS = Path(__file__).parent
@@ -33,7 +33,7 @@ CHILD = textwrap.dedent("""
     import sys
     sys.path.insert(0, {tests!r})
     from test_io import pendulum_cable
-    from ancf_fem.model.output import SeriesWriter
+    from ancf_fem.model.output.series import SeriesWriter
     from ancf_fem.solvers import integrate
     reduced = pendulum_cable()
     q0, v0 = reduced.initial_state()

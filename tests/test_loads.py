@@ -6,7 +6,7 @@ from skfem import ElementHex2, ElementVector, MeshHex, MeshLine1, asm
 
 from ancf_fem import Beam, Cable, Material, RectangularSection, SolidBody, forms, straight_beam
 from ancf_fem.elements import cable_coordinates
-from ancf_fem.model.constraints import clamp, free_coordinates
+from ancf_fem.model.system.supports import clamp, free_coordinates
 from ancf_fem.solvers.static import solve_static
 
 from conftest import ELEMENTS, curved

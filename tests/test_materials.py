@@ -12,7 +12,7 @@ from ancf_fem.elements import cable_coordinates
 from ancf_fem.errors import ConvergenceError, PoissonLockingWarning
 from ancf_fem.forms.materials import NeoHookean
 from ancf_fem.forms.strain import from_voigt, to_voigt
-from ancf_fem.model.constraints import clamp, free_coordinates
+from ancf_fem.model.system.supports import clamp, free_coordinates
 from ancf_fem.solvers.static import solve_static
 
 from conftest import (ELEMENTS, SECTION, central_differences, curved, deformed, rigidly_moved,

@@ -13,8 +13,8 @@ from skfem import ElementHex1, ElementVector, MeshHex, MeshLine1
 from ancf_fem import (Beam, Cable, Material, RectangularSection, RigidBody, SolidBody, System,
                       straight_beam)
 from ancf_fem.elements import cable_coordinates
-from ancf_fem.model.io import volume_mesh, write_vtu
-from ancf_fem.model.mode_shapes import mode_coordinates, write_modes
+from ancf_fem.model.output.vtu import volume_mesh, write_vtu
+from ancf_fem.model.output.mode_shapes import mode_coordinates, write_modes
 from ancf_fem.solvers import ModalResult, modal_analysis
 from ancf_fem.solvers.static import solve_static
 
@@ -416,7 +416,7 @@ def test_bad_input_is_refused():
 def hanging_box(eliminate):
     """A box (length 1 along its x) pinned at its end to the origin, hanging along -y: the pin
     eliminated or kept, the orthonormality always kept with multipliers."""
-    from ancf_fem.model.rigid_body import RigidBody
+    from ancf_fem.model.bodies.rigid_body import RigidBody
     mass, length, width = 2.0, 1.0, 0.1
     inertia = mass / 12 * np.diag([2 * width**2, length**2 + width**2, length**2 + width**2])
     down = np.array([[0.0, 1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])  # a1 = -e_y

@@ -5,8 +5,8 @@ import pytest
 from skfem import MeshLine1
 
 from ancf_fem import Beam, Material, RectangularSection, straight_beam
-from ancf_fem.model.constraints import clamp, free_coordinates
-from ancf_fem.model.moments import (moment_force, nodal_moment, section_frame, spin_matrix,
+from ancf_fem.model.system.supports import clamp, free_coordinates
+from ancf_fem.model.loads.moments import (moment_force, nodal_moment, section_frame, spin_matrix,
                                     tangent_moment)
 from ancf_fem.solvers.static import solve_static
 

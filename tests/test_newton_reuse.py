@@ -9,8 +9,8 @@ import ancf_fem.solvers.banded_lu as banded_lu
 import ancf_fem.solvers.sparse_lu as sparse_lu
 from ancf_fem import Beam, Material, RectangularSection, System, straight_beam
 from ancf_fem.elements import cable_coordinates
-from ancf_fem.model.cable import Cable
-from ancf_fem.model.congruence import Congruence
+from ancf_fem.model.bodies.cable import Cable
+from ancf_fem.model.system.congruence import Congruence
 from ancf_fem.solvers import EnergyConserving, Scheme, integrate
 from ancf_fem.solvers.scheme import SaddleMatrix
 from dynamics_problems import Pendulum

@@ -9,9 +9,9 @@ import pytest
 from skfem import MeshLine1
 
 from ancf_fem import Beam, Material, RectangularSection, circular_arc, curved_beam, straight_beam
-from ancf_fem.model.constraints import clamp, clamp_position, free_coordinates
+from ancf_fem.model.system.supports import clamp, clamp_position, free_coordinates
 from ancf_fem.errors import InadmissibleStateError
-from ancf_fem.model.io import write_vtu
+from ancf_fem.model.output.vtu import write_vtu
 from ancf_fem.stability import inertia
 from ancf_fem.solvers.static import (ConvergenceError, UnconstrainedModesError,
                              UnstableEquilibriumError, solve_static)

@@ -1,4 +1,4 @@
-"""Strains and stresses at material points (ancf_fem.model.results) for every kind of body."""
+"""Strains and stresses at material points (ancf_fem.model.output.results) for every kind of body."""
 
 import numpy as np
 import pytest
@@ -7,7 +7,7 @@ from skfem import MeshHex, MeshLine1
 from ancf_fem import (Beam, Cable, Material, PlanarBeam, RectangularSection, SolidBody,
                       straight_beam, straight_planar_beam)
 from ancf_fem.elements import cable_coordinates
-from ancf_fem.model.results import cauchy_stress, material_point, von_mises
+from ancf_fem.model.output.results import cauchy_stress, material_point, von_mises
 
 from conftest import ELEMENTS, rotation
 

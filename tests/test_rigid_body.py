@@ -5,8 +5,8 @@ import pytest
 from scipy.linalg import expm
 from scipy.sparse import issparse
 
-from ancf_fem.model.nonlinear_constraints import QuadraticConstraint
-from ancf_fem.model.rigid_body import RigidBody
+from ancf_fem.model.system.nonlinear_constraints import QuadraticConstraint
+from ancf_fem.model.bodies.rigid_body import RigidBody
 
 RNG_SEED = 20240611
 # Every check below is exact algebra evaluated in double precision on O(1) data: the

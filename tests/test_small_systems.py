@@ -13,8 +13,8 @@ from skfem import MeshLine1
 
 from ancf_fem import Material, RectangularSection
 from ancf_fem.elements import cable_coordinates
-from ancf_fem.model.cable import Cable
-from ancf_fem.model.constraints import free_coordinates
+from ancf_fem.model.bodies.cable import Cable
+from ancf_fem.model.system.supports import free_coordinates
 from ancf_fem.solvers import static
 from ancf_fem.solvers.static import ConvergenceError, UnconstrainedModesError, solve_static
 

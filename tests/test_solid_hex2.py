@@ -49,7 +49,7 @@ def test_compiled_kernel_reproduces_forms_on_hex2(solid):
     """The kernels only need the element DOFs, the reference nodal positions and a rule: they
     also run on a bare Hex2 basis."""
     from ancf_fem.mapping import nodal_vectors
-    from ancf_fem.model.continuum_assembly import ContinuumAssembler
+    from ancf_fem.model.assembly.continuum import ContinuumAssembler
     e0 = solid.project(lambda x: x)
     e = e0 + 0.05 * np.random.default_rng(4).standard_normal(solid.N)
     n_elements = solid.mesh.t.shape[1]

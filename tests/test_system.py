@@ -5,11 +5,11 @@ import pytest
 from skfem import MeshHex, MeshLine1
 
 from ancf_fem import Beam, Material, RectangularSection, straight_beam
-from ancf_fem.model.constraints import clamp, free_coordinates
-from ancf_fem.model.nonlinear_constraints import QuadraticConstraint
-from ancf_fem.model.rigid_body import RigidBody
-from ancf_fem.model.solid import SolidBody
-from ancf_fem.model.system import System
+from ancf_fem.model.system.supports import clamp, free_coordinates
+from ancf_fem.model.system.nonlinear_constraints import QuadraticConstraint
+from ancf_fem.model.bodies.rigid_body import RigidBody
+from ancf_fem.model.bodies.solid import SolidBody
+from ancf_fem.model.system.system import System
 from ancf_fem.solvers.static import solve_static
 
 from conftest import rotation

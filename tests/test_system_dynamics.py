@@ -5,9 +5,9 @@ import pytest
 from skfem import MeshHex
 
 from ancf_fem import Material
-from ancf_fem.model.rigid_body import RigidBody
-from ancf_fem.model.solid import SolidBody
-from ancf_fem.model.system import System
+from ancf_fem.model.bodies.rigid_body import RigidBody
+from ancf_fem.model.bodies.solid import SolidBody
+from ancf_fem.model.system.system import System
 from ancf_fem.solvers import Scheme, integrate
 
 G = 9.81
@@ -186,8 +186,8 @@ def test_series_writer_leaves_a_complete_index_after_every_state(tmp_path):
     from skfem import MeshLine1
 
     from ancf_fem import Beam, RectangularSection, straight_beam
-    from ancf_fem.model.io import beam_volume_mesh
-    from ancf_fem.model.output import SeriesWriter
+    from ancf_fem.model.output.vtu import beam_volume_mesh
+    from ancf_fem.model.output.series import SeriesWriter
     mesh = MeshLine1.init_tensor(np.linspace(0.0, 1.0, 5))
     beam = Beam(mesh, straight_beam(mesh), RectangularSection(0.01, 0.01), Material(1e7, 0.0, 1e3))
     box = RigidBody(MASS, BOX_INERTIA)

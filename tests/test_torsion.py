@@ -24,7 +24,7 @@ from skfem import MeshLine1, asm, condense, solve
 
 from ancf_fem import Beam, Material, RectangularSection, forms, straight_beam
 from ancf_fem.elements import ElementBeamANCF3333
-from ancf_fem.model.constraints import clamp, free_coordinates
+from ancf_fem.model.system.supports import clamp, free_coordinates
 from ancf_fem.solvers.static import solve_static
 from ancf_fem.stability import inertia
 

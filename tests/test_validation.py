@@ -5,7 +5,7 @@ import pytest
 from skfem import MeshLine1
 
 from ancf_fem import Beam, Material, RectangularSection, circular_arc, curved_beam, straight_beam
-from ancf_fem.model.constraints import clamp, clamp_position
+from ancf_fem.model.system.supports import clamp, clamp_position
 
 from conftest import SECTION, STEEL, straight
 

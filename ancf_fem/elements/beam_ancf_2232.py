@@ -34,7 +34,7 @@ class ElementBeamANCF2232(ElementBeamANCF):
     dim=2)``, whose DOF order per node is exactly e^k (xy inside each
     vector), with a :class:`~ancf_fem.mapping.MappingANCF` that supplies the
     element lengths and the planar reference geometry X = S e0
-    (:class:`~ancf_fem.model.planar_beam.PlanarBeam` builds both).
+    (:class:`~ancf_fem.model.bodies.planar_beam.PlanarBeam` builds both).
     Quadrature points have two rows (xi, x2); points with a single row lie
     on the centreline.
     """

@@ -305,7 +305,7 @@ def planar_cable_damping(tangent, e, edot, dofs, indptr, offsets, axial_rates, a
 
     Planar only: a 3D curved cable's curvature vector turns with a rigid
     rotation, so its rate would damp rigid motion
-    (:class:`~ancf_fem.model.damping.KelvinVoigt`).
+    (:class:`~ancf_fem.model.loads.damping.KelvinVoigt`).
     """
     if tangent:
         return damping_terms(True, 2, e, edot, dofs, indptr, offsets, axial_rates, axial_dx, EA,

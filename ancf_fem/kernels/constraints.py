@@ -1,15 +1,15 @@
 """Quadratic and linear constraints kept with multipliers, in the independent coordinates (compiled).
 
 Every built-in constraint kept with multipliers (rigid-body orthonormality,
-distances: :class:`~ancf_fem.model.nonlinear_constraints.QuadraticConstraint`;
+distances: :class:`~ancf_fem.model.system.nonlinear_constraints.QuadraticConstraint`;
 linear rows with ``eliminate=False``:
-:class:`~ancf_fem.model.nonlinear_constraints.LinearRows`) has rows
+:class:`~ancf_fem.model.system.nonlinear_constraints.LinearRows`) has rows
 
     C_k(x) = x^T H_k x / 2 + b_k . x + c_k,    x = e[I],
 
 so C_x = H_k x + b_k and d(C_x^T lambda)/dx = sum_k lambda_k H_k (zero for
 linear rows). With e = T q + g and the dense block T_c = T[I, columns] of
-:class:`~ancf_fem.model.constraint_blocks.ConstraintBlocks` the reduced
+:class:`~ancf_fem.model.system.constraint_blocks.ConstraintBlocks` the reduced
 Jacobian rows are C_x T_c and the Hessian term T_c^T (sum_k lambda_k H_k) T_c,
 in the fixed patterns of that class (the Python loop's reference).
 

@@ -4,7 +4,7 @@ The same load steps, Newton iterations, convergence tests, backtracking and
 step control as the Python loop of :func:`ancf_fem.solvers.static.solve_static`
 (its docstring is the specification), for one body whose internal force is a
 compiled kernel, on its free coordinates q (the others held fixed; the model
-of :func:`ancf_fem.model.compiled_model.compiled_body`):
+of :func:`ancf_fem.model.assembly.compiled_model.compiled_body`):
 
     R(q, lam) = f_int(q) - lam f_ext_free,    K = d f_int / d q,
 
@@ -15,7 +15,7 @@ f_ext_free constant (dead loads, no state load). Python
 
 The bodies' typed lists travel as three arguments ``planar``, ``spatial``,
 ``continua`` and the rest of the ``problem`` tuple
-(:meth:`~ancf_fem.model.compiled_model.CompiledModel.problem`) as
+(:meth:`~ancf_fem.model.assembly.compiled_model.CompiledModel.problem`) as
 ``arrays = problem[3:]``: numba types a tuple that holds typed lists about
 100 times slower than the lists alone (150-260 against 2-4 us a call,
 measured), which would cost more than the whole solve of a small model.
@@ -45,7 +45,7 @@ Arrays (n free coordinates, nnz the entries of the tangent's pattern):
   (which the driver hands to the Python assembly for its message), the load,
   and an nnz scratch;
 * ``work``: the scratch tuple of
-  :meth:`~ancf_fem.model.compiled_model.CompiledModel.work`.
+  :meth:`~ancf_fem.model.assembly.compiled_model.CompiledModel.work`.
 """
 
 import numpy as np

@@ -13,14 +13,14 @@ compiles to the same machine code):
 
 * a cable: (dofs, offsets, axial_rates, axial_dx, eps0, theta, EA, green,
   bending_rates, bending_dx, kappa0, EI, power) of
-  :meth:`ancf_fem.model.cable_assembly.CableAssembler.force_arguments`, its
+  :meth:`ancf_fem.model.assembly.cable.CableAssembler.force_arguments`, its
   ``dofs`` numbered in the system's coordinates;
 * an elastic term: (dofs, offsets, dN, W, powers, lengths, x0, local, theta,
   kind, params) of
-  :meth:`ancf_fem.model.continuum_assembly.ContinuumAssembler.term_arguments`.
+  :meth:`ancf_fem.model.assembly.continuum.ContinuumAssembler.term_arguments`.
 
 :func:`system_damping` does the same for the Kelvin-Voigt components
-(:class:`~ancf_fem.model.damping.KelvinVoigt`), from two more lists:
+(:class:`~ancf_fem.model.loads.damping.KelvinVoigt`), from two more lists:
 
 * a damped planar cable: (dofs, offsets, axial_rates, axial_dx, EA, green,
   bending_rates, bending_dx, EI, power, alpha);

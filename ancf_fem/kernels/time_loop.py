@@ -6,7 +6,7 @@ The same steps, Newton iterations and convergence tests as the Python loop
 :mod:`ancf_fem.solvers.generalized_alpha` and
 :mod:`ancf_fem.solvers.energy_conserving`; their docstrings are the
 specification), for a reduced system whose parts are all compiled
-(:mod:`ancf_fem.model.compiled_model`):
+(:mod:`ancf_fem.model.assembly.compiled_model`):
 
     M q'' + R(q) + C_q^T lambda = 0,    C(q) = 0,
     R(q) = T^T (f_int(T q + g) - f_ext),    K = T^T (d f_int / d e) T,
@@ -25,7 +25,7 @@ step attempt, and the driver sets g and f_ext at the next one's time.
 
 Arrays (n the independent coordinates):
 
-* ``problem``: the tuple of :func:`ancf_fem.model.compiled_model.CompiledModel.problem`;
+* ``problem``: the tuple of :func:`ancf_fem.model.assembly.compiled_model.CompiledModel.problem`;
 * ``solver``: the tuple of :mod:`ancf_fem.kernels.iteration_matrix`;
 * ``scheme`` (4,): alpha_m, alpha_f, beta, gamma;
 * ``settings`` (17,): t_end, h, min_step, tol, max_iterations, modified (0/1),
@@ -51,7 +51,7 @@ Arrays (n the independent coordinates):
   renewed in it), whether the current attempt solved with an earlier one,
   whether ``work``'s K holds a tangent of this run (the round-off floor of
   the residual test takes the last one, as ``GeneralizedAlphaStep.floor``);
-* ``work``: the scratch arrays of :meth:`ancf_fem.model.compiled_model.CompiledModel.work`.
+* ``work``: the scratch arrays of :meth:`ancf_fem.model.assembly.compiled_model.CompiledModel.work`.
 """
 
 import numpy as np

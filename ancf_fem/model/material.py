@@ -12,7 +12,7 @@ class Material:
     """Isotropic elastic material: Young's modulus ``E``, Poisson ratio ``nu``, density ``rho``.
 
     ``thermal_expansion`` alpha_T (default 0) scales a body's temperature
-    change into its thermal strain (:mod:`ancf_fem.model.thermal`).
+    change into its thermal strain (:mod:`ancf_fem.model.loads.thermal`).
     """
 
     E: float

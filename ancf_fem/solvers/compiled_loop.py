@@ -8,8 +8,8 @@ family in compiled code (:mod:`ancf_fem.kernels.time_loop`) when
   laws linear in E (the discrete gradient; not with prescribed motions or
   time-dependent loads, which run in Python);
 * the problem has a method ``compiled_model()`` that returns a model of
-  arrays (:class:`~ancf_fem.model.compiled_model.CompiledModel`; a
-  :class:`~ancf_fem.model.reduced_system.ReducedSystem` of compiled bodies
+  arrays (:class:`~ancf_fem.model.assembly.compiled_model.CompiledModel`; a
+  :class:`~ancf_fem.model.system.reduced_system.ReducedSystem` of compiled bodies
   and built-in constraints, with Kelvin-Voigt damping or none) and not the
   reason it cannot;
 * the iteration matrix is banded enough for the compiled banded

@@ -9,7 +9,7 @@ Measured on the k = 3 planar cable cantilever (a fresh body per solve, one
 BLAS thread, the machine shared; ``python benchmarks/bench_cantilever.py
 --quick``): to 1e-3 L the compiled loop takes 1.25 ms with the model built in
 the call (0.37 ms without it, medians of 15), the Python loop 0.77-0.96 ms;
-building the model (:func:`~ancf_fem.model.compiled_model.compiled_body`)
+building the model (:func:`~ancf_fem.model.assembly.compiled_model.compiled_body`)
 costs 0.56 ms at 4 elements, mostly the scipy.sparse maps of the reduced
 tangent (the typed lists of the kernels' arguments are one compiled call;
 one dispatch per entry took 0.34 ms). It runs when
@@ -17,9 +17,9 @@ one dispatch per entry took 0.34 ms). It runs when
 
 * ``assemble`` is the bound method ``internal_force_and_tangent`` of a body
   whose class has a method ``compiled_static_model(e, free)`` (an
-  :class:`~ancf_fem.model.ancf_body.ANCFBody`: cables, beams, planar beams;
-  a :class:`~ancf_fem.model.solid.SolidBody`) that returns a model of arrays
-  (:func:`~ancf_fem.model.compiled_model.compiled_body`) and not the reason it
+  :class:`~ancf_fem.model.bodies.ancf_body.ANCFBody`: cables, beams, planar beams;
+  a :class:`~ancf_fem.model.bodies.solid.SolidBody`) that returns a model of arrays
+  (:func:`~ancf_fem.model.assembly.compiled_model.compiled_body`) and not the reason it
   cannot; a subclass that overrides ``internal_force_and_tangent`` but not
   ``compiled_static_model`` runs in Python (the model would miss its change);
 * ``state_load`` is None (its Newton matrix ``K - lam dQ/de`` is Python's);

@@ -22,7 +22,7 @@ because its constraints are invariant under rotations.
 
 Physical damping (a problem whose ``discrete_gradient_forces`` include a
 damping force, such as the Kelvin-Voigt components of a
-:class:`~ancf_fem.model.system.System`) enters at the midpoint, f_d(q_m, v_m)
+:class:`~ancf_fem.model.system.system.System`) enters at the midpoint, f_d(q_m, v_m)
 with the mean velocity v_m = (v_n + v)/2 = (q - q_n)/h: the energy then
 decreases in each step by exactly the damping work h v_m . f_d(q_m, v_m)
 (>= 0 for Kelvin-Voigt damping), again up to the Newton tolerance, and by

@@ -18,7 +18,7 @@ bending frequencies, compression lowers them, and omega_1 -> 0 at a buckling
 load. Damping (D = dR/dq') is left out: these are the undamped modes. The
 analysis is meaningful about an equilibrium, R(q, 0, t) = 0; the result
 reports ||R|| so that the caller can check it. The modes live in q;
-:mod:`ancf_fem.model.mode_shapes` maps them to the bodies' absolute
+:mod:`ancf_fem.model.output.mode_shapes` maps them to the bodies' absolute
 coordinates (``mode_coordinates``) and writes them as VTU files
 (``write_modes``).
 

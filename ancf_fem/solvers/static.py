@@ -307,7 +307,7 @@ def solve_static(assemble: Assemble, e_start, free, f_ext, *,
     state_load : callable, optional
         ``state_load(e) -> (Q, dQ/de)``: a load at ``lam = 1`` that depends on
         the state (e.g. the generalized moment G(e)^T M of Shabana (2023), eq. 19,
-        :func:`ancf_fem.model.moments.nodal_moment`), scaled by ``lam`` like
+        :func:`ancf_fem.model.loads.moments.nodal_moment`), scaled by ``lam`` like
         ``f_ext``: the residual is ``f_int(e) - lam (f_ext + Q(e))`` and the
         Newton matrix ``K - lam dQ/de`` (not necessarily symmetric; the
         stability of the result is that of its symmetric part).

@@ -85,12 +85,12 @@ from skfem import ElementHex1, ElementHex2, ElementHexS2, ElementVector, FacetBa
     MeshLine1, asm
 
 from .. import forms
-from ..model.beam import Beam
-from ..model.constraints import clamp, free_coordinates
+from ..model.bodies.beam import Beam
+from ..model.system.supports import clamp, free_coordinates
 from ..model.geometry import straight_beam
 from ..model.material import Material
-from ..model.section import RectangularSection, timoshenko_shear_factor
-from ..model.solid import SolidBody
+from ..model.sections.rectangle import RectangularSection, timoshenko_shear_factor
+from ..model.bodies.solid import SolidBody
 from ..solvers.static import solve_static
 from ..validation import positive, positive_int
 

@@ -33,12 +33,12 @@ import time
 import numpy as np
 from skfem import MeshHex, MeshLine1
 
-from ..model.beam import Beam
+from ..model.bodies.beam import Beam
 from ..model.geometry import straight_beam
 from ..model.material import Material
-from ..model.section import RectangularSection
-from ..model.solid import SolidBody
-from ..model.system import System
+from ..model.sections.rectangle import RectangularSection
+from ..model.bodies.solid import SolidBody
+from ..model.system.system import System
 from ..solvers.modal import modal_analysis
 from .report_parts import median_and_spread
 

@@ -9,7 +9,7 @@ integrate it with generalized-alpha (Chung-Hulbert parameters of the same
 spectral radius :data:`RHO_INF` in both) over the same halving fixed steps:
 
 * ours: ``pendulum.build(n_elements, element="2222")`` (a
-  :class:`~ancf_fem.model.cable.Cable` with 5 Gauss points for the axial term
+  :class:`~ancf_fem.model.bodies.cable.Cable` with 5 Gauss points for the axial term
   and 3 for bending, Exudyn's default rule; the pin eliminated before the
   run), :func:`~ancf_fem.solvers.integrate` with ``Scheme.generalized_alpha(RHO_INF)``
   and :data:`OUR_NEWTON` Newton in the compiled step loop (band Cholesky,
@@ -585,15 +585,15 @@ def profile_ours(n_elements, t_end, h) -> dict:
     total = max(v[3] for v in stats.values())  # the outermost call: integrate under the thread policy
     phases = {
         "reduced force and tangent: T^T f, T^T K T (ReducedSystem.forces)":
-            _cumulative(stats, "model/reduced_system.py", "forces"),
+            _cumulative(stats, "model/system/reduced_system.py", "forces"),
         "of which the cable's force and tangent (CableAssembler)":
-            _cumulative(stats, "model/cable_assembly.py", "internal_force_and_tangent"),
+            _cumulative(stats, "model/assembly/cable.py", "internal_force_and_tangent"),
         "Newton matrix: scaled saddle-point matrix (Scheme.iteration_matrix)":
             _cumulative(stats, "solvers/scheme.py", "iteration_matrix"),
         "sparse LU factorization (SuperLU gstrf)":
             sum(v[3] for (f, _, n), v in stats.items() if n.endswith("gstrf>")),
         "constraints and their Jacobian (ReducedSystem.constraints)":
-            _cumulative(stats, "model/reduced_system.py", "constraints"),
+            _cumulative(stats, "model/system/reduced_system.py", "constraints"),
         "scipy.sparse matrix construction and checks (_compressed.__init__, all callers)":
             _cumulative(stats, "scipy/sparse/_compressed.py", "__init__"),
     }

@@ -19,7 +19,7 @@ from skfem import MeshLine1
 
 from ancf_fem import Beam, Material, RectangularSection, straight_beam
 from ancf_fem.elastica import elastica_tip_load
-from ancf_fem.model.constraints import clamp, free_coordinates
+from ancf_fem.model.system.supports import clamp, free_coordinates
 from ancf_fem.solvers import solve_static
 
 L, h = 1.0, 0.01

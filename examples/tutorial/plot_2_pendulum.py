@@ -21,7 +21,7 @@ from skfem import MeshLine1
 
 from ancf_fem import Material, RectangularSection, System
 from ancf_fem.elements import cable_coordinates
-from ancf_fem.model.cable import Cable
+from ancf_fem.model.bodies.cable import Cable
 from ancf_fem.solvers import Scheme, integrate
 
 L, A, I = 1.2, 0.0018, 1.215e-8

@@ -16,7 +16,7 @@ from skfem import ElementHex2, ElementVector, FacetBasis, MeshHex, MeshLine1, as
 
 from ancf_fem import (Beam, Material, RectangularSection, SolidBody, forms, straight_beam,
                       timoshenko_shear_factor)
-from ancf_fem.model.constraints import clamp, free_coordinates
+from ancf_fem.model.system.supports import clamp, free_coordinates
 from ancf_fem.solvers import solve_static
 
 L, h = 1.0, 0.1

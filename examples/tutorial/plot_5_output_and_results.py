@@ -19,9 +19,9 @@ import numpy as np
 from skfem import MeshLine1
 
 from ancf_fem import Beam, Material, RectangularSection, System, straight_beam
-from ancf_fem.model.io import write_vtu
-from ancf_fem.model.output import SeriesWriter
-from ancf_fem.model.results import material_point
+from ancf_fem.model.output.vtu import write_vtu
+from ancf_fem.model.output.series import SeriesWriter
+from ancf_fem.model.output.results import material_point
 from ancf_fem.solvers import integrate
 
 mesh = MeshLine1.init_tensor(np.linspace(0.0, 1.0, 9))

@@ -8,7 +8,7 @@ series (:data:`MESHES`, :data:`QUICK_MESHES`). Every element that can model
 it (:data:`ELEMENTS`, :func:`build`):
 
 * ``ElementCableANCF2222`` and ``ElementCableANCF3223``: the planar and 3D
-  :class:`~ancf_fem.model.cable.Cable` bodies with their default measures
+  :class:`~ancf_fem.model.bodies.cable.Cable` bodies with their default measures
   (axial strain |r'| - 1, curvature r' x r'' / |r'|^2);
 * ``ElementBeamANCF3243`` and ``ElementBeamANCF3333``: the :class:`~ancf_fem.Beam`
   of the default model (ECM, nodal transverse strains, Timoshenko shear
@@ -65,8 +65,8 @@ from ... import (Beam, Material, PlanarBeam, RectangularSection, straight_beam,
                   straight_planar_beam)
 from ...elastica import elastica_tip_load
 from ...elements import ElementBeamANCF3333, cable_coordinates
-from ...model.cable import Cable
-from ...model.constraints import free_coordinates
+from ...model.bodies.cable import Cable
+from ...model.system.supports import free_coordinates
 from ...solvers.static import ConvergenceError, solve_static
 from ..provenance import blas_threads, package_version
 from .exudyn_peer import (PEER_ELEMENT, PEER_VARIANTS, STATIC_SETTINGS, build_cantilever,

@@ -11,7 +11,7 @@ before the run, and is released at rest from the horizontal under gravity
 along -y. With the pin as datum the total energy is E(0) = 0.
 
 The same pendulum with the planar cable (``element="2222"``): a
-:class:`~ancf_fem.model.cable.Cable` of ElementCableANCF2222 elements (the
+:class:`~ancf_fem.model.bodies.cable.Cable` of ElementCableANCF2222 elements (the
 same length, section and material, EA and EI = E I3 as given; engineering
 axial strain, elastica curvature) in the x-y plane, pinned at node 0 by the
 same eliminated spherical joint (16 elements: 68 coordinates, 66 after the
@@ -46,7 +46,7 @@ from skfem import MeshLine1
 
 from ... import Beam, Material, RectangularSection, System, straight_beam
 from ...elements import cable_coordinates
-from ...model.cable import Cable
+from ...model.bodies.cable import Cable
 from ...solvers import EnergyConserving, Scheme, integrate, integrate_explicit
 
 LENGTH = 1.2
@@ -90,7 +90,7 @@ def build(n_elements=N_ELEMENTS, element="3243"):
     """(body, reduced system) of the pendulum with ``n_elements`` elements of ``element``.
 
     ``"3243"``: a :class:`~ancf_fem.Beam` (default model) with its section axis
-    x2 along +y; ``"2222"``: a planar :class:`~ancf_fem.model.cable.Cable`
+    x2 along +y; ``"2222"``: a planar :class:`~ancf_fem.model.bodies.cable.Cable`
     along +x in the x-y plane (default strains: engineering axial strain,
     elastica curvature; EA and EI = E I3 of the same section; the axial
     term on 5 Gauss points, :data:`CABLE_AXIAL_RULE`). Both are pinned at

@@ -6,7 +6,7 @@ into a circular arc of angle phi = 2 pi lambda, radius L / phi: the tip is at
 (L sin(phi)/phi, L (1 - cos(phi))/phi), back at the clamp for lambda = 1.
 Steel-like E = 2.1e11, nu = 0, a square section of side h = L / 200.
 
-The moment is a generalized moment (Shabana (2023), sec. 6.6, ``ancf_fem.model.moments``):
+The moment is a generalized moment (Shabana (2023), sec. 6.6, ``ancf_fem.model.loads.moments``):
 on the cables Q = M x r' / |r'|^2 on the tip tangent, on the 3243 Q = G^T M
 through the spin tensor of the nodal gradients (Shabana (2023), eq. 19). With M normal to the
 plane of bending a moment that follows the section is the same vector, so the
@@ -41,8 +41,8 @@ from skfem import MeshLine1
 
 from ... import Beam, Cable, Material, RectangularSection, straight_beam
 from ...elements import cable_coordinates
-from ...model.constraints import clamp, free_coordinates
-from ...model.moments import nodal_moment, tangent_moment
+from ...model.system.supports import clamp, free_coordinates
+from ...model.loads.moments import nodal_moment, tangent_moment
 from ...solvers.static import solve_static
 
 LENGTH = 1.0

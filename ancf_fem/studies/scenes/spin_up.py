@@ -13,7 +13,7 @@ at constant speed. The benchmark gives no Poisson ratio and no section shape;
 here nu = 0 and a rectangle of height sqrt(12 I / A) = 0.0775 m in the plane
 of rotation (x-y, section axis +y) and width A / height = 5.16e-3 m. The
 default beam model (ECM, nodal transverse strains) lies along +x; the drive
-:meth:`~ancf_fem.model.system.System.prescribed_rotation` clamps node 0 to the
+:meth:`~ancf_fem.model.system.system.System.prescribed_rotation` clamps node 0 to the
 hub and is eliminated (a rheonomic e = T q + g(t)), so the integrator sees no
 multipliers (:func:`build`).
 

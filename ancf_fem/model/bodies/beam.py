@@ -3,14 +3,14 @@
 import numpy as np
 from skfem import ElementVector, MeshLine1
 
-from .. import forms
+from ... import forms
 from .continuum_beam import ContinuumBeam, check_options
-from .rigid_modes import rigid_motion_modes, skew
-from ..elements import ElementBeamANCF3243
-from ..elements.beam_element import ElementBeamANCF
-from .material import Material
-from ..quadrature import ELASTIC_POINTS, axial_gauss, tensor_rule
-from ..validation import instance, positive, real
+from ..system.rigid_modes import rigid_motion_modes, skew
+from ...elements import ElementBeamANCF3243
+from ...elements.beam_element import ElementBeamANCF
+from ..material import Material
+from ...quadrature import ELASTIC_POINTS, axial_gauss, tensor_rule
+from ...validation import instance, positive, real
 
 TORSION = ("auto", "saint-venant", "element")
 _SECTION = ("area", "quadrature", "section_point")
@@ -33,7 +33,7 @@ class Beam(ContinuumBeam):
         element matches the mesh (``geometry_tolerance``). The beam keeps a
         read-only copy.
     section
-        Cross-section, e.g. :class:`~ancf_fem.model.section.RectangularSection`.
+        Cross-section, e.g. :class:`~ancf_fem.model.sections.rectangle.RectangularSection`.
     material
         :class:`~ancf_fem.model.material.Material`.
     elasticity
@@ -48,7 +48,7 @@ class Beam(ContinuumBeam):
         (:class:`~ancf_fem.errors.PoissonLockingWarning`).
     shear_factors
         Timoshenko factors (k2, k3) of the ECM shear terms; default the
-        section's (:meth:`~ancf_fem.model.section.RectangularSection.shear_factors`,
+        section's (:meth:`~ancf_fem.model.sections.rectangle.RectangularSection.shear_factors`,
         Cowper's 10 (1 + nu) / (12 + 11 nu) for a rectangle). Only with
         ``elasticity="ecm"``.
     transverse

@@ -2,7 +2,7 @@
 
 A constraint acts on a few coordinates x = e[indices] of the whole system and
 gives its residuals, Jacobian, the multiplier term of the tangent and the
-time derivatives an integrator needs; the :class:`~ancf_fem.model.system.System`
+time derivatives an integrator needs; the :class:`~ancf_fem.model.system.system.System`
 maps them to the independent coordinates. Quadratic constraints (rigid-body
 orthonormality, squared distances) are written once in
 :class:`QuadraticConstraint`, linear ones kept with multipliers in
@@ -85,7 +85,7 @@ class QuadraticConstraint(NonlinearConstraint):
 
 class LinearRows(NonlinearConstraint):
     """A linear constraint A e = b(t) kept with multipliers: C = A x - b(t) on the coordinates it
-    touches (``linear`` a :class:`~ancf_fem.model.linear_constraints.LinearConstraint`)."""
+    touches (``linear`` a :class:`~ancf_fem.model.system.linear_constraints.LinearConstraint`)."""
 
     def __init__(self, linear):
         A = linear.A.tocsr()

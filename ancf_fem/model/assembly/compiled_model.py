@@ -1,7 +1,7 @@
 """A reduced system as arrays for the compiled time loop, or the reason it cannot be one.
 
 The compiled step loop (:mod:`ancf_fem.kernels.time_loop`) sees a
-:class:`~ancf_fem.model.reduced_system.ReducedSystem` as
+:class:`~ancf_fem.model.system.reduced_system.ReducedSystem` as
 
     R(q) = T^T (f_int(T q + g) - f_ext),    K = T^T (d f_int / d e) T,    M = T^T M_e T,
 
@@ -15,7 +15,7 @@ the same kernels instead:
 * every constraint kept with multipliers is a built-in one: quadratic
   (rigid-body orthonormality, distances) or linear with ``eliminate=False``
   (:mod:`ancf_fem.kernels.constraints`); a user's constraint runs in Python;
-* damping components are Kelvin-Voigt ones (:class:`~ancf_fem.model.damping.KelvinVoigt`,
+* damping components are Kelvin-Voigt ones (:class:`~ancf_fem.model.loads.damping.KelvinVoigt`,
   compiled kernels); R(q, q') then has the damping force in it, and the
   iteration matrix the velocity Jacobian D.
 
@@ -30,26 +30,26 @@ built (:func:`fingerprint` tells when to build it again).
 The iteration matrix [[c_M M + c_K (K + H), C_q^T], [C_q, 0]] of the n
 coordinates and m multipliers lives in one pattern, the union of the patterns
 of M, T^T K T, the constraints' Hessian term H and C_q of
-:class:`~ancf_fem.model.constraint_blocks.ConstraintBlocks`
+:class:`~ancf_fem.model.system.constraint_blocks.ConstraintBlocks`
 (:attr:`CompiledModel.indptr`, ``indices``): the reduced tangent's values
 come from the system's by a constant sparse map
-(:class:`~ancf_fem.model.congruence.Congruence`), written straight into that
+(:class:`~ancf_fem.model.system.congruence.Congruence`), written straight into that
 pattern, and the constraints' values are added at their positions.
 """
 
 import numpy as np
 import scipy.sparse as sp
 
-from ..forms.strain import voigt_pairs
-from ..kernels.system_forces import (CONTINUUM, DAMPED_CABLE, PLANAR_CABLE, SPATIAL_CABLE,
+from ...forms.strain import voigt_pairs
+from ...kernels.system_forces import (CONTINUUM, DAMPED_CABLE, PLANAR_CABLE, SPATIAL_CABLE,
                                      typed_list)
-from .cable_assembly import CableAssembler
-from .constraint_blocks import CompiledConstraints, ConstraintBlocks
-from .continuum_assembly import ContinuumAssembler
-from .damping import KelvinVoigt
-from .congruence import Congruence
-from .nonlinear_constraints import LinearRows, QuadraticConstraint
-from .rigid_body import RigidBody
+from .cable import CableAssembler
+from ..system.constraint_blocks import CompiledConstraints, ConstraintBlocks
+from .continuum import ContinuumAssembler
+from ..loads.damping import KelvinVoigt
+from ..system.congruence import Congruence
+from ..system.nonlinear_constraints import LinearRows, QuadraticConstraint
+from ..bodies.rigid_body import RigidBody
 
 __all__ = ["CompiledModel", "compiled_body", "compiled_model", "fingerprint"]
 
@@ -276,7 +276,7 @@ class CompiledModel:
 
     Built from the bodies' ``families``, the system tangent ``K`` (its fixed
     pattern), ``T``, ``g``, ``f_ext``, the reduced mass matrix ``M`` and the
-    ``constraints`` (:class:`~ancf_fem.model.constraint_blocks.CompiledConstraints`). Attributes: ``n`` independent
+    ``constraints`` (:class:`~ancf_fem.model.system.constraint_blocks.CompiledConstraints`). Attributes: ``n`` independent
     coordinates, ``m`` multipliers; ``indptr``, ``indices`` the iteration
     pattern (n + m, n + m), the union of those of M, T^T K T, the Hessian
     term and C_q with C_q^T; ``mass`` M's values in it; ``labels``

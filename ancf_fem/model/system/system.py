@@ -13,20 +13,20 @@ A body provides ``n_dofs``, ``e0``, ``mass_matrix()``, ``internal_force(e)``,
 for joints ``point_rows(point)`` (and ``direction_rows(point, direction)`` if
 it has gradients); a body with constraints of its own (a rigid body) has
 ``orthonormality(offset)``. Damping components (:meth:`System.add_damping`,
-e.g. :class:`~ancf_fem.model.damping.KelvinVoigt`) act on one body each.
+e.g. :class:`~ancf_fem.model.loads.damping.KelvinVoigt`) act on one body each.
 """
 
 import numpy as np
 import scipy.sparse as sp
 
-from ..validation import (CheckedFunction, direction, flag, float_array, index_array, real, vector,
+from ...validation import (CheckedFunction, direction, flag, float_array, index_array, real, vector,
                           vector3)
-from .constraints import clamp as clamp_dofs
-from .constraints import clamp_position as clamp_position_dofs
+from .supports import clamp as clamp_dofs
+from .supports import clamp_position as clamp_position_dofs
 from .linear_constraints import Constant, LinearConstraint
 from .reduced_system import ReducedSystem
 from .rigid_modes import skew
-from .system_assembly import SystemAssembly
+from ..assembly.system import SystemAssembly
 from .nonlinear_constraints import NonlinearConstraint, QuadraticConstraint
 
 
@@ -59,7 +59,7 @@ class System:
     """Bodies, loads and constraints of a multibody model.
 
     ``gravity`` is the uniform acceleration acting on every body (it can be
-    assigned at any time). A :class:`~ancf_fem.model.reduced_system.ReducedSystem`
+    assigned at any time). A :class:`~ancf_fem.model.system.reduced_system.ReducedSystem`
     follows the loads, gravity, damping and temperatures of its system; the
     bodies and constraints are those of :meth:`reduce`, and a reduced system
     whose system has gained or lost one since refuses to run
@@ -133,7 +133,7 @@ class System:
         return sp.block_diag([body.mass_matrix() for body in self.bodies], format="csr")
 
     def _assembly(self):
-        """The :class:`~ancf_fem.model.system_assembly.SystemAssembly` of the bodies (built once)."""
+        """The :class:`~ancf_fem.model.assembly.system.SystemAssembly` of the bodies (built once)."""
         if self._system_assembly is None:
             self._system_assembly = SystemAssembly(self.bodies, self._offsets)
         return self._system_assembly
@@ -146,7 +146,7 @@ class System:
         """Internal force and tangent of all bodies (block diagonal, a fixed pattern).
 
         Continuum bodies with the same elastic terms are evaluated in one
-        kernel call per term (:mod:`ancf_fem.model.system_assembly`).
+        kernel call per term (:mod:`ancf_fem.model.assembly.system`).
         """
         return self._assembly().internal_force_and_tangent(e)
 
@@ -157,7 +157,7 @@ class System:
     def add_damping(self, damping):
         """Add a damping component of a body of the system, e.g. a ``KelvinVoigt``; returns it.
 
-        A component (:class:`~ancf_fem.model.damping.KelvinVoigt`) has ``body``,
+        A component (:class:`~ancf_fem.model.loads.damping.KelvinVoigt`) has ``body``,
         ``force(e, e')`` and ``forces(e, e') -> (f_d, K_d, C)`` in the body's
         coordinates (f_d the residual term, K_d = d f_d / d e, C = d f_d / d e').
         The reduced system adds f_d to the forces, K_d to their position
@@ -301,12 +301,12 @@ class System:
                               name, eliminate, kind)
 
     def clamp(self, beam, node=None, *, at=None, name=None, eliminate=True):
-        """Fully clamp a beam node (position and gradients), :func:`~ancf_fem.model.constraints.clamp`."""
+        """Fully clamp a beam node (position and gradients), :func:`~ancf_fem.model.system.supports.clamp`."""
         _require_nodes(beam, "clamp")
         return self.fix(beam, clamp_dofs(beam, node, at=at), name, eliminate, kind="clamp")
 
     def clamp_position(self, beam, node=None, *, at=None, name=None, eliminate=True):
-        """Partially clamp a beam node (its position only), :func:`~ancf_fem.model.constraints.clamp_position`."""
+        """Partially clamp a beam node (its position only), :func:`~ancf_fem.model.system.supports.clamp_position`."""
         _require_nodes(beam, "clamp_position")
         return self.fix(beam, clamp_position_dofs(beam, node, at=at), name, eliminate,
                         kind="partial clamp")
@@ -427,7 +427,7 @@ class System:
         return self.add_constraint(constraint)
 
     def add_constraint(self, constraint):
-        """Add a :class:`~ancf_fem.model.nonlinear_constraints.NonlinearConstraint` (global indices)."""
+        """Add a :class:`~ancf_fem.model.system.nonlinear_constraints.NonlinearConstraint` (global indices)."""
         if not isinstance(constraint, NonlinearConstraint):
             raise TypeError(f"constraint: expected a NonlinearConstraint, got "
                             f"{type(constraint).__name__}")

@@ -3,7 +3,7 @@
 The coordinates of ``ElementVector(ElementHex2())`` (or any vector Lagrange
 element) on a 3D mesh are absolute nodal positions, like the position
 coordinates of ANCF elements; the elastic forms of :mod:`ancf_fem.forms` and
-the compiled continuum kernels (:mod:`ancf_fem.model.continuum_assembly`)
+the compiled continuum kernels (:mod:`ancf_fem.model.assembly.continuum`)
 assemble on it unchanged (the kernels from the scalar element alone).
 """
 
@@ -15,14 +15,14 @@ from skfem import Basis, ElementHex2, ElementVector, MeshHex
 from skfem.assembly import Dofs
 from skfem.quadrature import get_quadrature
 
-from .. import forms
-from ..mapping import nodal_vectors
-from ..validation import instance, positive_int, vector3
-from .assembly import assemble_elastic_forms
-from .chunked_assembly import assemble_in_chunks, uniform_load, vector_matrix
-from .continuum_assembly import ContinuumAssembler
-from .material import Material
-from .thermal import temperature_at
+from ... import forms
+from ...mapping import nodal_vectors
+from ...validation import instance, positive_int, vector3
+from ..assembly.reference import assemble_elastic_forms
+from ..assembly.chunked import assemble_in_chunks, uniform_load, vector_matrix
+from ..assembly.continuum import ContinuumAssembler
+from ..material import Material
+from ..loads.thermal import temperature_at
 
 
 #: The laws of a solid by name.
@@ -115,7 +115,7 @@ class SolidBody:
     def set_temperature_change(self, change):
         """Heat the solid by dT: the law takes E - alpha_T dT I (:func:`ancf_fem.forms.mechanical_strain`).
 
-        ``change`` as in :func:`~ancf_fem.model.thermal.temperature_at`; the
+        ``change`` as in :func:`~ancf_fem.model.loads.thermal.temperature_at`; the
         field theta = alpha_T dT at the quadrature points is ``thermal_strain``
         (the keyword of the forms).
         """
@@ -155,7 +155,7 @@ class SolidBody:
         """[(law, vector basis, fixed keywords: the thermal strain)]: the stock form assembly.
 
         The reference of the compiled kernels
-        (:func:`~ancf_fem.model.assembly.assemble_elastic_forms`); builds
+        (:func:`~ancf_fem.model.assembly.reference.assemble_elastic_forms`); builds
         :attr:`basis` on first use.
         """
         keywords = {} if self.thermal_strain is None else {"thermal_strain": self.thermal_strain}
@@ -178,11 +178,11 @@ class SolidBody:
         return self.assembler.internal_force_and_tangent(np.asarray(e, dtype=float))
 
     def compiled_static_model(self, e, free):
-        """(:class:`~ancf_fem.model.compiled_model.CompiledModel`, "") of
+        """(:class:`~ancf_fem.model.assembly.compiled_model.CompiledModel`, "") of
         :meth:`internal_force_and_tangent` on the ``free`` coordinates, the others held at ``e``,
         or (None, the reason it cannot be compiled): for the compiled static Newton
         (:mod:`ancf_fem.solvers.compiled_static`)."""
-        from .compiled_model import compiled_body
+        from ..assembly.compiled_model import compiled_body
         return compiled_body(self, e, free)
 
     def discrete_gradient_force_and_tangent(self, previous, e):

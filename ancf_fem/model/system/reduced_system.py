@@ -4,7 +4,7 @@
     C(e(q, t), t) = 0
 
 with C_q = C_e T, e' = T q' + g'(t) and the damping force f_d of the
-system's damping components (:meth:`~ancf_fem.model.system.System.add_damping`),
+system's damping components (:meth:`~ancf_fem.model.system.system.System.add_damping`),
 whose velocity Jacobian gives D = T^T (d f_d / d e') T. This is the
 :class:`~ancf_fem.solvers.problem.DynamicProblem` that the integrators see,
 and it gives the static solver its callbacks. Constraint rows that the
@@ -19,8 +19,8 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.linalg import qr
 
-from ..validation import number_in
-from .compiled_model import compiled_model, fingerprint
+from ...validation import number_in
+from ..assembly.compiled_model import compiled_model, fingerprint
 from .congruence import Congruence
 from .constraint_blocks import ConstraintBlocks
 from .linear_constraints import RANK_TOL, LinearConstraint, eliminate
@@ -31,7 +31,7 @@ CONSISTENCY_TOL = 1e-10
 
 
 class ReducedSystem:
-    """A :class:`~ancf_fem.model.system.System` after eliminating its linear constraints at ``t0``.
+    """A :class:`~ancf_fem.model.system.system.System` after eliminating its linear constraints at ``t0``.
 
     Attributes: ``T`` (N, n) and ``elimination`` (the map), ``n_coordinates``
     (n independent coordinates), ``n_constraints`` (rows kept with
@@ -285,7 +285,7 @@ class ReducedSystem:
     def compiled_model(self):
         """(arrays for the compiled step loop, "") or (None, why there are none).
 
-        See :mod:`ancf_fem.model.compiled_model`; kept between calls while
+        See :mod:`ancf_fem.model.assembly.compiled_model`; kept between calls while
         the bodies' thermal strains and the system's loads stay those it was
         built with, built again otherwise.
         """

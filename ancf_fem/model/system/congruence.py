@@ -1,6 +1,6 @@
 """T^T A T of sparse matrices with a fixed pattern as a precomputed linear map of A's values.
 
-The reduced system (:mod:`ancf_fem.model.reduced_system`) eliminates its
+The reduced system (:mod:`ancf_fem.model.system.reduced_system`) eliminates its
 linear constraints by e = T q + g, so every tangent it hands to a solver is
 T^T K T; with the fixed patterns of the compiled kernels this is one sparse
 matrix-vector product per call instead of two sparse matrix products.

@@ -13,18 +13,18 @@ damping Jacobians are CSR with the fixed pattern of the elements
 of every element whatever its value.
 
 The kernels reproduce the stock assembly of the forms
-(:class:`~ancf_fem.model.assembly.FormAssembler`, ``Cable.form_assembler``)
+(:class:`~ancf_fem.model.assembly.reference.FormAssembler`, ``Cable.form_assembler``)
 to round-off (tests/test_kernels_cable.py); benchmarks/bench_cable_assembly.py
 times both.
 """
 
 import numpy as np
 
-from ..errors import InadmissibleStateError
-from ..forms.cable import CURVATURES, STRAIGHT_TOLERANCE
-from ..kernels import cable as kernels
-from ..kernels.pattern import Pattern
-from .assembly import refuse_discrete_gradient
+from ...errors import InadmissibleStateError
+from ...forms.cable import CURVATURES, STRAIGHT_TOLERANCE
+from ...kernels import cable as kernels
+from ...kernels.pattern import Pattern
+from .reference import refuse_discrete_gradient
 
 #: Whether each axial measure of :data:`ancf_fem.forms.cable.AXIAL_STRAINS` is the Green strain
 #: (the ``green`` flag of the kernels; the other is the engineering strain).
@@ -69,9 +69,9 @@ class CableAssembler:
     no_discrete_gradient
         Why the cable has no discrete gradient, for the error of
         :meth:`discrete_gradient_force_and_tangent` (as for
-        :class:`~ancf_fem.model.assembly.FormAssembler`).
+        :class:`~ancf_fem.model.assembly.reference.FormAssembler`).
 
-    Same interface as :class:`~ancf_fem.model.assembly.FormAssembler`; the
+    Same interface as :class:`~ancf_fem.model.assembly.reference.FormAssembler`; the
     tangent is CSR with the fixed :attr:`pattern`. A state with r' = 0 (or
     NaN) at a point raises :class:`~ancf_fem.errors.InadmissibleStateError`
     (the forms give NaN there).
@@ -206,7 +206,7 @@ class CableAssembler:
         planar cable's eps and kappa do not change under rigid motions, so
         neither do they damp them; a 3D cable is refused (ValueError: its
         curvature vector turns with them, as for
-        :class:`~ancf_fem.model.damping.KelvinVoigt`).
+        :class:`~ancf_fem.model.loads.damping.KelvinVoigt`).
         """
         return self._damping(e, edot, alpha, False)[0]
 

@@ -32,11 +32,11 @@ the plane and Q = M (-r'_2, r'_1) / |r'|^2, the gradient of -M theta).
 import numpy as np
 import scipy.sparse as sp
 
-from ..validation import index_array, positive_int, vector3
-from .beam import Beam
-from .cable import Cable
-from .constraints import node_index
-from .rigid_modes import skew
+from ...validation import index_array, positive_int, vector3
+from ..bodies.beam import Beam
+from ..bodies.cable import Cable
+from ..system.supports import node_index
+from ..system.rigid_modes import skew
 
 #: Moment vectors: fixed in space, or carried by the section.
 MOMENT_KINDS = ("dead", "follower")

@@ -11,9 +11,9 @@ a_i . a_j = delta_ij, kept with Lagrange multipliers.
 import numpy as np
 from scipy.sparse import csr_matrix
 
-from ..validation import float_array, positive, positive_int, vector, vector3
-from .nonlinear_constraints import QuadraticConstraint
-from .rigid_modes import rigid_motion_modes
+from ...validation import float_array, positive, positive_int, vector, vector3
+from ..system.nonlinear_constraints import QuadraticConstraint
+from ..system.rigid_modes import rigid_motion_modes
 
 #: Order of the orthonormality constraints a_i . a_j - delta_ij = 0 (0-based i, j).
 PAIRS = ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))
@@ -186,7 +186,7 @@ class RigidBody:
         """The six constraints a_i . a_j - delta_ij = 0 in the order of :data:`PAIRS`.
 
         (1,1), (2,2), (3,3), (1,2), (1,3), (2,3), as a
-        :class:`~ancf_fem.model.nonlinear_constraints.QuadraticConstraint` on the
+        :class:`~ancf_fem.model.system.nonlinear_constraints.QuadraticConstraint` on the
         global coordinates ``offset + arange(12)``: a_i . a_j = x^T H_k x / 2 with
         H_k = P_i^T P_j + P_j^T P_i, P_i the 3 x 12 selection of a_i.
         """

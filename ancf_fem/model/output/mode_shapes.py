@@ -3,11 +3,11 @@
 A :class:`~ancf_fem.solvers.modal.ModalResult` of
 :func:`~ancf_fem.solvers.modal.modal_analysis` holds M-orthonormal modes phi
 in the independent coordinates q of a
-:class:`~ancf_fem.model.reduced_system.ReducedSystem`; the map e = T q + g(t)
+:class:`~ancf_fem.model.system.reduced_system.ReducedSystem`; the map e = T q + g(t)
 takes them to the absolute coordinates of every body,
 de = e(q + a phi, t) - e(q, t) = a T phi, zero on the eliminated (clamped,
 jointed) coordinates. :func:`write_modes` draws each mode on top of the state
-with the drawings of :mod:`ancf_fem.model.io`. This lives in the model layer
+with the drawings of :mod:`ancf_fem.model.output.vtu`. This lives in the model layer
 because the solvers see no bodies (DESIGN.md, layers).
 """
 
@@ -16,8 +16,8 @@ from pathlib import Path
 import meshio
 import numpy as np
 
-from ..validation import number_in, positive_int, real
-from .io import DRAWABLE, deformed_mesh, volume_mesh
+from ...validation import number_in, positive_int, real
+from .vtu import DRAWABLE, deformed_mesh, volume_mesh
 
 __all__ = ["mode_coordinates", "write_modes"]
 
@@ -25,7 +25,7 @@ __all__ = ["mode_coordinates", "write_modes"]
 def mode_coordinates(reduced, result, index, amplitude=1.0):
     """Full coordinates of mode ``index`` at ``amplitude``: de = e(q + a phi, t) - e(q, t).
 
-    ``reduced`` is the :class:`~ancf_fem.model.reduced_system.ReducedSystem`
+    ``reduced`` is the :class:`~ancf_fem.model.system.reduced_system.ReducedSystem`
     that ``result`` was computed on; de has the system's n_coordinates (its
     body blocks by ``reduced.system.block(body)``). With the linear map
     e = T q + g(t) it is a T phi to round-off, zero on every eliminated coordinate.
@@ -47,7 +47,7 @@ def write_modes(reduced, result, folder, modes=None, fraction=0.1, name="mode",
     points at the state). The drawings of beams and solids are linear in e,
     so that holds exactly; a cable draws its section on the unit tangent,
     and there it holds to first order in ``fraction``. Bodies that
-    :func:`~ancf_fem.model.io.write_vtu` cannot draw (rigid bodies) are
+    :func:`~ancf_fem.model.output.vtu.write_vtu` cannot draw (rigid bodies) are
     skipped. Point data: ``displacement`` (from the reference e0, as
     ``write_vtu``) and ``mode`` (from the state e(q, t)).
 

@@ -2,15 +2,15 @@
 
 A fully parameterized beam carries the position and the gradients of the
 section field at its nodes, so its strain is the continuum Green-Lagrange
-strain of F = J J0^-1 (Shabana (2023), sec. 6.4), d x d with d = 3 (:class:`~ancf_fem.model.beam.Beam`)
-or d = 2 in plane stress (:class:`~ancf_fem.model.planar_beam.PlanarBeam`).
+strain of F = J J0^-1 (Shabana (2023), sec. 6.4), d x d with d = 3 (:class:`~ancf_fem.model.bodies.beam.Beam`)
+or d = 2 in plane stress (:class:`~ancf_fem.model.bodies.planar_beam.PlanarBeam`).
 This base builds the elastic terms, each a law on its own rule (its
 ``rules``), from the options every such beam offers: plain St.
 Venant-Kirchhoff on the full rule (``"svk"``), the locking-relieved split
 (``"ecm"``, the element's law given by the subclass) or the Neo-Hookean law
 on the full rule (``"neo-hookean"``: no locking remedy, a warning for nu > 0), the transverse strains
 on the full rule or at the element's nodes (``"nodal"``); then their
-compiled assembler (:class:`~ancf_fem.model.continuum_assembly.ContinuumAssembler`,
+compiled assembler (:class:`~ancf_fem.model.assembly.continuum.ContinuumAssembler`,
 from the scalar element alone), the checks of the reference
 geometry and of the rule, the stock form assembly (on vector bases built when
 first used) and the positions at local points.
@@ -22,19 +22,19 @@ import warnings
 import numpy as np
 import scipy.sparse as sp
 
-from .. import forms
-from ..errors import PoissonLockingWarning
-from ..forms.materials import TRANSVERSE, TRANSVERSE_PLANAR
-from ..mapping import MappingANCF, nodal_vectors
-from ..quadrature import (axial_gauss, beam_quadrature, centreline_quadrature, mass_quadrature,
+from ... import forms
+from ...errors import PoissonLockingWarning
+from ...forms.materials import TRANSVERSE, TRANSVERSE_PLANAR
+from ...mapping import MappingANCF, nodal_vectors
+from ...quadrature import (axial_gauss, beam_quadrature, centreline_quadrature, mass_quadrature,
                           nodal_quadrature, tensor_rule)
-from ..stability import inertia
-from ..validation import positive
+from ...stability import inertia
+from ...validation import positive
 from .ancf_body import ANCFBody
-from .assembly import assemble_elastic_forms
-from .continuum_assembly import ContinuumAssembler
-from .constraints import node_index
-from .thermal import temperature_at
+from ..assembly.reference import assemble_elastic_forms
+from ..assembly.continuum import ContinuumAssembler
+from ..system.supports import node_index
+from ..loads.thermal import temperature_at
 
 ELASTICITY = ("svk", "ecm", "neo-hookean")
 TRANSVERSE_RULES = ("gauss", "nodal")
@@ -84,7 +84,7 @@ class ContinuumBeam(ANCFBody):
         ``transverse="nodal"`` the transverse rows of the full-section law
         (E22, E33, 2 E23 in 3D; E22 in the plane) move to the element's nodal
         rule. A rule that leaves zero-energy modes is refused. The assembler
-        (:class:`~ancf_fem.model.continuum_assembly.ContinuumAssembler`, the
+        (:class:`~ancf_fem.model.assembly.continuum.ContinuumAssembler`, the
         compiled kernels) works from the scalar element alone; the vector
         bases of :attr:`basis` and :attr:`terms` are built when first used.
         """
@@ -153,7 +153,7 @@ class ContinuumBeam(ANCFBody):
         """Heat the body by dT from the reference state: the thermal strain alpha_T dT of every term.
 
         ``change``: a number, one value per element, or a function dT(X) of the
-        reference position (:func:`~ancf_fem.model.thermal.temperature_at`);
+        reference position (:func:`~ancf_fem.model.loads.thermal.temperature_at`);
         alpha_T is ``material.thermal_expansion``. The laws then take the
         mechanical strain E - alpha_T dT I (a Green-Lagrange eigenstrain: a free
         body stretches by sqrt(1 + 2 alpha_T dT)). The change holds until set
@@ -236,7 +236,7 @@ class ContinuumBeam(ANCFBody):
         """(law, vector basis, fixed keywords: frame and thermal strain) of each elastic term.
 
         The stock form assembly of the terms
-        (:func:`~ancf_fem.model.assembly.assemble_elastic_forms`), the
+        (:func:`~ancf_fem.model.assembly.reference.assemble_elastic_forms`), the
         reference of the compiled kernels; the bases are built on first use.
         """
         return [(law, basis, {"frame": frame,

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from ..validation import integer, real
+from ...validation import integer, real
 
 POSITION = ["u^1", "u^2", "u^3"]
 

@@ -27,14 +27,14 @@ section strains are not part of the model).
 import numpy as np
 from skfem import CellBasis
 
-from ..errors import InadmissibleStateError
-from ..forms.cable import axial_strain, curvature
-from ..validation import vector, vector3
-from ..forms.elasticity import mechanical_strain
-from .cable import Cable
-from .continuum_beam import ContinuumBeam
-from .solid import SolidBody
-from .thermal import temperature_at
+from ...errors import InadmissibleStateError
+from ...forms.cable import axial_strain, curvature
+from ...validation import vector, vector3
+from ...forms.elasticity import mechanical_strain
+from ..bodies.cable import Cable
+from ..bodies.continuum_beam import ContinuumBeam
+from ..bodies.solid import SolidBody
+from ..loads.thermal import temperature_at
 
 
 def von_mises(sigma):

@@ -2,13 +2,13 @@
 
 from skfem import ElementVector, MeshLine1
 
-from .. import forms
-from ..elements import ElementBeamANCF2232
-from ..quadrature import ELASTIC_POINTS
-from ..validation import instance, positive
+from ... import forms
+from ...elements import ElementBeamANCF2232
+from ...quadrature import ELASTIC_POINTS
+from ...validation import instance, positive
 from .continuum_beam import ContinuumBeam, check_options
-from .material import Material
-from .section import PlanarSection, RectangularSection
+from ..material import Material
+from ..sections.rectangle import PlanarSection, RectangularSection
 
 
 class PlanarBeam(ContinuumBeam):
@@ -32,10 +32,10 @@ class PlanarBeam(ContinuumBeam):
         whose arc length in each element matches the mesh
         (``geometry_tolerance``). The beam keeps a read-only copy.
     section
-        :class:`~ancf_fem.model.section.RectangularSection` with the
+        :class:`~ancf_fem.model.sections.rectangle.RectangularSection` with the
         ``height`` h in the plane and the ``width`` b (the thickness), as for
-        a 3243 :class:`~ancf_fem.model.beam.Beam` whose section axis x2 lies in
-        the plane; kept as its :class:`~ancf_fem.model.section.PlanarSection`.
+        a 3243 :class:`~ancf_fem.model.bodies.beam.Beam` whose section axis x2 lies in
+        the plane; kept as its :class:`~ancf_fem.model.sections.rectangle.PlanarSection`.
     material
         :class:`~ancf_fem.model.material.Material`.
     elasticity
@@ -71,7 +71,7 @@ class PlanarBeam(ContinuumBeam):
 
     Loads and points: ``point_force(s, force, x2)``, ``position(e, s, x2)``
     with 2-component forces, ``gravity(g)`` with g in the x-y plane (3
-    components, g_z = 0, as a :class:`~ancf_fem.model.system.System` passes
+    components, g_z = 0, as a :class:`~ancf_fem.model.system.system.System` passes
     it). The compiled kernels (:meth:`internal_force_and_tangent`) reproduce the
     form assembly (:meth:`assemble_forms`).
     """

@@ -18,11 +18,11 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from ..errors import InadmissibleStateError
-from ..forms.materials import LinearElasticLaw, NeoHookean, lame_parameters
-from ..kernels import continuum, geometry
-from ..kernels.laws import LINEAR, NEO_HOOKEAN, NEO_HOOKEAN_PLANE_STRESS
-from ..kernels.pattern import Pattern
+from ...errors import InadmissibleStateError
+from ...forms.materials import LinearElasticLaw, NeoHookean, lame_parameters
+from ...kernels import continuum, geometry
+from ...kernels.laws import LINEAR, NEO_HOOKEAN, NEO_HOOKEAN_PLANE_STRESS
+from ...kernels.pattern import Pattern
 
 #: An empty thermal-strain table: the kernels' "no thermal strain".
 _NO_THERMAL = np.zeros((0, 0))

@@ -20,8 +20,8 @@ from xml.sax.saxutils import quoteattr
 
 import meshio
 
-from ..validation import flag, positive_int
-from .io import DRAWABLE, deformed_mesh
+from ...validation import flag, positive_int
+from .vtu import DRAWABLE, deformed_mesh
 
 HEAD = '<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1">\n  <Collection>\n'
 TAIL = "  </Collection>\n</VTKFile>\n"
@@ -32,9 +32,9 @@ _WRITERS = weakref.WeakValueDictionary()
 class SeriesWriter:
     """Callback ``writer(t, q, v)`` that writes the state of a reduced system into ``folder``.
 
-    ``reduced`` is a :class:`~ancf_fem.model.reduced_system.ReducedSystem`;
-    every body of :data:`~ancf_fem.model.io.DRAWABLE` is written as
-    :func:`~ancf_fem.model.io.write_vtu` writes it (beams, planar beams and
+    ``reduced`` is a :class:`~ancf_fem.model.system.reduced_system.ReducedSystem`;
+    every body of :data:`~ancf_fem.model.output.vtu.DRAWABLE` is written as
+    :func:`~ancf_fem.model.output.vtu.write_vtu` writes it (beams, planar beams and
     cables as hexahedra swept over their sections with ``n_subdivisions``
     slices per element, solids as their meshes), with the point data
     ``displacement``; bodies without a drawing (rigid bodies) are skipped.

@@ -1,7 +1,7 @@
 """The internal forces of a system's bodies: one kernel call per family of bodies, one fixed pattern.
 
 Continuum bodies (beams, planar beams, solids) whose elastic terms are the
-same (:meth:`~ancf_fem.model.continuum_assembly.ContinuumAssembler.signature`:
+same (:meth:`~ancf_fem.model.assembly.continuum.ContinuumAssembler.signature`:
 element, laws, rules), such as the links of a chain, are one batch: their
 elements are concatenated once, and each evaluation is one kernel call per
 term for all of them, on the system's coordinates, writing into the system's
@@ -16,8 +16,8 @@ tangent, and every later tangent has exactly that pattern.
 import numpy as np
 import scipy.sparse as sp
 
-from ..kernels import continuum
-from .continuum_assembly import ContinuumAssembler
+from ...kernels import continuum
+from .continuum import ContinuumAssembler
 
 
 class SystemAssembly:

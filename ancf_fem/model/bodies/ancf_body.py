@@ -7,10 +7,10 @@ material, a constant mass matrix and an assembler of its elastic terms. The
 element family supplies its specifics in a subclass: the names of the nodal
 vectors, the quadrature rules, the local point of a body point (the section
 coordinates of a beam), the mass density per parameter volume and the
-assembler: :class:`~ancf_fem.model.cable.Cable` for the cables, and the
-fully parameterized beams of :mod:`ancf_fem.model.continuum_beam`
-(:class:`~ancf_fem.model.beam.Beam` for the 3243 and the 3333,
-:class:`~ancf_fem.model.planar_beam.PlanarBeam` for the planar 2232).
+assembler: :class:`~ancf_fem.model.bodies.cable.Cable` for the cables, and the
+fully parameterized beams of :mod:`ancf_fem.model.bodies.continuum_beam`
+(:class:`~ancf_fem.model.bodies.beam.Beam` for the 3243 and the 3333,
+:class:`~ancf_fem.model.bodies.planar_beam.PlanarBeam` for the planar 2232).
 """
 
 import functools
@@ -20,10 +20,10 @@ import scipy.sparse as sp
 from skfem import CellBasis, asm
 from skfem.assembly import Dofs
 
-from .. import forms
-from ..validation import float_array, real, vector, vector3
-from .chunked_assembly import assemble_in_chunks, uniform_load, unit_field, vector_matrix
-from .constraints import node_index
+from ... import forms
+from ...validation import float_array, real, vector, vector3
+from ..assembly.chunked import assemble_in_chunks, uniform_load, unit_field, vector_matrix
+from ..system.supports import node_index
 
 
 class ANCFBody:
@@ -169,11 +169,11 @@ class ANCFBody:
         return self.assembler.internal_force_and_tangent(self._coordinates(e))
 
     def compiled_static_model(self, e, free):
-        """(:class:`~ancf_fem.model.compiled_model.CompiledModel`, "") of
+        """(:class:`~ancf_fem.model.assembly.compiled_model.CompiledModel`, "") of
         :meth:`internal_force_and_tangent` on the ``free`` coordinates, the others held at ``e``,
         or (None, the reason it cannot be compiled): for the compiled static Newton
         (:mod:`ancf_fem.solvers.compiled_static`)."""
-        from .compiled_model import compiled_body  # imported on first use
+        from ..assembly.compiled_model import compiled_body  # imported on first use
         return compiled_body(self, e, free)
 
     def discrete_gradient_force_and_tangent(self, previous, e):

@@ -11,7 +11,7 @@ a function of the reference position.
 
 import numpy as np
 
-from ..validation import float_array
+from ...validation import float_array
 
 
 def temperature_at(change, basis, name="change"):

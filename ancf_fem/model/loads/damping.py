@@ -7,8 +7,8 @@ elements); a planar cable damps the rates of its axial strain and
 curvature. A rigid velocity field gives dE/dt = 0, so no rigid motion is
 damped, at any deformed state. The force and its position and velocity
 Jacobians come from the compiled kernels through the body's assembler
-(:meth:`~ancf_fem.model.continuum_assembly.ContinuumAssembler.damping_forces`,
-:meth:`~ancf_fem.model.cable_assembly.CableAssembler.damping_forces`), with
+(:meth:`~ancf_fem.model.assembly.continuum.ContinuumAssembler.damping_forces`,
+:meth:`~ancf_fem.model.assembly.cable.CableAssembler.damping_forces`), with
 the fixed CSR pattern of the body's elastic tangent; the stock assembly of
 the forms (:func:`assemble_damping_forms`) is their reference.
 """
@@ -16,12 +16,12 @@ the forms (:func:`assemble_damping_forms`) is their reference.
 import numpy as np
 from skfem import asm
 
-from .. import forms
-from ..forms.damping import damping_coefficient
-from ..forms.strain import voigt_pairs
-from ..validation import float_array
-from .cable import Cable
-from .continuum_assembly import ContinuumAssembler
+from ... import forms
+from ...forms.damping import damping_coefficient
+from ...forms.strain import voigt_pairs
+from ...validation import float_array
+from ..bodies.cable import Cable
+from ..assembly.continuum import ContinuumAssembler
 
 
 class KelvinVoigt:
@@ -30,17 +30,17 @@ class KelvinVoigt:
     Parameters
     ----------
     body
-        A continuum body whose elastic terms all have linear laws: :class:`~ancf_fem.model.beam.Beam`
-        (3243, 3333), :class:`~ancf_fem.model.planar_beam.PlanarBeam` (2232, 2 x 2 F) or
-        :class:`~ancf_fem.model.solid.SolidBody`. Each of its (law, rule) terms, e.g. the full
+        A continuum body whose elastic terms all have linear laws: :class:`~ancf_fem.model.bodies.beam.Beam`
+        (3243, 3333), :class:`~ancf_fem.model.bodies.planar_beam.PlanarBeam` (2232, 2 x 2 F) or
+        :class:`~ancf_fem.model.bodies.solid.SolidBody`. Each of its (law, rule) terms, e.g. the full
         and centre parts of the locking-relieved split and the nodal transverse term, is damped
-        with its own D on its own rule. Or a planar :class:`~ancf_fem.model.cable.Cable`.
+        with its own D on its own rule. Or a planar :class:`~ancf_fem.model.bodies.cable.Cable`.
     alpha
         Damping coefficient (retardation time) in seconds, finite and >= 0. At the
         stress-free reference C = alpha K(e0), stiffness-proportional (Rayleigh) damping: a
         small-amplitude mode of circular frequency omega has the damping ratio alpha omega / 2.
 
-    Add it to a system with :meth:`~ancf_fem.model.system.System.add_damping`; the reduced
+    Add it to a system with :meth:`~ancf_fem.model.system.system.System.add_damping`; the reduced
     system then returns its force, position Jacobian and velocity Jacobian in ``forces``.
     """
 

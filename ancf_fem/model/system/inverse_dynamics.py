@@ -25,7 +25,7 @@ and the round trip holds only to the time discretization error.
 
 import numpy as np
 
-from ..validation import float_array, real
+from ...validation import float_array, real
 
 
 def actuation_forces(reduced, result, name):

@@ -5,7 +5,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.special import zeta
 
-from ..validation import positive, positive_int, real, vector
+from ...validation import positive, positive_int, real, vector
 
 #: Odd n of the Saint-Venant series kept by :attr:`RectangularSection.torsion_constant`:
 #: the first omitted term, 2 exp(-13 pi) / 13^5 ~ 1e-23, is below round-off for every a >= b.
@@ -97,6 +97,16 @@ class RectangularSection:
     def centre(self):
         """One point at the section centre carrying the area: (points (2, 1), weights)."""
         return np.zeros((2, 1)), np.array([self.area])
+
+    def drawing(self):
+        """Cells that cover the section for the VTU writer: (points (2, 4), [("quad", (1, 4))]).
+
+        The corners counter-clockwise in (x2, x3), so that a cell swept along
+        a right-handed frame [t, n2, n3] has positive volume.
+        """
+        half = np.array([[self.height / 2], [self.width / 2]])
+        corners = np.array([[-1.0, 1.0, 1.0, -1.0], [-1.0, -1.0, 1.0, 1.0]]) * half
+        return corners, [("quad", np.array([[0, 1, 2, 3]]))]
 
     def slope_rule(self, axis):
         """Rule that integrates the squared slope of a linear field along x2 (``axis=2``) or x3 (``3``).

@@ -3,7 +3,7 @@
 :class:`FormAssembler` sums ``asm(form, basis)`` over an element's energy
 terms (each on its own basis): the definition that the compiled kernels of
 :mod:`ancf_fem.kernels` are tested against (the cables'
-:attr:`~ancf_fem.model.cable.Cable.form_assembler`). The continuum bodies
+:attr:`~ancf_fem.model.bodies.cable.Cable.form_assembler`). The continuum bodies
 (beams, solids) give their terms as ``form_terms()``, which
 :func:`assemble_elastic_forms` and :func:`elastic_form_energy` assemble.
 """
@@ -11,7 +11,7 @@ terms (each on its own basis): the definition that the compiled kernels of
 from scipy.sparse import csr_matrix
 from skfem import asm
 
-from .. import forms
+from ... import forms
 
 
 def assemble_elastic_forms(terms, e, previous=None):

@@ -4,19 +4,19 @@ Every body with a volume is drawn as cells whose points are material points
 of the body at the state e, with the point data ``displacement`` = x(e) -
 x(e0), the motion of the same material points from the reference state:
 
-- the line bodies, :class:`~ancf_fem.model.beam.Beam` (3243, 3333),
-  :class:`~ancf_fem.model.planar_beam.PlanarBeam` (2232) and
-  :class:`~ancf_fem.model.cable.Cable` (2222, 3223), as hexahedra swept over
+- the line bodies, :class:`~ancf_fem.model.bodies.beam.Beam` (3243, 3333),
+  :class:`~ancf_fem.model.bodies.planar_beam.PlanarBeam` (2232) and
+  :class:`~ancf_fem.model.bodies.cable.Cable` (2222, 3223), as hexahedra swept over
   their rectangular section along the deformed body
   (:func:`beam_volume_mesh`);
-- a :class:`~ancf_fem.model.solid.SolidBody` as its own mesh at the deformed
+- a :class:`~ancf_fem.model.bodies.solid.SolidBody` as its own mesh at the deformed
   nodal positions: VTK's 8-node ``hexahedron`` for ``ElementHex1``, the
   20-node ``hexahedron20`` for the serendipity ``ElementHexS2`` and the
   27-node ``hexahedron27`` for ``ElementHex2`` (meshio writes both
   higher-order types to VTU, and ParaView draws their curved faces, so no
   nodal position is dropped).
 
-Rigid bodies have no drawing. :class:`~ancf_fem.model.output.SeriesWriter`
+Rigid bodies have no drawing. :class:`~ancf_fem.model.output.series.SeriesWriter`
 writes time series of whole systems with :func:`deformed_mesh`.
 """
 
@@ -25,11 +25,11 @@ import numpy as np
 from skfem import CellBasis, ElementHex1, ElementHex2, ElementHexS2
 from skfem.io.meshio import HEX_MAPPING
 
-from ..validation import positive_int, vector
-from .beam import Beam
-from .cable import Cable
-from .planar_beam import PlanarBeam
-from .solid import SolidBody
+from ...validation import positive_int, vector
+from ..bodies.beam import Beam
+from ..bodies.cable import Cable
+from ..bodies.planar_beam import PlanarBeam
+from ..bodies.solid import SolidBody
 
 #: The bodies that :func:`write_vtu` draws (the others, e.g. rigid bodies, have no volume mesh).
 DRAWABLE = (Beam, PlanarBeam, Cable, SolidBody)
@@ -45,9 +45,9 @@ _SOLID_CELLS = {ElementHex1: ("hexahedron", 8), ElementHexS2: ("hexahedron20", 2
 def beam_volume_mesh(body, e, n_subdivisions=4):
     """Hexahedra swept over the rectangular section along a deformed line body.
 
-    ``body`` is a :class:`~ancf_fem.model.beam.Beam`,
-    :class:`~ancf_fem.model.planar_beam.PlanarBeam` or
-    :class:`~ancf_fem.model.cable.Cable` with a section of ``height`` h
+    ``body`` is a :class:`~ancf_fem.model.bodies.beam.Beam`,
+    :class:`~ancf_fem.model.bodies.planar_beam.PlanarBeam` or
+    :class:`~ancf_fem.model.bodies.cable.Cable` with a section of ``height`` h
     (along x2) and ``width`` b (along x3). Each element is cut into
     ``n_subdivisions`` slices at xi_j = j / n_subdivisions; the vertices of
     slice j are the images x(xi_j, x2, x3) of the section corners

@@ -2,16 +2,16 @@
 
 import numpy as np
 
-from .. import forms
-from ..elements import ElementCableANCF2222, ElementCableANCF3223, cable_quadrature
-from ..forms.cable import AXIAL_STRAINS, CURVATURES
-from ..mapping import check_line_mesh
-from ..validation import instance
+from ... import forms
+from ...elements import ElementCableANCF2222, ElementCableANCF3223, cable_quadrature
+from ...forms.cable import AXIAL_STRAINS, CURVATURES
+from ...mapping import check_line_mesh
+from ...validation import instance
 from .ancf_body import ANCFBody
-from .assembly import FormAssembler
-from .cable_assembly import CableAssembler
-from .material import Material
-from .thermal import temperature_at
+from ..assembly.reference import FormAssembler
+from ..assembly.cable import CableAssembler
+from ..material import Material
+from ..loads.thermal import temperature_at
 
 #: Allowed deviation of |r_x| from 1 at the nodes of e0 (x is the arc length).
 TANGENT_TOLERANCE = 1e-6
@@ -35,9 +35,9 @@ class Cable(ANCFBody):
         the x-y plane. The cable keeps a read-only copy.
     section
         Cross-section with ``area`` and ``second_moments`` (I2, I3), e.g.
-        :class:`~ancf_fem.model.section.RectangularSection`: a planar cable
+        :class:`~ancf_fem.model.sections.rectangle.RectangularSection`: a planar cable
         bends in its plane with EI = E I3 (the section height in the plane,
-        as for :class:`~ancf_fem.model.beam.Beam` with the section axis x2 in
+        as for :class:`~ancf_fem.model.bodies.beam.Beam` with the section axis x2 in
         the plane); a 3D cable has one bending stiffness and needs I2 = I3.
     material
         :class:`~ancf_fem.model.material.Material` (nu is not used).
@@ -75,7 +75,7 @@ class Cable(ANCFBody):
     not quadratic in e, so the cable has no exact discrete gradient (the
     energy-conserving scheme refuses it). Force, tangent and energy come
     from the compiled kernels of :mod:`ancf_fem.kernels.cable`
-    (:class:`~ancf_fem.model.cable_assembly.CableAssembler`, whose tables
+    (:class:`~ancf_fem.model.assembly.cable.CableAssembler`, whose tables
     come from the two bases, so they follow the axial rule); they reproduce
     the stock form assembly (:meth:`assemble_forms`, ``form_assembler``) to
     round-off.
@@ -132,7 +132,7 @@ class Cable(ANCFBody):
     def set_temperature_change(self, change):
         """Heat the cable by dT: the axial strain becomes eps - alpha_T dT (see :mod:`ancf_fem.forms.cable`).
 
-        ``change`` as in :func:`~ancf_fem.model.thermal.temperature_at`;
+        ``change`` as in :func:`~ancf_fem.model.loads.thermal.temperature_at`;
         alpha_T is ``material.thermal_expansion``. A free cable stretches by
         1 + alpha_T dT with the engineering strain (the default), by
         sqrt(1 + 2 alpha_T dT) with the Green strain; bending is unchanged (a

@@ -1,0 +1,1 @@
+"""Loads and load-like terms: generalized moments, thermal strain, damping."""

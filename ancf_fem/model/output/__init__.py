@@ -1,0 +1,1 @@
+"""What a run gives back: strains and stresses at points, VTU export, time series, mode shapes."""

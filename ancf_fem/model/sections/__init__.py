@@ -1,0 +1,1 @@
+"""Beam cross-sections: geometry, section properties and transverse quadrature rules."""
