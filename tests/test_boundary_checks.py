@@ -48,9 +48,8 @@ def nan_initial_state():
 
 def static_float_free():
     system, body = beam_system()
-    reduced = system.reduce()
-    assemble, q0, _, f_ext = reduced.static_problem()
-    solve_static(assemble, q0, np.arange(6) + 0.0, f_ext)
+    problem = system.reduce().static_problem()
+    solve_static(problem.assemble, problem.start, np.arange(6) + 0.0, problem.f_ext)
 
 
 def nan_motion():
@@ -131,8 +130,9 @@ def clamped_beam():
 
 def static_with(**options):
     """solve_static of the clamped beam with ``options``."""
-    assemble, q0, free, f_ext = clamped_beam()[1].static_problem()
-    solve_static(assemble, options.pop("e_start", q0), free, f_ext, **options)
+    problem = clamped_beam()[1].static_problem()
+    solve_static(problem.assemble, options.pop("e_start", problem.start), problem.free,
+                 problem.f_ext, **options)
 
 
 def integrate_with(**options):
@@ -198,7 +198,7 @@ BAD_CALLS = [
         c, 0, lambda t: (t, 1.0, 0.0))), TypeError,
      "body: expected a rigid body or a 3D beam .* got a Cable of 2-vectors"),
     ("clamp", joint(lambda s, b, r, c: s.clamp(r, 0)), TypeError,
-     "beam: expected a body with nodes .* for clamp, got a RigidBody"),
+     "body: expected a beam, cable or solid for clamp, got a RigidBody: fix a rigid"),
     ("spherical", joint(lambda s, b, r, c: s.spherical((0.0, 0.0, 0.0), (b, 0))), TypeError,
      r"a: expected a body point \(body, point\), got tuple"),
     ("spherical", joint(lambda s, b, r, c: s.spherical((b, 0), (RigidBody(1.0, np.eye(3)), 0))),

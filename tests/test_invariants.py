@@ -168,9 +168,7 @@ def test_a_rotated_model_has_the_rotated_equilibrium(quaternion):
     answers = []
     for Q in (np.eye(3), R):
         beam, reduced = rotated_cantilever(Q)
-        assemble, q0, free, f_ext = reduced.static_problem()
-        result = solve_static(assemble, q0, free, f_ext)
-        answers.append(reduced.coordinates(result.e, 0.0).reshape(-1, 3))
+        answers.append(solve_static(reduced).e.reshape(-1, 3))
     plain, rotated = answers  # the origin is rotated too: every nodal vector turns by R
     assert np.abs(rotated - plain @ R.T).max() < 1e-9 * np.abs(plain).max()
     tip = plain[-4] - plain[0]

@@ -232,8 +232,7 @@ def prestressed_cantilever(force, n_elements=8):
     section = RectangularSection(0.01, 0.01)
     cable = planar_cable(n_elements, section)
     reduced = system_of(cable, clamped=True, load=cable.point_force(1.0, (force, 0.0)))
-    assemble, q0, free, f_ext = reduced.static_problem()
-    return reduced, solve_static(assemble, q0, free, f_ext)
+    return reduced, solve_static(reduced)
 
 
 def test_axial_prestress_enters_through_the_geometric_stiffness():
@@ -251,7 +250,7 @@ def test_axial_prestress_enters_through_the_geometric_stiffness():
     for a in (-0.999, -0.99, -0.01, 0.01, 1.0):
         reduced, state = prestressed_cantilever(a * P_cr)
         assert state.stability.stable
-        result = modal_analysis(reduced, state.e, 2)
+        result = modal_analysis(reduced, state.q, 2)
         assert result.force_residual < 1e-6 * P_cr and result.n_unstable == 0
         lam[a] = result.eigenvalues
     # Central difference through P = 0 (second order in P); measured 0.927624 against
@@ -266,7 +265,7 @@ def test_axial_prestress_enters_through_the_geometric_stiffness():
     assert (0.999 * P_cr + lam[-0.999][0] / lam_slope) / P_cr == pytest.approx(1.0, abs=5e-5)
     # Beyond the Euler load the straight equilibrium is unstable: lambda_1 < 0, omega_1 < 0.
     reduced, state = prestressed_cantilever(-1.01 * P_cr)
-    result = modal_analysis(reduced, state.e, 2)
+    result = modal_analysis(reduced, state.q, 2)
     assert result.n_unstable == 1 and result.angular_frequencies[0] < 0
     assert result.angular_frequencies[0] == -np.sqrt(-result.eigenvalues[0])
 
@@ -276,9 +275,8 @@ def test_modes_map_to_body_coordinates_and_export_to_vtu(tmp_path):
     body = beam(4, section)
     P = 3 * STEEL.E * section.second_moments[1] * 0.1  # tip deflection 0.1 L (linear estimate)
     reduced = system_of(body, clamped=True, load=body.point_force(1.0, (0.0, -P, 0.0)))
-    assemble, q0, free, f_ext = reduced.static_problem()
-    state = solve_static(assemble, q0, free, f_ext)
-    result = modal_analysis(reduced, state.e, 3)
+    state = solve_static(reduced)
+    result = modal_analysis(reduced, state.q, 3)
     de = mode_coordinates(reduced, result, 0)
     np.testing.assert_allclose(de, reduced.T @ result.mode_shapes[:, 0], atol=1e-12)
     assert np.all(de[:12] == 0.0)  # the clamp
@@ -286,7 +284,7 @@ def test_modes_map_to_body_coordinates_and_export_to_vtu(tmp_path):
     assert [(i, k, path.name) for i, _, k, path in written] == [
         (0, 0, "mode_000_body0.vtu"), (2, 0, "mode_002_body0.vtu")]
     assert written[1][1] == result.frequencies[2]
-    e = reduced.coordinates(state.e, 0.0)
+    e = state.e
     write_vtu(body, e, tmp_path / "state.vtu")
     static = meshio.read(tmp_path / "state.vtu").point_data["displacement"]
     corner = (1.0, (section.height / 2, section.width / 2))  # a tip corner of the section

@@ -163,7 +163,7 @@ def test_point_matrix_position_and_point_force(body, rng):
     assert np.array_equal(body.position(e), r)
     # Virtual work: F . delta r_P with delta r_P = delta r + delta A u.
     delta_r_P = de[:3] + de[3:].reshape(3, 3).T @ u
-    assert body.point_force(force, u) @ de == pytest.approx(force @ delta_r_P, rel=TOL)
+    assert body.point_force(u, force) @ de == pytest.approx(force @ delta_r_P, rel=TOL)
 
 
 def test_gravity(body):

@@ -103,10 +103,9 @@ def test_l_frame_rigid_connection_carries_the_moment():
     system.add_load(np.r_[np.zeros(column.n_dofs), arm.point_force(1.0, (0.0, -P, 0.0))])
     reduced = system.reduce()
     assert reduced.report["kinds"]["rigid connection"] == {"eliminated": 12, "multipliers": 0}
-    assemble, q0, free, f_ext = reduced.static_problem()
-    result = solve_static(assemble, q0, free, f_ext)
-    e = reduced.coordinates(result.e, 0.0)
-    tip = arm.position(e[column.n_dofs:], 1.0)
+    result = solve_static(reduced)
+    e = result.e
+    tip = result.body(arm).position(1.0)
     exact = P / (3 * EI) + P / EI
     assert -(tip[1] - 1.0) == pytest.approx(exact, rel=2e-3)
     # The corner's gradients follow the gradient transformation J_a J0_a^-1 = J_b J0_b^-1.
@@ -125,11 +124,12 @@ def test_static_solver_on_a_system_equals_the_beam_solve():
     system.clamp(b, 0)
     system.add_load(load)
     reduced = system.reduce()
-    result = solve_static(*reduced.static_problem())
-    np.testing.assert_allclose(reduced.coordinates(result.e, 0.0), direct.e, atol=1e-12)
+    result = solve_static(reduced)
+    np.testing.assert_allclose(result.e, direct.e, atol=1e-12)
+    np.testing.assert_allclose(result.e, reduced.coordinates(result.q, 0.0), atol=0)
     # The eliminated clamp carries the load: A^T lambda = f_ext - f_int, whose position
     # part at the root sums the applied force (the internal forces are self-equilibrated).
-    reaction = reduced.reactions(result.e, np.zeros(reduced.n_coordinates), np.zeros(0), 0.0)
+    reaction = reduced.reactions(result.q, np.zeros(reduced.n_coordinates), np.zeros(0), 0.0)
     np.testing.assert_allclose(reaction["clamp 0"][:3], [0.0, -3 * EI, 0.0], atol=1e-8 * 3 * EI)
 
 

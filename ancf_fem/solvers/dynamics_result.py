@@ -68,6 +68,8 @@ class DynamicsResult:
         the start: ``force`` F, ``length`` L and ``constraint`` G (see
         :func:`ancf_fem.solvers.implicit.integrate`, Notes); so the dynamic
         residual of every accepted step is at most max(tol F, round-off).
+    problem : DynamicProblem
+        The problem that was integrated (for :meth:`body`).
     loop : str
         Where the implicit steps ran: ``"compiled"`` (the compiled step loop,
         :mod:`ancf_fem.solvers.compiled_loop`) or ``"python"``; the explicit
@@ -93,6 +95,22 @@ class DynamicsResult:
     seconds: float
     scales: dict[str, float] = field(default_factory=dict)
     loop: str = "python"
+    problem: object = field(default=None, repr=False, compare=False)
+
+    @property
+    def y(self) -> np.ndarray:
+        """The states as ``solve_ivp`` gives them: [q; v] stacked, shape (2 n_coordinates, n_stored)."""
+        return np.hstack([self.q, self.v]).T
+
+    def body(self, body):
+        """What the run says of ``body``: ``problem.body_result(body, self)``, for a problem that
+        knows its bodies (a reduced system:
+        :class:`~ancf_fem.model.output.body_result.BodyResult`, positions, velocities,
+        strains, stresses and energies at its points over the stored times)."""
+        if not callable(getattr(self.problem, "body_result", None)):
+            raise TypeError(f"body: expected a result of a problem with bodies (a reduced "
+                            f"system), got one of a {type(self.problem).__name__}")
+        return self.problem.body_result(body, self)
 
 
 @dataclass(frozen=True)

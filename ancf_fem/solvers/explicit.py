@@ -237,7 +237,8 @@ class _Recorder:
         return DynamicsResult(**arrays, multipliers=np.zeros((stored, 0)),
                               energies={k: np.array(v) for k, v in self.energies.items()},
                               constraint_residual=np.zeros(stored),
-                              velocity_residual=np.zeros(stored), **outcome)
+                              velocity_residual=np.zeros(stored), problem=self.problem,
+                              **outcome)
 
 
 def _check_problem(problem) -> int:

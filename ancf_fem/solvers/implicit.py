@@ -196,7 +196,7 @@ class _Recorder:
     def result(self, **outcome) -> DynamicsResult:
         arrays = {name: np.array(rows) for name, rows in self.rows.items()}  # one row per state
         return DynamicsResult(**arrays, energies={k: np.array(v) for k, v in self.energies.items()},
-                              **outcome)
+                              problem=self.calls.problem, **outcome)
 
 
 @with_blas_thread_policy

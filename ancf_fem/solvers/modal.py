@@ -175,9 +175,9 @@ def modal_analysis(problem, q, n_modes, t=0.0, *, shift=None, method="auto", zer
         their tangent space at ``q`` (:func:`_on_constraints`): the dense
         method then runs on that space.
     q : array_like, shape (n_coordinates,)
-        The state, e.g. ``problem.q0`` (the reference state) or the ``e`` of
-        a :func:`~ancf_fem.solvers.static.solve_static` result on
-        ``problem.static_problem()``.
+        The state, e.g. ``problem.q0`` (the reference state) or the ``q`` of
+        a :func:`~ancf_fem.solvers.static.solve_static` result of the
+        reduced system.
     n_modes : int
         How many modes, 1 <= n_modes <= n_coordinates (the sparse method needs
         n_modes < n_coordinates).

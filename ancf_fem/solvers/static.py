@@ -13,7 +13,7 @@ adapts to the Newton iteration counts (see :func:`solve_static`, Notes).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 from typing import Callable
 
 import numpy as np
@@ -88,6 +88,18 @@ class StaticResult:
     stability: Inertia | None = None
     seconds: dict[str, float] | None = None
     loop: str = "python"
+    q: np.ndarray | None = None
+    body_result: Callable | None = field(default=None, repr=False, compare=False)
+
+    def body(self, body):
+        """What the result says of ``body``: a :class:`~ancf_fem.model.output.body_result.BodyResult`
+        (positions, strains, stresses, energies at its points), for a result of
+        ``solve_static(model, ...)``."""
+        if self.body_result is None:
+            raise TypeError("body: a result of solve_static(assemble, ...) does not know its "
+                            "bodies; solve the model itself (solve_static(beam, free=..., "
+                            "f_ext=...) or solve_static(system))")
+        return self.body_result(body, self.e)
 
 
 @dataclass
@@ -281,8 +293,9 @@ def _growth(iterations: int, desired_iterations: int, max_growth: float) -> floa
 
 
 @with_blas_thread_policy
-def solve_static(assemble: Assemble, e_start, free, f_ext, *,
-                 state_load: Assemble | None = None, initial_step: float = 1.0, min_step: float = 1e-4,
+def solve_static(assemble: Assemble, e_start=None, free=None, f_ext=None, *,
+                 state_load: Assemble | None = None, t: float | None = None,
+                 initial_step: float = 1.0, min_step: float = 1e-4,
                  max_step: float = 1.0, max_iterations: int = 25,
                  residual_tol: float = 1e-8, increment_tol: float = 1e-10,
                  desired_iterations: int | None = None, max_growth: float = 2.0,
@@ -292,18 +305,40 @@ def solve_static(assemble: Assemble, e_start, free, f_ext, *,
                  loop: str = "auto") -> StaticResult:
     """Solve ``f_int(e) = lam * f_ext`` on the free DOFs for ``lam`` from 0 to 1.
 
+    The one entry point of statics, for a body, a system and any function:
+
+    - ``solve_static(beam, free=free_coordinates(beam, clamp(beam, 0)), f_ext=f)``:
+      a body (beam, cable, planar beam, solid) on its own coordinates;
+    - ``solve_static(system)`` (or a reduced system): the independent
+      coordinates of its reduced system, with its constraints eliminated and
+      its gravity and loads at ``t``; constraints kept with multipliers are
+      refused (ValueError);
+    - ``solve_static(assemble, e_start, free, f_ext)``: any function.
+
+    A model gives its problem through ``model.static_problem(e_start, free,
+    f_ext, state_load, t)``
+    (:mod:`ancf_fem.model.system.static_problem`); the solve is the same and
+    the result's ``e`` holds the model's absolute coordinates, ``q`` those
+    that were solved for, and ``result.body(beam)`` the body's view.
+
     Parameters
     ----------
-    assemble : callable
+    assemble : callable or model
         ``assemble(e) -> (f_int, K)`` with ``f_int`` of shape (N,) and
         ``K = d f_int / d e`` a scipy sparse (N, N) matrix (CSR preferred).
-        Arrays passed to it are never modified afterwards.
+        Arrays passed to it are never modified afterwards. Or a model with
+        ``static_problem`` (above).
     e_start : array_like, shape (N,)
-        Initial coordinates; fixed DOFs keep these values exactly.
+        Initial coordinates; fixed DOFs keep these values exactly (default
+        for a model: its e0; a system's must satisfy its constraints).
     free : array_like of int
-        Indices of the free DOFs (non-empty, unique, in [0, N)).
+        Indices of the free DOFs (non-empty, unique, in [0, N)); None for a
+        system (its supports are its constraints).
     f_ext : array_like, shape (N,)
-        External (dead) load at ``lam = 1``; only free entries are used.
+        External (dead) load at ``lam = 1``; only free entries are used
+        (default for a body: none; None for a system, whose loads are its own).
+    t : float, optional
+        The time of a system's loads and prescribed motions (default its t0).
     state_load : callable, optional
         ``state_load(e) -> (Q, dQ/de)``: a load at ``lam = 1`` that depends on
         the state (e.g. the generalized moment G(e)^T M of Shabana (2023), eq. 19,
@@ -463,6 +498,14 @@ def solve_static(assemble: Assemble, e_start, free, f_ext, *,
     noise before an attempt fails, and a failed attempt costs up to
     ``max_iterations`` iterations.
     """
+    if not callable(assemble):
+        # A model: the same solve on its problem; every other argument passes unchanged.
+        options = {name: value for name, value in locals().items()
+                   if name not in ("assemble", "e_start", "free", "f_ext", "state_load", "t")}
+        return _solve_model(assemble, e_start, free, f_ext, state_load, t, options)
+    if t is not None:
+        raise TypeError(f"t: expected None with a function assemble (t is a system's time), "
+                        f"got {t!r}")
     stopwatch = Stopwatch()
     if loop not in LOOPS:
         raise ValueError(f"loop: expected one of {LOOPS}, got {loop!r}")
@@ -576,6 +619,23 @@ def solve_static(assemble: Assemble, e_start, free, f_ext, *,
     if require_stable:
         _check_stable(result)
     return result
+
+
+def _solve_model(model, e_start, free, f_ext, state_load, t, options):
+    """:func:`solve_static` of ``model.static_problem(...)``, its result in the model's coordinates."""
+    if not callable(getattr(model, "static_problem", None)):
+        raise TypeError(f"assemble: expected a function assemble(e) -> (f_int, K) or a model "
+                        f"with static_problem (a body or a System), got "
+                        f"{type(model).__name__}")
+    problem = model.static_problem(e_start, free, f_ext, state_load, t)
+    if options["describe_modes"] is None:
+        options["describe_modes"] = problem.describe_modes
+    result = solve_static(problem.assemble, problem.start, problem.free, problem.f_ext,
+                          state_load=problem.state_load, **options)
+    return replace(result, e=problem.coordinates(result.e), q=result.e,
+                   history=None if result.history is None else
+                   [problem.coordinates(x) for x in result.history],
+                   body_result=problem.body_result)
 
 
 def _inadmissible_start(error):

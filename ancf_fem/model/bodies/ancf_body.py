@@ -158,6 +158,13 @@ class ANCFBody:
                                self.mesh.t.shape[1])
         return uniform_load(M, self._unit_field(), q)
 
+    def volume_load(self, b):
+        """Generalized force int b . S dV of a dead force ``b`` per reference volume (``dim``
+        components; gravity is rho g): the scalar mass matrix without the density, (M_s / rho)
+        c (x) b (for a cable the volume is the section area times the arc length)."""
+        return uniform_load(self._scalar_mass / self.material.rho, self._unit_field(),
+                            self._vector("b", b))
+
     # The elastic terms ----------------------------------------------------------------------
 
     def internal_force(self, e):
@@ -167,6 +174,12 @@ class ANCFBody:
     def internal_force_and_tangent(self, e):
         """Internal force and tangent stiffness."""
         return self.assembler.internal_force_and_tangent(self._coordinates(e))
+
+    def static_problem(self, e_start=None, free=None, f_ext=None, state_load=None, t=None):
+        """The static problem that ``solve_static(body, free=..., f_ext=...)`` solves:
+        :func:`~ancf_fem.model.system.static_problem.body_problem`."""
+        from ..system.static_problem import body_problem  # on use: its results import the bodies
+        return body_problem(self, e_start, free, f_ext, state_load, t)
 
     def compiled_static_model(self, e, free):
         """(:class:`~ancf_fem.model.assembly.compiled_model.CompiledModel`, "") of
@@ -216,10 +229,22 @@ class ANCFBody:
         return asm(forms.point_force(self._vector("force", force)),
                    self.point_basis(s, *local, **named))
 
+    def point_matrix(self, s, *local, **named):
+        """S(x_P) (dim, N), sparse: r = S(x_P) e; its rows are the point forces of the unit vectors."""
+        basis = self.point_basis(s, *local, **named)
+        return sp.csr_matrix(np.array([asm(forms.point_force(unit), basis)
+                                       for unit in np.eye(self.dim)]))
+
     def position(self, e, s, *local, **named):
         """Position r = S(x_P) e of the body point at ``s``."""
         field = self.point_basis(s, *local, **named).interpolate(self._coordinates(e))
         return np.asarray(field)[:, 0, 0]
+
+    @property
+    def position_vectors(self):
+        """One flag per ``dim``-vector of e: True for the nodal positions r, False for the gradients."""
+        node = np.arange(len(self.nodal_vectors)) == 0
+        return np.tile(node, self.n_dofs // self.node_size)
 
     def point_rows(self, node):
         """Rows (dim, N) that pick the position r of ``node`` from e: r = rows @ e (for joints)."""

@@ -149,6 +149,11 @@ class Beam(ContinuumBeam):
         offset = np.asarray(self.section.section_point(section_point))
         return self.point_force(s, force, offset) - self.point_force(s, force, -offset)
 
+    def moment(self, node, moment, kind="dead"):
+        """A moment vector at ``node`` as a ``state_load``: :func:`~ancf_fem.model.loads.moments.nodal_moment`."""
+        from ..loads.moments import nodal_moment  # on use: the moments module checks for a Beam
+        return nodal_moment(self, node, moment, kind)
+
     def face_load(self, s, traction, n_section=2):
         """Generalized force int_A S(s, x2, x3)^T t dA of a uniform traction t on the section at ``s``.
 

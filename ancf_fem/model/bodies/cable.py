@@ -12,6 +12,7 @@ from ..assembly.reference import FormAssembler
 from ..assembly.cable import CableAssembler
 from ..material import Material
 from ..loads.thermal import temperature_at
+from ..system.supports import node_index
 
 #: Allowed deviation of |r_x| from 1 at the nodes of e0 (x is the arc length).
 TANGENT_TOLERANCE = 1e-6
@@ -143,6 +144,14 @@ class Cable(ANCFBody):
         theta = self.material.thermal_expansion * temperature_at(change, basis)
         keywords["thermal_strain"] = theta
         self.assembler.set_thermal_strain(theta)
+
+    def moment(self, node, moment):
+        """A dead moment on the tangent r' of ``node`` as a ``state_load``
+        (:func:`~ancf_fem.model.loads.moments.tangent_moment`; in the plane a scalar about z)."""
+        from ..loads.moments import tangent_moment  # on use: the moments module checks for a Cable
+        k = node_index(self, node, None)
+        return tangent_moment(self.node_size * k + self.dim + np.arange(self.dim), self.n_dofs,
+                              moment)
 
     def assemble_forms(self, e):
         """Internal force and tangent by scikit-fem's stock form assembly (reference path)."""

@@ -110,7 +110,7 @@ class RigidBody:
 
     def gravity(self, g):
         """Generalized force int rho S^T g dV = S(c)^T m g of the uniform acceleration ``g``."""
-        return self.point_force(self.mass * vector3("g", g), self.centre_of_mass)
+        return self.point_force(self.centre_of_mass, self.mass * vector3("g", g))
 
     def point_matrix(self, u):
         """S(u) = [I3, u1 I3, u2 I3, u3 I3] (3, 12): r_P = S(u) e for body coordinates ``u``."""
@@ -125,9 +125,31 @@ class RigidBody:
         weights = self._e0[3:].reshape(3, 3) @ vector3("direction", direction)  # a_i0 . d
         return csr_matrix(np.kron(np.concatenate([[0.0], weights]), np.eye(3)))
 
-    def point_force(self, force, u):
+    def point_force(self, u, force):
         """Generalized force S(u)^T F of a force ``force`` at the body point ``u``."""
         return self.point_matrix(u).T @ vector3("force", force)
+
+    def moment(self, moment):
+        """A dead moment vector M on the body, as a ``state_load``: ``load(e) -> (Q, dQ/de)``.
+
+        The reference node's [a1 a2 a3] = A plays the part of the gradient
+        matrix J of a beam node (Shabana (2023), eqs. 17-19): with A^-1 = A^T
+        the spin is omega = (1/2) sum_l a_l x a_l', so Q = G^T M is
+        (1/2) M x a_l on a_l (:func:`~ancf_fem.model.loads.moments.moment_force`
+        with J = A; on r nothing).
+        """
+        from ..loads.moments import moment_force  # on use: the moments module checks the bodies
+        M = vector3("moment", moment)
+        rows, cols = np.repeat(np.arange(3, 12), 9), np.tile(np.arange(3, 12), 9)
+
+        def load(e):
+            Q = np.zeros(12)
+            Q[3:], jacobian = moment_force(self.orientation(e), M)
+            return Q, csr_matrix((jacobian.ravel(), (rows, cols)), shape=(12, 12))
+        return load
+
+    #: One flag per 3-vector of e = [r, a1, a2, a3]: r is a position, the a_i are directions.
+    position_vectors = np.array([True, False, False, False])
 
     def position(self, e, u=(0.0, 0.0, 0.0)):
         """Position r_P = r + A u = S(u) e of the body point ``u``."""

@@ -11,18 +11,19 @@ import functools
 
 import numpy as np
 import scipy.sparse as sp
-from skfem import Basis, ElementHex2, ElementVector, MeshHex
+from skfem import Basis, CellBasis, ElementHex2, ElementVector, FacetBasis, MeshHex, asm
 from skfem.assembly import Dofs
 from skfem.quadrature import get_quadrature
 
 from ... import forms
 from ...mapping import nodal_vectors
-from ...validation import instance, positive_int, vector3
+from ...validation import instance, positive_int, vector, vector3
 from ..assembly.reference import assemble_elastic_forms
 from ..assembly.chunked import assemble_in_chunks, uniform_load, vector_matrix
 from ..assembly.continuum import ContinuumAssembler
 from ..material import Material
 from ..loads.thermal import temperature_at
+from .solid_selection import Face, face_of, select_facets
 
 
 #: The laws of a solid by name.
@@ -79,7 +80,8 @@ class SolidBody:
                             f"{type(self.element.elem).__name__} "
                             f"({self.element.elem.refdom.__name__})")
         #: the rule (X, W) of scikit-fem's Gauss rule of order ``intorder``
-        self.quadrature = get_quadrature(mesh.refdom, positive_int("intorder", intorder))
+        self.quadrature_order = positive_int("intorder", intorder)
+        self.quadrature = get_quadrature(mesh.refdom, self.quadrature_order)
         self.dofs = Dofs(mesh, self.element)
         self._e0 = self._nodal_positions()
         self._e0.flags.writeable = False
@@ -177,6 +179,12 @@ class SolidBody:
         """Internal force and tangent (compiled kernels)."""
         return self.assembler.internal_force_and_tangent(np.asarray(e, dtype=float))
 
+    def static_problem(self, e_start=None, free=None, f_ext=None, state_load=None, t=None):
+        """The static problem that ``solve_static(body, free=..., f_ext=...)`` solves:
+        :func:`~ancf_fem.model.system.static_problem.body_problem`."""
+        from ..system.static_problem import body_problem  # on use: its results import the bodies
+        return body_problem(self, e_start, free, f_ext, state_load, t)
+
     def compiled_static_model(self, e, free):
         """(:class:`~ancf_fem.model.assembly.compiled_model.CompiledModel`, "") of
         :meth:`internal_force_and_tangent` on the ``free`` coordinates, the others held at ``e``,
@@ -194,11 +202,78 @@ class SolidBody:
         """Elastic strain energy (compiled kernels; :func:`forms.strain_energy` is the reference)."""
         return self.assembler.strain_energy(np.asarray(e, dtype=float))
 
-    def point_rows(self, node):
-        """Rows (3, N) that pick the position of mesh vertex ``node`` from e."""
-        n = self.mesh.p.shape[1]
-        node = int(node)
-        if not 0 <= node < n:
-            raise ValueError(f"node: expected a vertex index in [0, {n - 1}], got {node}")
-        dofs = self.dofs.nodal_dofs[:, node]
-        return sp.csr_matrix((np.ones(3), (np.arange(3), dofs)), shape=(3, self.n_dofs))
+    # Points, faces and loads ----------------------------------------------------------------
+
+    def point_basis(self, X):
+        """Basis with the single material point at the reference position ``X`` (3,), dx = 1.
+
+        ValueError if ``X`` is outside the mesh.
+        """
+        X = vector3("X", X).reshape(3, 1)
+        try:
+            element = self.mesh.element_finder()(*X)
+        except ValueError:  # scikit-fem: "Point is outside of the mesh."
+            raise ValueError(f"X: expected a reference position inside the body, got "
+                             f"{X.ravel().tolist()}") from None
+        mapping = self.mesh.mapping()
+        local = mapping.invF(X[:, :, None], tind=element)[:, 0]
+        detDF = mapping.detDF(local, tind=element)[0, 0]
+        return CellBasis(self.mesh, self.element, quadrature=(local, np.array([1 / abs(detDF)])),
+                         elements=element, dofs=self.dofs)
+
+    def point_force(self, X, force):
+        """Generalized force S(X)^T F of a force at the material point ``X`` (Shabana (2023), sec. 4.1)."""
+        return asm(forms.point_force(vector3("force", force)), self.point_basis(X))
+
+    def point_matrix(self, X):
+        """S(X) (3, N), sparse: x(X) = S(X) e, the rows of the point forces of the unit vectors."""
+        basis = self.point_basis(X)
+        return sp.csr_matrix(np.array([asm(forms.point_force(unit), basis)
+                                       for unit in np.eye(3)]))
+
+    def position(self, e, X):
+        """Position x = S(X) e of the material point at the reference position ``X``."""
+        return self.point_matrix(X) @ vector("e", e, self.n_dofs)
+
+    def point_rows(self, point):
+        """Rows (3, N) that pick the position of ``point`` from e, for joints: a vertex index
+        of the mesh, or a reference position X (3,) anywhere in the body (interpolated)."""
+        if np.ndim(point) == 0:
+            n = self.mesh.p.shape[1]
+            node = int(point)
+            if not 0 <= node < n or node != point:
+                raise ValueError(f"point: expected a vertex index in [0, {n - 1}] or a "
+                                 f"reference position X (3,), got {point!r}")
+            dofs = self.dofs.nodal_dofs[:, node]
+            return sp.csr_matrix((np.ones(3), (np.arange(3), dofs)), shape=(3, self.n_dofs))
+        return self.point_matrix(point)
+
+    def face(self, x=None, y=None, z=None, where=None):
+        """The :class:`~ancf_fem.model.bodies.solid_selection.Face` of the boundary facets on
+        the coordinate planes ``x``, ``y``, ``z`` and/or where ``where(X)`` holds at every vertex
+        (:func:`~ancf_fem.model.bodies.solid_selection.select_facets`)."""
+        return face_of(self, select_facets(self.mesh, x, y, z, where))
+
+    def _face(self, face):
+        if not isinstance(face, Face):
+            raise TypeError(f"face: expected a Face of this solid (solid.face(x=...)), got "
+                            f"{type(face).__name__}")
+        return face
+
+    def surface_load(self, face, traction):
+        """Generalized force int_face t . v dA of a dead traction ``t`` (force per reference area)."""
+        basis = FacetBasis(self.mesh, self.element, facets=self._face(face).facets,
+                           quadrature=get_quadrature(self.mesh.brefdom, self.quadrature_order),
+                           dofs=self.dofs)
+        return asm(forms.traction(vector3("traction", traction)), basis)
+
+    def volume_load(self, b):
+        """Generalized force int b . v dV of a dead force ``b`` per reference volume (gravity is
+        rho g): (M_s / rho) 1 (x) b on the scalar mass matrix."""
+        return uniform_load(self._scalar_mass / self.material.rho, np.ones(self.n_dofs // 3),
+                            vector3("b", b))
+
+    @property
+    def position_vectors(self):
+        """One flag per 3-vector of e: True, every coordinate triple is a nodal position."""
+        return np.ones(self.n_dofs // 3, dtype=bool)

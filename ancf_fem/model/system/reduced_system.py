@@ -25,6 +25,8 @@ from .congruence import Congruence
 from .constraint_blocks import ConstraintBlocks
 from .linear_constraints import RANK_TOL, LinearConstraint, eliminate
 from .nonlinear_constraints import LinearRows, QuadraticConstraint
+from ..output.body_result import BodyResult
+from .static_problem import system_problem
 
 #: Residual below which a constraint row counts as satisfied (relative to the coordinates).
 CONSISTENCY_TOL = 1e-10
@@ -49,7 +51,7 @@ class ReducedSystem:
         e0 = system.e0
         self.elimination = eliminate([c for c in system.linear if c.eliminate],
                                      system.n_coordinates, self.t0)
-        _check_satisfied(system.linear, e0, self.t0)
+        check_satisfied(system.linear, e0, self.t0)
         self.T = self.elimination.T
         self._constant_jacobians = {}
         self._Tt = self.T.T.tocsr()
@@ -61,7 +63,7 @@ class ReducedSystem:
         self.n_coordinates = self.T.shape[1]
         self.q0 = e0[self.elimination.independent]
         kept = [LinearRows(c) for c in system.linear if not c.eliminate] + system.nonlinear
-        _check_satisfied(kept, e0, self.t0)
+        check_satisfied(kept, e0, self.t0)
         dropped = self._prune(kept)
         self.n_constraints = sum(int(mask.sum()) for _, mask in self._rows)
         #: (constraint, mask of its kept rows) of the constraints with kept rows, in the order
@@ -101,8 +103,9 @@ class ReducedSystem:
     def initial_state(self, e=None, edot=None, t=None):
         """(q0, v0) of the coordinates ``e`` (default e0) and velocities ``edot`` (default 0).
 
-        Both must satisfy the eliminated constraints at ``t`` (default t0),
-        A e = b(t) and A e' = b'(t); otherwise ValueError names the constraint.
+        Both must satisfy every constraint at ``t`` (default t0): A e = b(t)
+        and A e' = b'(t), C(e) = 0 and C_e e' + C_t = 0 for those kept with
+        multipliers; otherwise ValueError names the constraint.
         """
         self._check_current()
         t = self.t0 if t is None else float(t)
@@ -114,8 +117,10 @@ class ReducedSystem:
                                  f"({self.system.n_coordinates},), got shape {value.shape}" + (
                                      "" if value.shape != (self.system.n_coordinates,) else
                                      " with non-finite entries"))
-        _check_satisfied(self.elimination.constraints, e, t)
-        _check_satisfied(self.elimination.constraints, edot, t, level=1, name="edot")
+        kept = [constraint for constraint, _ in self._rows]
+        check_satisfied(self.elimination.constraints + kept, e, t)
+        check_satisfied(self.elimination.constraints + kept, edot, t, level=1, name="edot",
+                         positions=e)
         return e[self.elimination.independent].copy(), edot[self.elimination.independent].copy()
 
     # The DynamicProblem protocol ----------------------------------------------------------
@@ -294,26 +299,22 @@ class ReducedSystem:
             self._compiled = (fingerprint(self.system), compiled_model(self))
         return self._compiled[1]
 
+    def body_result(self, body, result):
+        """The :class:`~ancf_fem.model.output.body_result.BodyResult` of ``body`` over the
+        stored states of a :class:`~ancf_fem.solvers.dynamics_result.DynamicsResult` of this
+        system: e = T q + g(t) and e' = T v + g'(t) at each stored time, the body's block."""
+        block = self.system.block(body)
+        particular = [self.elimination.particular(t)[:2] for t in result.t]
+        e = (self.T @ result.q.T).T + np.array([g for g, _ in particular])
+        edot = (self.T @ result.v.T).T + np.array([g1 for _, g1 in particular])
+        return BodyResult(body, e[:, block], edot[:, block], result.t, self.system.gravity)
+
     # Static analysis and reactions -------------------------------------------------------
 
-    def static_problem(self, t=None):
-        """(assemble, q0, free, f_ext) for :func:`~ancf_fem.solvers.static.solve_static`.
-
-        The loads are taken at ``t`` (default t0). Constraints kept with
-        multipliers have no place in the static solver: they raise.
-        """
-        self._check_current()
-        if self.n_constraints:
-            raise ValueError("system: the static solver needs every constraint eliminated, got "
-                             f"{self.n_constraints} rows kept with multipliers")
-        t = self.t0 if t is None else float(t)
-        g = self.elimination.particular(t)[0]
-
-        def assemble(q):
-            f_int, K = self.system.internal_force_and_tangent(self.T @ q + g)
-            return self._Tt @ f_int, self._tangent(K)
-        return assemble, self.q0.copy(), np.arange(self.n_coordinates), \
-            self._Tt @ self.system.external_force(t)
+    def static_problem(self, e_start=None, free=None, f_ext=None, state_load=None, t=None):
+        """The :class:`~ancf_fem.model.system.static_problem.StaticProblem` that
+        ``solve_static(reduced)`` solves: :func:`~ancf_fem.model.system.static_problem.system_problem`."""
+        return system_problem(self, e_start, free, f_ext, state_load, t)
 
     def multiplier_rows(self, name):
         """(positions, rows) of the constraint ``name`` kept with multipliers.
@@ -448,10 +449,12 @@ def _value(constraint, method, shape, *args):
     return value
 
 
-def _check_satisfied(constraints, e, t, level=0, name="e"):
+def check_satisfied(constraints, e, t, level=0, name="e", positions=None):
     """Raise ValueError naming the first constraint that the state ``e`` violates.
 
-    ``level`` 0 checks A e = b(t) (or C = 0), 1 checks A e' = b'(t) for linear ones.
+    ``level`` 0 checks A e = b(t) (or C = 0), 1 checks the velocities ``e``:
+    A e' = b'(t), or C_x x' + C_t = 0 at the ``positions`` (needed for
+    nonlinear constraints; without them these are skipped).
     """
     scale = max(np.abs(e).max(initial=0.0), 1.0)
     for constraint in constraints:
@@ -460,6 +463,10 @@ def _check_satisfied(constraints, e, t, level=0, name="e"):
         elif level == 0:
             value = _value(constraint, "residual", (constraint.n_equations,),
                            e[constraint.indices], t)
+        elif positions is not None:
+            x, n = positions[constraint.indices], constraint.n_equations
+            value = (sp.csr_matrix(constraint.jacobian(x, t)) @ e[constraint.indices]
+                     + _value(constraint, "rate", (n,), x, t))
         else:
             continue
         if not np.abs(value).max(initial=0.0) <= CONSISTENCY_TOL * scale:  # NaN-safe

@@ -24,18 +24,21 @@ from ...validation import (CheckedFunction, direction, flag, float_array, index_
 from .supports import clamp as clamp_dofs
 from .supports import clamp_position as clamp_position_dofs
 from .linear_constraints import Constant, LinearConstraint
-from .reduced_system import ReducedSystem
+from .reduced_system import ReducedSystem, check_satisfied
 from .rigid_modes import skew
 from ..assembly.system import SystemAssembly
 from .nonlinear_constraints import NonlinearConstraint, QuadraticConstraint
 
 
-def _require_nodes(body, joint):
-    """TypeError unless ``body`` has nodes of position and gradient vectors (beams, cables)."""
-    if not hasattr(body, "nodal_vectors"):
-        raise TypeError(f"beam: expected a body with nodes (a beam or cable) for {joint}, got a "
-                        f"{type(body).__name__}: fix a rigid body's coordinates with fix(body, "
-                        "range(12)), or drive it with prescribed_rotation")
+def _require_nodes(body, joint, solids=False):
+    """TypeError unless ``body`` has nodes of position and gradient vectors (beams, cables), or,
+    with ``solids``, is a solid (whose faces are clamped)."""
+    if not hasattr(body, "nodal_vectors") and not (solids and hasattr(body, "face")):
+        bodies = "a beam, cable or solid" if solids else "a beam or cable"
+        raise TypeError(f"body: expected {bodies} for {joint}, got a {type(body).__name__}"
+                        + (": fix a rigid body's coordinates with fix(body, range(12)), or "
+                           "drive it with prescribed_rotation"
+                           if hasattr(body, "orientation") else ""))
 
 
 #: What each kind of joint rows needs of a body, for the error of a body without it.
@@ -300,15 +303,26 @@ class System:
         return self.prescribe(body, dofs, Constant(body.e0[dofs]),
                               name, eliminate, kind)
 
-    def clamp(self, beam, node=None, *, at=None, name=None, eliminate=True):
-        """Fully clamp a beam node (position and gradients), :func:`~ancf_fem.model.system.supports.clamp`."""
-        _require_nodes(beam, "clamp")
-        return self.fix(beam, clamp_dofs(beam, node, at=at), name, eliminate, kind="clamp")
+    def clamp(self, body, where=None, *, at=None, name=None, eliminate=True):
+        """Fully clamp a beam or cable node (position and gradients), or a face of a solid.
 
-    def clamp_position(self, beam, node=None, *, at=None, name=None, eliminate=True):
+        For a beam or cable ``where`` is the node index, or ``at`` its mesh
+        coordinate (:func:`~ancf_fem.model.system.supports.clamp`); for a
+        solid ``where`` is a face, ``solid.face(x=0.0)``, whose every DOF is
+        fixed.
+        """
+        _require_nodes(body, "clamp", solids=True)
+        if hasattr(body, "face"):
+            if at is not None:
+                raise TypeError(f"at: expected None for a solid (clamp a face: "
+                                f"clamp(solid, solid.face(x={at!r}))), got {at!r}")
+            return self.fix(body, body._face(where).dofs, name, eliminate, kind="clamp")
+        return self.fix(body, clamp_dofs(body, where, at=at), name, eliminate, kind="clamp")
+
+    def clamp_position(self, body, node=None, *, at=None, name=None, eliminate=True):
         """Partially clamp a beam node (its position only), :func:`~ancf_fem.model.system.supports.clamp_position`."""
-        _require_nodes(beam, "clamp_position")
-        return self.fix(beam, clamp_position_dofs(beam, node, at=at), name, eliminate,
+        _require_nodes(body, "clamp_position")
+        return self.fix(body, clamp_position_dofs(body, node, at=at), name, eliminate,
                         kind="partial clamp")
 
     def spherical(self, a, b, name=None, eliminate=True):
@@ -342,9 +356,32 @@ class System:
         elements differ, but r_x^a = r_y^b (dy/dx) with the constant
         dy/dx = J0_b^-1 J0_a; equivalently J_a J0_a^-1 = J_b J0_b^-1: nine
         linear equations besides the three of the position.
+
+        ``a`` may be a face of a solid, ``(solid, solid.face(...))``: each of
+        its Lagrange nodes, at X_k in the reference state, is tied to the
+        point ``b`` = (body, point) of a beam or rigid body as a material point
+        of it, x_k = r_b + (J J0^-1)_b (X_k - X_b) (for a rigid body
+        r + A A0^T (X_k - X_b)): 3 linear equations per node.
         """
+        if _is_point(a) and hasattr(a[0], "face"):
+            return self._face_connection(a, b, name, eliminate)
         parts = [("point_rows", ())] + [("direction_rows", (d,)) for d in np.eye(3)]
         return self._joint("rigid connection", a, b, parts, None, name, eliminate)
+
+    def _face_connection(self, a, b, name, eliminate):
+        """The rows x_k - r_b - sum_i (X_k - X_b)_i D_i(b) of :meth:`rigid_connection` of a face."""
+        solid, face = a
+        face = solid._face(face)
+        position = self._rows(b, [("point_rows", ())], name="b")
+        directions = [self._rows(b, [("direction_rows", (d,))], name="b") for d in np.eye(3)]
+        offsets = face.positions - (position @ self.e0)[:, None]  # X_k - X_b, (3, n)
+        own = self._global(solid, sp.csr_matrix(
+            (np.ones(face.dofs.size), (np.arange(face.dofs.size), face.dofs)),
+            shape=(face.dofs.size, solid.n_dofs)))  # rows 3 k + c: component c of node k
+        ties = sp.vstack([position + sum(d * D for d, D in zip(offset, directions))
+                          for offset in offsets.T])
+        return self._add_linear("rigid connection", name, (own - ties).tocsr(),
+                                Constant(np.zeros(face.dofs.size)), eliminate)
 
     def prescribe(self, body, dofs, motion, name=None, eliminate=True, kind="prescribed"):
         """Prescribed coordinates: e[dofs](t) = x(t), with ``motion(t) -> (x, x', x'')``, three
@@ -436,6 +473,19 @@ class System:
                                          self.n_coordinates)
         self.nonlinear.append(constraint)
         return constraint
+
+    def check_velocities(self, e, edot, t=0.0):
+        """Raise ValueError naming the first constraint that the state (e, e') violates at ``t``
+        (positions, and velocities: A e' = b'(t), C_e e' + C_t = 0)."""
+        constraints = self.linear + self.nonlinear
+        check_satisfied(constraints, e, t)
+        check_satisfied(constraints, edot, t, level=1, name="edot", positions=e)
+
+    def static_problem(self, e_start=None, free=None, f_ext=None, state_load=None, t=None):
+        """The static problem of :meth:`reduce` at ``t`` (default 0) that ``solve_static(system)``
+        solves (:meth:`ReducedSystem.static_problem`)."""
+        return self.reduce(0.0 if t is None else t).static_problem(e_start, free, f_ext,
+                                                                   state_load, t)
 
     def reduce(self, t0=0.0):
         """The :class:`ReducedSystem` with the linear constraints eliminated at time ``t0``."""
