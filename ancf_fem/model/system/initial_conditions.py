@@ -48,12 +48,21 @@ def rigid_motion_velocities(model, velocity=(0.0, 0.0, 0.0), angular_velocity=(0
     v_c, w, c = (vector3(name, value) for name, value in (
         ("velocity", velocity), ("angular_velocity", angular_velocity), ("about", about)))
     if hasattr(model, "bodies"):
+        for body in model.bodies:
+            _require_rates(body)
         e = model.e0 if e is None else _state(model, e)
         edot = np.concatenate([_body_rates(body, e[model.block(body)], v_c, w, c)
                                for body in model.bodies])
         model.check_velocities(e, edot, 0.0 if t is None else t)
         return edot
+    _require_rates(model)
     return _body_rates(model, model.e0 if e is None else _state(model, e), v_c, w, c)
+
+
+def _require_rates(body):
+    if not hasattr(body, "position_vectors"):
+        raise TypeError(f"model: expected a body with position_vectors (a beam, cable, planar "
+                        f"beam, rigid body or solid) or a System, got {type(body).__name__}")
 
 
 def _state(model, e):
@@ -67,9 +76,6 @@ def _state(model, e):
 
 def _body_rates(body, e, v_c, w, c):
     """e' of one body: x' = v_c + w x (x - c) on its positions, d' = w x d on its directions."""
-    if not hasattr(body, "position_vectors"):
-        raise TypeError(f"model: expected a body with position_vectors (a beam, cable, planar "
-                        f"beam, rigid body or solid) or a System, got {type(body).__name__}")
     dim = getattr(body, "dim", 3)
     if dim == 2 and (v_c[2] != 0 or w[0] != 0 or w[1] != 0):
         raise ValueError(f"velocity, angular_velocity: expected an in-plane motion for a planar "
