@@ -22,6 +22,11 @@ def test_prescribed_rotation_drives_a_rigid_body():
     # All 12 coordinates are prescribed, so the six orthonormality rows hold identically.
     assert (reduced.n_coordinates, reduced.n_constraints) == (0, 0)
     assert [why for *_, why in reduced.report["dropped_rows"]] == ["trivial"] * 6
+    # The report counts them as dropped, not as multipliers: the kinds add up to the rows kept.
+    assert reduced.report["kinds"]["orthonormality"] == {"eliminated": 0, "multipliers": 0,
+                                                         "dropped": 6}
+    assert reduced.report["multiplier_rows"] == sum(
+        kind["multipliers"] for kind in reduced.report["kinds"].values())
     g = reduced.elimination.particular
     t, h = 0.7, 1e-5
     value, rate, acceleration = g(t)

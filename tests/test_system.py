@@ -35,7 +35,7 @@ def test_fixed_coordinates_are_eliminated_exactly():
     system.clamp(b, 0)
     reduced = system.reduce()
     assert reduced.report["coordinates"] == 60 and reduced.report["independent_coordinates"] == 48
-    assert reduced.report["kinds"] == {"clamp": {"eliminated": 12, "multipliers": 0}}
+    assert reduced.report["kinds"] == {"clamp": {"eliminated": 12, "multipliers": 0, "dropped": 0}}
     np.testing.assert_array_equal(reduced.coordinates(reduced.q0, 0.0), b.e0)
     e = reduced.coordinates(random_q(reduced), 0.0)
     np.testing.assert_array_equal(e[:12], b.e0[:12])
@@ -102,7 +102,7 @@ def test_l_frame_rigid_connection_carries_the_moment():
     P = 1e-4 * EI
     system.add_load(np.r_[np.zeros(column.n_dofs), arm.point_force(1.0, (0.0, -P, 0.0))])
     reduced = system.reduce()
-    assert reduced.report["kinds"]["rigid connection"] == {"eliminated": 12, "multipliers": 0}
+    assert reduced.report["kinds"]["rigid connection"] == {"eliminated": 12, "multipliers": 0, "dropped": 0}
     result = solve_static(reduced)
     e = result.e
     tip = result.body(arm).position(1.0)

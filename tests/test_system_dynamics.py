@@ -195,7 +195,7 @@ def test_series_writer_leaves_a_complete_index_after_every_state(tmp_path):
     system.add(beam), system.add(box)
     system.clamp_position(beam, 0)
     reduced = system.reduce()
-    assert reduced.report["kinds"]["partial clamp"] == {"eliminated": 3, "multipliers": 0}
+    assert reduced.report["kinds"]["partial clamp"] == {"eliminated": 3, "multipliers": 0, "dropped": 0}
     seen = []
 
     def writer(t, q, v):

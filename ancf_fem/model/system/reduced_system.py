@@ -35,12 +35,27 @@ CONSISTENCY_TOL = 1e-10
 class ReducedSystem:
     """A :class:`~ancf_fem.model.system.system.System` after eliminating its linear constraints at ``t0``.
 
+    The linear constraints with ``eliminate=True`` (supports, joints,
+    prescribed motions) are solved for once, e = T q + g(t), by a QR
+    factorization that names redundant and contradictory rows; the rest
+    (nonlinear constraints, linear ones with ``eliminate=False``) are kept
+    as rows C(e, t) = 0 with one Lagrange multiplier each. A kept row that
+    the elimination makes identically satisfied or a copy of another (a
+    rigid body's orthonormality under a prescribed rotation) is dropped: it
+    would make the multipliers undetermined.
+
     Attributes: ``T`` (N, n) and ``elimination`` (the map), ``n_coordinates``
     (n independent coordinates), ``n_constraints`` (rows kept with
     multipliers), ``kept_rows`` and ``constraint_blocks`` (those rows, and
-    their Jacobian and Hessian term in fixed patterns), ``report``
-    (coordinate counts and what was eliminated, kept or dropped, per
-    constraint kind).
+    their Jacobian and Hessian term in fixed patterns), and ``report``:
+
+    - ``coordinates``: N, the absolute coordinates of the bodies;
+    - ``independent_coordinates``: n, those left after the elimination;
+    - ``multiplier_rows``: the rows kept with multipliers (``n_constraints``);
+    - ``kinds``: per constraint kind the rows ``eliminated``, kept with
+      ``multipliers`` and ``dropped`` (so the ``multipliers`` of all kinds add
+      up to ``multiplier_rows``);
+    - ``dropped_rows``: which rows were dropped, and why.
     """
 
     def __init__(self, system, t0=0.0):
@@ -425,12 +440,15 @@ class ReducedSystem:
     def _report(self, dropped):
         """Coordinate counts before and after elimination, and the rows per constraint kind."""
         kinds = {}
+
+        def entry(kind):
+            return kinds.setdefault(kind, {"eliminated": 0, "multipliers": 0, "dropped": 0})
         for c in self.system.linear:
-            entry = kinds.setdefault(c.kind, {"eliminated": 0, "multipliers": 0})
-            entry["eliminated" if c.eliminate else "multipliers"] += c.n_equations
-        for c in self.system.nonlinear:
-            entry = kinds.setdefault(c.kind, {"eliminated": 0, "multipliers": 0})
-            entry["multipliers"] += c.n_equations
+            if c.eliminate:
+                entry(c.kind)["eliminated"] += c.n_equations
+        for constraint, mask in self._rows:
+            entry(constraint.kind)["multipliers"] += int(mask.sum())
+            entry(constraint.kind)["dropped"] += int(mask.size - mask.sum())
         return {"coordinates": int(self.system.n_coordinates),
                 "independent_coordinates": int(self.n_coordinates),
                 "multiplier_rows": self.n_constraints,

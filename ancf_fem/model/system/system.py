@@ -488,5 +488,15 @@ class System:
                                                                    state_load, t)
 
     def reduce(self, t0=0.0):
-        """The :class:`ReducedSystem` with the linear constraints eliminated at time ``t0``."""
+        """The :class:`ReducedSystem` that the solvers see, with the linear constraints eliminated.
+
+        The constraints with ``eliminate=True`` become the map e = T q + g(t)
+        from the independent coordinates q (checked at ``t0`` against the
+        reference state e0; redundant and contradictory rows are named), the
+        others stay rows with Lagrange multipliers. Its ``report`` counts the
+        coordinates and the rows per constraint kind (what each count means:
+        :class:`ReducedSystem`). Build it after the last body and constraint
+        (it refuses to run once the system has changed); loads, gravity,
+        damping and temperatures may change afterwards.
+        """
         return ReducedSystem(self, t0)
