@@ -27,8 +27,8 @@ face-averaged displacement.
 
 - Solid (``ElementVector(ElementHex1())``, ``ElementVector(ElementHexS2())``
   20 nodes, ``ElementVector(ElementHex2())`` 27 nodes): G from
-  :func:`ancf_fem.forms.traction` with t = e_i on a ``FacetBasis`` of the
-  facets at x = L. Every node on the face x = 0 is fixed.
+  :meth:`~ancf_fem.SolidBody.surface_load` (:func:`ancf_fem.forms.traction`)
+  with t = e_i on the face x = L. Every node on the face x = 0 is fixed.
 - 3243 beam: G from :meth:`ancf_fem.Beam.face_load` (int_A S(L, x2, x3)^T e_i dA).
   The section field is linear, r(L, x2, x3) = r(L) + x2 r_x2(L) + x3 r_x3(L),
   and int_A x2 dA = int_A x3 dA = 0, so the face average is r(L) - X(L) and
@@ -81,10 +81,8 @@ import time
 from dataclasses import asdict, dataclass
 
 import numpy as np
-from skfem import ElementHex1, ElementHex2, ElementHexS2, ElementVector, FacetBasis, MeshHex, \
-    MeshLine1, asm
+from skfem import ElementHex1, ElementHex2, ElementHexS2, ElementVector, MeshHex, MeshLine1
 
-from .. import forms
 from ..model.bodies.beam import Beam
 from ..model.system.supports import clamp, free_coordinates
 from ..model.geometry import straight_beam
@@ -223,8 +221,8 @@ def solid_model(case, element, divisions):
     """A solid cantilever of ``element`` (a key of :data:`SOLID_ELEMENTS`) on n_x x n_y x n_z bricks.
 
     The face x = 0 is clamped (every node on it fixed); the face-averaging
-    rows are (1 / A) int_{x = L} phi^T e_i dA (:func:`ancf_fem.forms.traction`
-    with t = e_i on the facets at x = L).
+    rows are (1 / A) int_{x = L} phi^T e_i dA (``solid.surface_load`` with
+    t = e_i on the face x = L).
     """
     if element not in SOLID_ELEMENTS:
         raise ValueError(f"element: expected one of {tuple(SOLID_ELEMENTS)}, got {element!r}")
@@ -234,11 +232,9 @@ def solid_model(case, element, divisions):
                                np.linspace(-h / 2, h / 2, nz + 1))
     scalar, intorder = SOLID_ELEMENTS[element]
     solid = SolidBody(mesh, case.material, element=ElementVector(scalar()), intorder=intorder)
-    tolerance = 1e-9 * L
-    end = FacetBasis(mesh, solid.element, intorder=intorder,
-                     facets=mesh.facets_satisfying(lambda x: abs(x[0] - L) < tolerance))
-    face = np.array([asm(forms.traction(unit), end) for unit in np.eye(3)]) / case.section.area
-    fixed = solid.dofs.get_facet_dofs(mesh.facets_satisfying(lambda x: abs(x[0]) < tolerance)).all()
+    end = solid.face(x=L)
+    face = np.array([solid.surface_load(end, unit) for unit in np.eye(3)]) / case.section.area
+    fixed = solid.face(x=0.0).dofs
     return Model(element, f"{nx}x{ny}x{nz}", solid, free_coordinates(solid, fixed), face)
 
 
