@@ -175,9 +175,10 @@ BAD_CALLS = [
     ("coordinates", lambda: clamped_beam()[1].coordinates(np.zeros(3), 0.0), ValueError,
      "q: expected a vector of the 24 independent coordinates, got shape"),
     ("nodal_moment", lambda: moment_on(RigidBody(1.0, 0.01 * np.eye(3))), TypeError,
-     "beam: expected a fully parameterized 3D beam .* couple of point forces"),
+     r"beam: expected a fully parameterized beam \(a Beam or PlanarBeam\), got a RigidBody: "
+     r"a rigid body takes body.moment\(M\)"),
     ("nodal_moment", joint(lambda s, b, r, c: moment_on(c)), TypeError,
-     "got a Cable: a cable's node takes tangent_moment"),
+     r"got a Cable: a cable's node takes cable.moment\(node, M\)"),
     ("tangent_moment", lambda: tangent_moment([2.0, 3.0], 8, 1.0), TypeError,
      "gradient_dofs: expected integer indices"),
     ("integrate", lambda: restart_from("not a checkpoint"), ValueError,

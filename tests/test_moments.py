@@ -89,6 +89,37 @@ def test_roll_up_converges_to_the_circular_arc():
     assert np.log2(errors[1] / errors[2]) > 1.7
 
 
+PLANAR = np.eye(2) + 0.3 * RNG.standard_normal((2, 2))
+
+
+def test_planar_moment_does_the_work_of_an_in_plane_rotation_and_has_its_jacobian():
+    M = 1.7
+    Q, K = moment_force(PLANAR, M)
+    dtheta = 1e-3
+    de = np.array([[0.0, -dtheta], [dtheta, 0.0]]) @ PLANAR  # z x r_xl, first order
+    assert Q @ de.T.ravel() == pytest.approx(M * dtheta, rel=1e-13)
+    differences = central_differences(lambda x: moment_force(x.reshape(2, 2).T, M)[0],
+                                      PLANAR.T.ravel())
+    np.testing.assert_allclose(differences, K, atol=1e-8 * np.abs(K).max())
+
+
+def test_planar_roll_up_converges_to_the_circular_arc():
+    """The 2232 through PlanarBeam.moment: the same O(h^2) as the 3243 (test above)."""
+    from ancf_fem import PlanarBeam, straight_planar_beam
+    phi = 2 * np.pi * 0.25
+    exact = np.array([np.sin(phi) / phi, (1 - np.cos(phi)) / phi])
+    errors = []
+    for n in (8, 16, 32):
+        mesh = MeshLine1.init_tensor(np.linspace(0.0, 1.0, n + 1))
+        beam = PlanarBeam(mesh, straight_planar_beam(mesh), SECTION, MATERIAL)
+        result = solve_static(beam, free=free_coordinates(beam, clamp(beam, 0)),
+                              state_load=beam.moment(-1, phi * EI))
+        errors.append(np.linalg.norm(result.body(beam).position(1.0) - exact))
+    # Measured 4.6e-3, 1.9e-3, 4.9e-4 L (orders 1.3, 1.9), as the 3243's: O(h^2) from 16 on.
+    assert errors[2] < 6e-4
+    assert np.log2(errors[1] / errors[2]) > 1.7
+
+
 def test_state_load_is_checked():
     mesh = MeshLine1.init_tensor(np.linspace(0.0, 1.0, 3))
     beam = Beam(mesh, straight_beam(mesh), SECTION, MATERIAL)

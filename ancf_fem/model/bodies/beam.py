@@ -33,7 +33,18 @@ class Beam(ContinuumBeam):
         element matches the mesh (``geometry_tolerance``). The beam keeps a
         read-only copy.
     section
-        Cross-section, e.g. :class:`~ancf_fem.model.sections.rectangle.RectangularSection`.
+        Cross-section in centroidal principal coordinates (x2, x3) along r_x2
+        and r_x3 of the reference state: a
+        :class:`~ancf_fem.model.sections.rectangle.RectangularSection`,
+        :class:`~ancf_fem.model.sections.circle.CircularSection`,
+        :class:`~ancf_fem.model.sections.circle.HollowCircularSection`,
+        :class:`~ancf_fem.model.sections.circle.EllipticalSection`,
+        :class:`~ancf_fem.model.sections.polygon.PolygonSection` or
+        :class:`~ancf_fem.model.sections.mesh_section.MeshSection`, or any
+        object with ``area``, ``quadrature`` and ``section_point`` (every
+        law), ``centre`` and ``shear_factors`` (the ECM law; the latter
+        unless ``shear_factors`` is given) and ``torsion_constant``,
+        ``second_moments`` and ``slope_rule`` (the Saint-Venant torsion).
     material
         :class:`~ancf_fem.model.material.Material`.
     elasticity
@@ -96,6 +107,19 @@ class Beam(ContinuumBeam):
         (``element.nodal_rule``: two-point Lobatto for the 3243, the
         three-point rule at the 3333's three nodes).
 
+    The section field of the elements is linear in (x2, x3): the section
+    does not warp, and the shear resultant of the section acts at the
+    centroid, the origin of (x2, x3). For a section whose shear centre is
+    off the centroid (a channel, an angle, a semicircle:
+    ``section.shear_centre`` of a polygon or mesh section) a transverse
+    force F through the centroid therefore bends the model without
+    twisting it, while the real beam twists by the torque
+    (x_c - x_s) x F of the force about the shear centre x_s; a force
+    through the shear centre twists the model by that torque and the real
+    beam not at all. Add the torque explicitly where it matters (a channel
+    of 16 elements under a tip force through the centroid: zero twist to
+    round-off, tests/test_sections.py).
+
     Coordinates ``e`` are absolute nodal positions and gradients (``e0`` in
     the reference state). The compiled kernels (:meth:`internal_force_and_tangent`)
     reproduce the form assembly (:meth:`assemble_forms`); they raise
@@ -148,11 +172,6 @@ class Beam(ContinuumBeam):
         """
         offset = np.asarray(self.section.section_point(section_point))
         return self.point_force(s, force, offset) - self.point_force(s, force, -offset)
-
-    def moment(self, node, moment, kind="dead"):
-        """A moment vector at ``node`` as a ``state_load``: :func:`~ancf_fem.model.loads.moments.nodal_moment`."""
-        from ..loads.moments import nodal_moment  # on use: the moments module checks for a Beam
-        return nodal_moment(self, node, moment, kind)
 
     def face_load(self, s, traction, n_section=2):
         """Generalized force int_A S(s, x2, x3)^T t dA of a uniform traction t on the section at ``s``.
@@ -212,7 +231,8 @@ def _torsion(torsion, elasticity, section):
                          f"elasticity={elasticity!r}; pass torsion='element' or 'auto'")
     if torsion == "saint-venant" and not supported:
         raise TypeError("section: expected a cross-section with torsion_constant, "
-                        "second_moments and slope_rule (such as RectangularSection) for "
+                        "second_moments and slope_rule (such as RectangularSection, "
+                        "CircularSection or PolygonSection) for "
                         f"torsion='saint-venant', got {type(section).__name__}")
     return torsion
 

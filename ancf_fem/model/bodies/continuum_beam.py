@@ -259,6 +259,12 @@ class ContinuumBeam(ANCFBody):
                               self.scalar_element.n_shape_functions)
         return self.mapping.evaluate(nodal, np.asarray(X, dtype=float))[0]
 
+    def moment(self, node, moment, kind="dead"):
+        """A moment at ``node`` (a vector; in the plane the scalar about z) as a ``state_load``:
+        :func:`~ancf_fem.model.loads.moments.nodal_moment`."""
+        from ..loads.moments import nodal_moment  # on use: the moments module checks the body
+        return nodal_moment(self, node, moment, kind)
+
     def direction_rows(self, node, direction):
         """Rows (d, N) giving J J0^-1 d at ``node``: the image of the reference direction d.
 

@@ -32,8 +32,8 @@ the plane and Q = M (-r'_2, r'_1) / |r'|^2, the gradient of -M theta).
 import numpy as np
 import scipy.sparse as sp
 
-from ...validation import index_array, positive_int, vector3
-from ..bodies.beam import Beam
+from ...validation import index_array, positive_int, real, vector3
+from ..bodies.continuum_beam import ContinuumBeam
 from ..bodies.cable import Cable
 from ..system.supports import node_index
 from ..system.rigid_modes import skew
@@ -58,13 +58,18 @@ def moment_force(J, M, dM=None):
     dQ_l,i / d(r_xn)_m = -(1/2) A[l, m] (M x a_n)_i. A moment vector that
     depends on J (a follower) passes its derivative ``dM`` (3, 3, 3),
     dM[k, m, n] = dM_k / dJ[m, n], which adds dQ_l / dM = -(1/2) skew(a_l).
+    In the plane (J 2 x 2) M is the scalar moment about z and M x a_l =
+    M (-a_l2, a_l1); Q is (4,) and its Jacobian (4, 4).
     """
     A = np.linalg.inv(J)
-    moments = 0.5 * np.cross(M, A)  # row l: (1/2) M x a_l
+    if J.shape == (2, 2):
+        moments = 0.5 * M * A @ np.array([[0.0, 1.0], [-1.0, 0.0]])  # row l: (1/2) M z x a_l
+    else:
+        moments = 0.5 * np.cross(M, A)  # row l: (1/2) M x a_l
     jacobian = -np.einsum("lm,ni->linm", A, moments)
     if dM is not None:
         jacobian -= 0.5 * np.einsum("lik,kmn->linm", np.array([skew(a) for a in A]), dM)
-    return moments.ravel(), jacobian.reshape(9, 9)
+    return moments.ravel(), jacobian.reshape(moments.size, moments.size)
 
 
 def section_frame(J):
@@ -100,36 +105,43 @@ def nodal_moment(beam, node, moment, kind="dead"):
     coordinates of an element that holds it, J[:, c] = sum_i x_i ds_i/dx_c
     (x_i the nodal vectors, x_c the physical coordinates), so
     Q_i = sum_c (ds_i/dx_c) Q_c with Q_c the share of Shabana (2023), eq. 19 on column c.
-    For the 3243 J is the nodal [r_x1 r_x2 r_x3]; for the 3333, whose r_x1
+    For the 3243 J is the nodal [r_x1 r_x2 r_x3] (the planar 2232: [r_x1 r_x2],
+    ``moment`` the scalar about z); for the 3333, whose r_x1
     comes from the element's three positions (C0 between elements), it is
     taken in the element to the left of the node (the right one at node 0).
     ``kind``: ``"dead"`` (the vector ``moment`` fixed in space) or
     ``"follower"`` (``moment`` given in the reference state and carried by
     the section frame, M = Q(J) Q(J0)^T moment, module docstring).
     """
-    if not isinstance(beam, Beam):
-        hint = ("a cable's node takes tangent_moment" if isinstance(beam, Cable) else
+    if not isinstance(beam, ContinuumBeam):
+        hint = ("a cable's node takes cable.moment(node, M)" if isinstance(beam, Cable) else
+                "a rigid body takes body.moment(M)" if hasattr(beam, "orientation") else
                 "apply a moment to it as a couple of point forces")
-        raise TypeError(f"beam: expected a fully parameterized 3D beam (a Beam), got a "
-                        f"{type(beam).__name__}: {hint}")
-    M = vector3("moment", moment)
+        raise TypeError(f"beam: expected a fully parameterized beam (a Beam or PlanarBeam), got "
+                        f"a {type(beam).__name__}: {hint}")
+    dim = beam.dim
+    M = vector3("moment", moment) if dim == 3 else real("moment", moment)
     if kind not in MOMENT_KINDS:
         raise ValueError(f"kind: expected one of {MOMENT_KINDS}, got {kind!r}")
+    if dim == 2:
+        kind = "dead"  # a moment about z turns with no section in the plane: both kinds agree
     k = node_index(beam, node, None)
     t, xi = beam.locate(beam.mesh.p[0, k])
     length = beam.mapping.lengths[t]
     element = beam.scalar_element
-    X = np.array([[xi], [0.0], [0.0]])
+    X = np.zeros((dim, 1))
+    X[0, 0] = xi
     D = np.array([element.shape_function(i, X, np.array([length]))[1][:, 0, 0]
-                  for i in range(element.n_shape_functions)]) / [length, 1.0, 1.0]
+                  for i in range(element.n_shape_functions)]) / np.r_[length, np.ones(dim - 1)]
     dofs = beam.dofs.element_dofs[:, t]  # ordered (shape function i, component a)
     rows, cols = np.repeat(dofs, dofs.size), np.tile(dofs, dofs.size)
     n = beam.n_dofs
 
     def gradient_matrix(e):
-        return np.asarray(e)[dofs].reshape(-1, 3).T @ D
+        return np.asarray(e)[dofs].reshape(-1, dim).T @ D
 
-    section = section_frame(gradient_matrix(beam.e0))[0].T @ M  # follower: M in the frame
+    if kind == "follower":
+        section = section_frame(gradient_matrix(beam.e0))[0].T @ M  # M in the section frame
 
     def load(e):
         J = gradient_matrix(e)
@@ -140,8 +152,8 @@ def nodal_moment(beam, node, moment, kind="dead"):
             Q_columns, jacobian = moment_force(J, frame @ section,
                                                np.einsum("ijmn,j->imn", dframe, section))
         Q = np.zeros(n)
-        np.add.at(Q, dofs, (D @ Q_columns.reshape(3, 3)).ravel())
-        local = np.einsum("ic,cadb,jd->iajb", D, jacobian.reshape(3, 3, 3, 3), D)
+        np.add.at(Q, dofs, (D @ Q_columns.reshape(dim, dim)).ravel())
+        local = np.einsum("ic,cadb,jd->iajb", D, jacobian.reshape((dim,) * 4), D)
         return Q, sp.csr_matrix((local.ravel(), (rows, cols)), shape=(n, n))
     return load
 
