@@ -24,9 +24,10 @@ from ... import forms
 from ...validation import float_array, real, vector, vector3
 from ..assembly.chunked import assemble_in_chunks, uniform_load, unit_field, vector_matrix
 from ..system.supports import node_index
+from .elastic_body import ElasticBody
 
 
-class ANCFBody:
+class ANCFBody(ElasticBody):
     """Base of the ANCF bodies (module docstring); not used on its own.
 
     Subclasses set ``nodal_vectors`` (names in DOF order, the position
@@ -174,20 +175,6 @@ class ANCFBody:
     def internal_force_and_tangent(self, e):
         """Internal force and tangent stiffness."""
         return self.assembler.internal_force_and_tangent(self._coordinates(e))
-
-    def static_problem(self, e_start=None, free=None, f_ext=None, state_load=None, t=None):
-        """The static problem that ``solve_static(body, free=..., f_ext=...)`` solves:
-        :func:`~ancf_fem.model.system.static_problem.body_problem`."""
-        from ..system.static_problem import body_problem  # on use: its results import the bodies
-        return body_problem(self, e_start, free, f_ext, state_load, t)
-
-    def compiled_static_model(self, e, free):
-        """(:class:`~ancf_fem.model.assembly.compiled_model.CompiledModel`, "") of
-        :meth:`internal_force_and_tangent` on the ``free`` coordinates, the others held at ``e``,
-        or (None, the reason it cannot be compiled): for the compiled static Newton
-        (:mod:`ancf_fem.solvers.compiled_static`)."""
-        from ..assembly.compiled_model import compiled_body  # imported on first use
-        return compiled_body(self, e, free)
 
     def discrete_gradient_force_and_tangent(self, previous, e):
         """Energy-conserving force f(e_n, e), U(e) - U(e_n) = f . (e - e_n), and its tangent d f / d e."""

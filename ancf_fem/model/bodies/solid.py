@@ -24,6 +24,7 @@ from ..assembly.continuum import ContinuumAssembler
 from ..material import Material
 from ..loads.thermal import temperature_at
 from .solid_selection import Face, face_of, select_facets
+from .elastic_body import ElasticBody
 
 
 #: The laws of a solid by name.
@@ -53,7 +54,7 @@ def _check_mesh(mesh):
                          f"hexahedron){'' if sign == 0 else ', against the sign of element 0'}")
 
 
-class SolidBody:
+class SolidBody(ElasticBody):
     """A hyperelastic solid on a scikit-fem mesh (default ``ElementVector(ElementHex2())``).
 
     ``law``: ``"svk"`` (St. Venant-Kirchhoff, default) or ``"neo-hookean"``
@@ -179,20 +180,6 @@ class SolidBody:
         """Internal force and tangent (compiled kernels)."""
         return self.assembler.internal_force_and_tangent(np.asarray(e, dtype=float))
 
-    def static_problem(self, e_start=None, free=None, f_ext=None, state_load=None, t=None):
-        """The static problem that ``solve_static(body, free=..., f_ext=...)`` solves:
-        :func:`~ancf_fem.model.system.static_problem.body_problem`."""
-        from ..system.static_problem import body_problem  # on use: its results import the bodies
-        return body_problem(self, e_start, free, f_ext, state_load, t)
-
-    def compiled_static_model(self, e, free):
-        """(:class:`~ancf_fem.model.assembly.compiled_model.CompiledModel`, "") of
-        :meth:`internal_force_and_tangent` on the ``free`` coordinates, the others held at ``e``,
-        or (None, the reason it cannot be compiled): for the compiled static Newton
-        (:mod:`ancf_fem.solvers.compiled_static`)."""
-        from ..assembly.compiled_model import compiled_body
-        return compiled_body(self, e, free)
-
     def discrete_gradient_force_and_tangent(self, previous, e):
         """Energy-conserving force f(e_n, e) and its tangent d f / d e (compiled kernels)."""
         return self.assembler.discrete_gradient_force_and_tangent(
@@ -204,20 +191,21 @@ class SolidBody:
 
     # Points, faces and loads ----------------------------------------------------------------
 
-    def point_basis(self, X):
-        """Basis with the single material point at the reference position ``X`` (3,), dx = 1.
-
-        ValueError if ``X`` is outside the mesh.
-        """
+    def locate(self, X):
+        """(element index array (1,), local coordinates (3, 1)) of the reference position ``X``;
+        ValueError if it is outside the mesh."""
         X = vector3("X", X).reshape(3, 1)
         try:
             element = self.mesh.element_finder()(*X)
         except ValueError:  # scikit-fem: "Point is outside of the mesh."
             raise ValueError(f"X: expected a reference position inside the body, got "
                              f"{X.ravel().tolist()}") from None
-        mapping = self.mesh.mapping()
-        local = mapping.invF(X[:, :, None], tind=element)[:, 0]
-        detDF = mapping.detDF(local, tind=element)[0, 0]
+        return element, self.mesh.mapping().invF(X[:, :, None], tind=element)[:, 0]
+
+    def point_basis(self, X):
+        """Basis with the single material point at the reference position ``X`` (3,), dx = 1."""
+        element, local = self.locate(X)
+        detDF = self.mesh.mapping().detDF(local, tind=element)[0, 0]
         return CellBasis(self.mesh, self.element, quadrature=(local, np.array([1 / abs(detDF)])),
                          elements=element, dofs=self.dofs)
 
