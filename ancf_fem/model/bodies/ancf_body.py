@@ -176,6 +176,14 @@ class ANCFBody(ElasticBody):
         """Internal force and tangent stiffness."""
         return self.assembler.internal_force_and_tangent(self._coordinates(e))
 
+    def compiled_static_model(self, e, free):
+        """(:class:`~ancf_fem.model.assembly.compiled_model.CompiledModel`, "") of
+        :meth:`internal_force_and_tangent` on the ``free`` coordinates, the others held at ``e``,
+        or (None, the reason it cannot be compiled): for the compiled static Newton
+        (:mod:`ancf_fem.solvers.compiled_static`)."""
+        from ..assembly.compiled_model import compiled_body  # imported on first use
+        return compiled_body(self, e, free)
+
     def discrete_gradient_force_and_tangent(self, previous, e):
         """Energy-conserving force f(e_n, e), U(e) - U(e_n) = f . (e - e_n), and its tangent d f / d e."""
         return self.assembler.discrete_gradient_force_and_tangent(

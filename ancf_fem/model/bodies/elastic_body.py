@@ -1,5 +1,8 @@
-"""What the static solver asks of every elastic body, ANCF or solid: its static problem and its
-compiled static model."""
+"""What the static solver asks of every elastic body, ANCF or solid: its static problem.
+
+(Each body keeps its own ``compiled_static_model`` beside its
+``internal_force_and_tangent``: :mod:`ancf_fem.solvers.compiled_static` compiles a
+body only when the class that defines the first also defines the second.)"""
 
 
 class ElasticBody:
@@ -11,11 +14,3 @@ class ElasticBody:
         :func:`~ancf_fem.model.system.static_problem.body_problem`."""
         from ..system.static_problem import body_problem  # on use: its results import the bodies
         return body_problem(self, e_start, free, f_ext, state_load, t)
-
-    def compiled_static_model(self, e, free):
-        """(:class:`~ancf_fem.model.assembly.compiled_model.CompiledModel`, "") of
-        :meth:`internal_force_and_tangent` on the ``free`` coordinates, the others held at ``e``,
-        or (None, the reason it cannot be compiled): for the compiled static Newton
-        (:mod:`ancf_fem.solvers.compiled_static`)."""
-        from ..assembly.compiled_model import compiled_body  # on use: it imports the bodies
-        return compiled_body(self, e, free)
