@@ -192,9 +192,7 @@ def test_a_solid_face_rigidly_connected_to_a_beam_node_moves_with_its_section():
     system.add(body)
     system.clamp(arm, at=-1.0)
     system.rigid_connection((body, body.face(x=0.0)), (arm, 4))
-    f = np.zeros(system.n_coordinates)
-    f[system.block(body)] = body.surface_load(body.face(x=LENGTH), (0.0, -50.0, 20.0))
-    system.add_load(f)
+    system.add_load(body.surface_load(body.face(x=LENGTH), (0.0, -50.0, 20.0)), body=body)
     result = solve_static(system)
     e_arm, e_solid = result.e[system.block(arm)], result.e[system.block(body)]
     face = body.face(x=0.0)
@@ -240,3 +238,19 @@ def test_joints_that_do_not_apply_to_a_solid_are_refused_naming_the_bodies(joint
     with pytest.raises(TypeError, match=message):
         joint(system, body, arm)
 
+
+
+def test_a_load_of_one_body_is_placed_in_its_block():
+    system = System()
+    arm, other = system.add(beam()), system.add(beam())
+    force = arm.point_force(1.0, (0.0, -1.0, 0.0))
+    system.add_load(force, body=other)
+    system.add_load(lambda t: t * force, body=arm)
+    total = system.external_force(2.0)
+    np.testing.assert_array_equal(total[system.block(other)], force)
+    np.testing.assert_array_equal(total[system.block(arm)], 2.0 * force)
+    with pytest.raises(ValueError, match=r"load: expected a finite vector of shape \(60,\)"):
+        system.add_load(np.zeros(3), body=arm)
+    with pytest.raises(ValueError, match="load 2 of the body"):
+        system.add_load(lambda t: np.zeros(3), body=arm)
+        system.external_force(0.0)

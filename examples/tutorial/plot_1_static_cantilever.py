@@ -32,15 +32,19 @@ beam = Beam(mesh, straight_beam(mesh), section, material)
 # Load and supports
 # -----------------
 # ``point_force`` is the generalized force S(x_P)^T F of a force at a point of the
-# beam; ``clamp`` fixes the position and all gradients of the root node.
+# beam; ``clamp`` fixes the position and all gradients of the root node, and
+# ``free_coordinates`` are the others. ``solve_static(beam, free=..., f_ext=...)`` solves the
+# beam on them; ``result.body(beam)`` gives its positions (and strains, stresses) by arc length.
 EI = material.E * section.second_moments[0]
 k = 3.0
 load = beam.point_force(L, (0.0, -k * EI / L**2, 0.0))
 free = free_coordinates(beam, clamp(beam, at=0.0))
-result = solve_static(beam.internal_force_and_tangent, beam.e0, free, load)
-tip = beam.position(result.e, L) - beam.position(beam.e0, L)
+result = solve_static(beam, free=free, f_ext=load)
+tip = result.body(beam).position(L) - beam.position(beam.e0, L)
 print(f"load steps {len(result.load_levels)}, Newton iterations {result.total_iterations}")
-print(f"stability of the equilibrium: {result.stability}")
+stability = result.stability
+print(f"free tangent at the equilibrium: {stability.negative} negative, {stability.zero} zero, "
+      f"{stability.positive} positive eigenvalues (a stable equilibrium)")
 
 # %%
 # Against the elastica
@@ -56,10 +60,9 @@ reference = L * np.array([-rod.tip_shortening, -rod.tip_deflection])
 def tip_error(n_elements):
     mesh = MeshLine1.init_tensor(np.linspace(0.0, L, n_elements + 1))
     beam = Beam(mesh, straight_beam(mesh), section, material)
-    result = solve_static(beam.internal_force_and_tangent, beam.e0,
-                          free_coordinates(beam, clamp(beam, at=0.0)),
-                          beam.point_force(L, (0.0, -k * EI / L**2, 0.0)))
-    tip = beam.position(result.e, L) - beam.position(beam.e0, L)
+    result = solve_static(beam, free=free_coordinates(beam, clamp(beam, at=0.0)),
+                          f_ext=beam.point_force(L, (0.0, -k * EI / L**2, 0.0)))
+    tip = result.body(beam).position(L) - beam.position(beam.e0, L)
     return np.abs(tip[:2] - reference).max() / L
 
 
@@ -74,7 +77,7 @@ print("observed orders", np.log2(np.array(errors[:-1]) / np.array(errors[1:])).r
 import matplotlib.pyplot as plt
 
 s = np.linspace(0.0, L, 101)
-r = np.array([beam.position(result.e, x) for x in s])
+r = np.array([result.body(beam).position(x) for x in s])
 fig, ax = plt.subplots(figsize=(5, 4))
 ax.plot(s, 0 * s, "k--", lw=1, label="reference")
 ax.plot(r[:, 0], r[:, 1], lw=2, label="3243, 16 elements")

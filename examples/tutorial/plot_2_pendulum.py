@@ -19,9 +19,8 @@ shrinks (the two runs below print by how much).
 import numpy as np
 from skfem import MeshLine1
 
-from ancf_fem import Material, RectangularSection, System
+from ancf_fem import Cable, Material, RectangularSection, System
 from ancf_fem.elements import cable_coordinates
-from ancf_fem.model.bodies.cable import Cable
 from ancf_fem.solvers import Scheme, integrate
 
 L, A, I = 1.2, 0.0018, 1.215e-8
@@ -42,8 +41,9 @@ print(pendulum.report["independent_coordinates"], "independent coordinates")
 # Two runs
 # --------
 # ``integrate`` returns the stored states as rows: ``result.q`` has the shape
-# (n_stored, n_coordinates), the transpose of ``solve_ivp``'s ``y``. The energies of every
-# stored state come with it; with the pin as datum the total energy starts at zero.
+# (n_stored, n_coordinates) (``result.y`` is the layout of ``solve_ivp``, [q; v] by columns).
+# The energies of every stored state come with it; with the pin as datum the total energy
+# starts at zero.
 runs = {}
 scale = material.rho * A * L * 9.81 * L / 2  # m g L / 2
 for step in (4e-3, 1e-3):
@@ -57,12 +57,12 @@ for step in (4e-3, 1e-3):
 # %%
 # The tip over time
 # -----------------
+# ``result.body(cable).position(L)`` is the tip's position at every stored time.
 import matplotlib.pyplot as plt
 
 fig, (ax_tip, ax_energy) = plt.subplots(1, 2, figsize=(9, 3.5), layout="constrained")
 for step, (result, total) in runs.items():
-    tips = np.array([cable.position(pendulum.coordinates(q, t), L)
-                     for t, q in zip(result.t, result.q)])
+    tips = result.body(cable).position(L)
     ax_tip.plot(result.t, tips[:, 1], label=f"h = {step:g} s")
     ax_energy.plot(result.t, total / scale, label=f"h = {step:g} s")
 ax_tip.set(xlabel="t [s]", ylabel="tip y [m]")

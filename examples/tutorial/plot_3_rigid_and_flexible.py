@@ -4,9 +4,9 @@
 
 A rigid link, pinned to the ground by a revolute joint, carries a flexible beam rigidly
 attached to its free end; both fall under gravity from the horizontal. The rigid body is an
-ANCF reference node (a position and three orientation vectors, six orthonormality
-constraints kept with Lagrange multipliers); the joints are linear in the absolute
-coordinates and are eliminated before the run.
+ANCF reference node (a position and three orientation vectors, with six orthonormality
+constraints that stay with Lagrange multipliers); the joints are linear in the absolute
+coordinates and are eliminated before the run. The plot shows the paths of the two tips.
 """
 
 # %%
@@ -32,14 +32,21 @@ beam = Beam(mesh, straight_beam(mesh, origin=(a, 0.0, 0.0)), RectangularSection(
 # ------
 # The revolute joint keeps the link's pin on the ground and its z axis fixed; the rigid
 # connection makes the beam's root move with the link's tip (equal positions and equal
-# gradient transformations, Shabana (2023), eqs. 1 and 9).
+# gradient transformations, Shabana (2023), eqs. 1 and 9). ``reduce()`` eliminates both; of
+# the link's six orthonormality rows, the unit length of its z axis holds identically once
+# the revolute joint fixes that axis and is dropped, and the others stay with multipliers.
 system = System(gravity=(0.0, -9.81, 0.0))
 system.add(link)
 system.add(beam)
 system.revolute((link, (0.0, 0.0, 0.0)), (0.0, 0.0, 0.0), (0.0, 0.0, 1.0), name="pin")
 system.rigid_connection((beam, 0), (link, (a, 0.0, 0.0)), name="weld")
 model = system.reduce()
-print(model.report)
+report = model.report
+print(f"{report['coordinates']} coordinates, {report['independent_coordinates']} independent; "
+      f"{report['multiplier_rows']} constraint rows kept with multipliers")
+for kind, rows in report["kinds"].items():
+    print(f"  {kind}: {rows['eliminated']} rows eliminated, {rows['multipliers']} kept with "
+          f"multipliers, {rows['dropped']} dropped")
 
 # %%
 # The run
@@ -56,11 +63,15 @@ print(f"largest constraint residual {result.constraint_residual.max():.1e}")
 # %%
 # Motion of the two tips
 # ----------------------
+# ``result.body(b)`` is one body's view of the run: positions (and velocities) at the stored
+# times, asked by the body's own point arguments: body coordinates u for the rigid link, the
+# arc length s for the beam. The weld holds the beam's root at the link's tip at every state.
 import matplotlib.pyplot as plt
 
-states = [model.coordinates(q, t) for t, q in zip(result.t, result.q)]
-link_tip = np.array([link.position(e[system.block(link)], (a, 0.0, 0.0)) for e in states])
-beam_tip = np.array([beam.position(e[system.block(beam)], 0.8) for e in states])
+link_tip = result.body(link).position((a, 0.0, 0.0))  # (n_stored, 3)
+beam_tip = result.body(beam).position(0.8)
+weld_gap = np.abs(result.body(beam).position(0.0) - link_tip).max()
+print(f"largest distance between the beam's root and the link's tip {weld_gap:.1e} m")
 fig, ax = plt.subplots(figsize=(5, 4.5), layout="constrained")
 ax.plot(link_tip[:, 0], link_tip[:, 1], label="link tip")
 ax.plot(beam_tip[:, 0], beam_tip[:, 1], label="beam tip")

@@ -11,12 +11,15 @@ uniform shear traction on its end face, large enough to bend it through about 25
 # %%
 # The bar and its load
 # --------------------
+# Each model is a ``System`` of one body with its support and its load, solved by
+# ``solve_static(system)``: the clamp is eliminated, and ``result.body(b)`` gives the body's
+# positions by its own point arguments (the arc length of the beam, a reference position of
+# the solid).
 import numpy as np
-from skfem import ElementHex2, ElementVector, FacetBasis, MeshHex, MeshLine1, asm
+from skfem import ElementHex2, ElementVector, MeshHex, MeshLine1
 
-from ancf_fem import (Beam, Material, RectangularSection, SolidBody, forms, straight_beam,
+from ancf_fem import (Beam, Material, RectangularSection, SolidBody, System, straight_beam,
                       timoshenko_shear_factor)
-from ancf_fem.model.system.supports import clamp, free_coordinates
 from ancf_fem.solvers import solve_static
 
 L, h = 1.0, 0.1
@@ -33,29 +36,33 @@ traction = np.array([0.0, -P / section.area, 0.0])
 # section field is linear in x2, x3 and the section is centred: ``Beam.face_load``).
 mesh = MeshLine1.init_tensor(np.linspace(0.0, L, 9))
 beam = Beam(mesh, straight_beam(mesh), section, material)
-result = solve_static(beam.internal_force_and_tangent, beam.e0,
-                      free_coordinates(beam, clamp(beam, at=0.0)), beam.face_load(L, traction))
-beam_end = beam.position(result.e, L) - beam.position(beam.e0, L)
-print(f"3243, 8 elements: end displacement {beam_end.round(5)} ({result.seconds['total']:.2f} s)")
+beam_model = System()
+beam_model.add(beam)
+beam_model.clamp(beam, at=0.0)
+beam_model.add_load(beam.face_load(L, traction))
+result = solve_static(beam_model)
+beam_end = result.body(beam).position(L) - beam.position(beam.e0, L)
+print(f"3243, 8 elements: end displacement {beam_end.round(5)} m ({result.seconds['total']:.2f} s)")
 
 # %%
 # The Hex2 solid
 # --------------
-# A ``SolidBody`` takes a scikit-fem hexahedral mesh and a vector element. Its supports are
-# coordinates to fix: every node on the face x = 0. The traction is a scikit-fem facet
-# assembly of ``forms.traction`` over the face x = L, and the end displacement the face
-# average of the same shape functions.
+# A ``SolidBody`` takes a scikit-fem hexahedral mesh and a vector element; its coordinates
+# are the positions of its nodes. ``solid.face(x=0.0)`` selects the boundary facets on the
+# plane x = 0 (and their nodes): the clamp fixes them, and ``surface_load`` is the traction's
+# generalized force on the face x = L. The end displacement is that of the centre of the end
+# face, the material point at the reference position (L, 0, 0), as for the beam.
 grid = MeshHex.init_tensor(np.linspace(0.0, L, 11), np.linspace(-h / 2, h / 2, 3),
                            np.linspace(-h / 2, h / 2, 3))
 solid = SolidBody(grid, material, element=ElementVector(ElementHex2()))
-root = grid.facets_satisfying(lambda x: np.abs(x[0]) < 1e-9)
-end = FacetBasis(grid, solid.element, facets=grid.facets_satisfying(lambda x: np.abs(x[0] - L) < 1e-9))
-face_average = np.array([asm(forms.traction(unit), end) for unit in np.eye(3)]) / section.area
-load = asm(forms.traction(traction), end)
-free = free_coordinates(solid, solid.dofs.get_facet_dofs(root).all())
-result = solve_static(solid.internal_force_and_tangent, solid.e0, free, load)
-solid_end = face_average @ (result.e - solid.e0)
-print(f"Hex2 10 x 2 x 2: end displacement {solid_end.round(5)} ({result.seconds['total']:.2f} s, "
+solid_model = System()
+solid_model.add(solid)
+solid_model.clamp(solid, solid.face(x=0.0))
+solid_model.add_load(solid.surface_load(solid.face(x=L), traction))
+result = solve_static(solid_model)
+centre = (L, 0.0, 0.0)
+solid_end = result.body(solid).position(centre) - solid.position(solid.e0, centre)
+print(f"Hex2 10 x 2 x 2: end displacement {solid_end.round(5)} m ({result.seconds['total']:.2f} s, "
       f"{solid.n_dofs} coordinates against the beam's {beam.n_dofs})")
 
 # %%

@@ -47,6 +47,13 @@ JOINT_ROWS = {"point_rows": "points (a beam, cable, solid or rigid body)",
                                 "solid)"}
 
 
+def _in_block(value, block, n):
+    """A body's vector ``value`` in its ``block`` of n system coordinates (zero elsewhere)."""
+    placed = np.zeros(n)
+    placed[block] = value
+    return placed
+
+
 def _is_point(value):
     """True for a body point (body, point); False for a position in space (the ground)."""
     return isinstance(value, tuple) and len(value) == 2 and hasattr(value[0], "n_dofs")
@@ -226,18 +233,32 @@ class System:
     def strain_energy(self, e):
         return self._assembly().strain_energy(e)
 
-    def add_load(self, load):
-        """A generalized force: a finite vector (N,) or a function of time returning one (its
-        every value checked: :class:`~ancf_fem.validation.CheckedFunction`)."""
-        shape = (self.n_coordinates,)
+    def add_load(self, load, body=None):
+        """A generalized force: a finite vector or a function of time returning one (its every
+        value checked: :class:`~ancf_fem.validation.CheckedFunction`), of the system's N
+        coordinates, or with ``body`` of that body's coordinates (``body.point_force(...)``,
+        ``solid.surface_load(...)``), placed in its block."""
+        if body is None:
+            name, shape = f"load {len(self.loads)}", (self.n_coordinates,)
+        else:
+            name, shape = f"load {len(self.loads)} of the body", (int(body.n_dofs),)
+            block = self.block(body)
         if callable(load):
-            load = CheckedFunction(f"load {len(self.loads)}", load, shape)
+            load = CheckedFunction(name, load, shape)
         else:
             load = float_array("load", load)
             if load.shape != shape or not np.all(np.isfinite(load)):
                 raise ValueError(f"load: expected a finite vector of shape {shape}, got shape "
                                  f"{load.shape}" + ("" if load.shape != shape else
                                                     " with non-finite entries"))
+        if body is not None and callable(load):
+            body_load, n = load, self.n_coordinates
+
+            def placed(t):
+                return _in_block(body_load(t), block, n)
+            load = placed
+        elif body is not None:
+            load = _in_block(load, block, self.n_coordinates)
         self.loads.append(load)
 
     # Constraints -------------------------------------------------------------------------
