@@ -200,6 +200,13 @@ def _axial_state(w, measure):
     return strain, eps if theta is None else eps - theta
 
 
+def bending_change(kappa, kappa_0, h):
+    """The curvature change s whose bending energy is EI |s|^2 / 2 (:class:`_Bending`):
+    kappa - kappa_0 in the plane, kappa - |kappa_0| kappa / |kappa| in 3D (a rigid rotation
+    leaves it zero); ``h`` the element length of the straight-reference tolerance."""
+    return _Bending(kappa, kappa_0, h).moment
+
+
 def _bending_state(w, measure):
     """(kappa of the state, the bending moment per EI from the reference curvature)."""
     kappa = _Curvature(*_field(w, 'position'), measure)

@@ -143,7 +143,7 @@ def test_cable_section_turns_with_the_tangent_in_the_plane(dim):
     arc = cable_coordinates(mesh, lambda x: (
         radius * (np.outer(x_axis, np.sin(x / radius)) + np.outer(y_axis, 1 - np.cos(x / radius))),
         np.outer(x_axis, np.cos(x / radius)) + np.outer(y_axis, np.sin(x / radius))))
-    points, cells = beam_volume_mesh(cable, arc, n_subdivisions=2)
+    points, ((_, cells),) = beam_volume_mesh(cable, arc, n_subdivisions=2)
     h, b = cable.section.height, cable.section.width
     tip = radius * np.array([np.sin(2.5), 1 - np.cos(2.5), 0.0])
     normal, z = np.array([-np.sin(2.5), np.cos(2.5), 0.0]), np.array([0.0, 0.0, 1.0])
@@ -187,7 +187,7 @@ def test_3d_cable_frame_converges_to_the_rotation_minimizing_frame_of_a_helix():
         e0 = cable_coordinates(mesh, lambda x: (
             np.array([a * np.cos(x / c), a * np.sin(x / c), b * x / c]), frame(x / c)[0]))
         cable = Cable(mesh, e0, SQUARE, STEEL)
-        points, cells = beam_volume_mesh(cable, e0, n_subdivisions=4)
+        points, ((_, cells),) = beam_volume_mesh(cable, e0, n_subdivisions=4)
         corners = points[cells[:, :4]]  # (elements x slices, 4 corners, 3): slice starts
         normals = (corners[:, 1] - corners[:, 0]) / SQUARE.height
         s = np.repeat(mesh.p[0, :-1], 4) + np.tile(np.arange(4) / 4, n_elements) * (

@@ -7,7 +7,7 @@ from skfem import MeshHex, MeshLine1
 from ancf_fem import (Beam, Cable, Material, PlanarBeam, RectangularSection, SolidBody,
                       straight_beam, straight_planar_beam)
 from ancf_fem.elements import cable_coordinates
-from ancf_fem.model.output.results import cauchy_stress, material_point, von_mises
+from ancf_fem.model.output.results import BeamPoints, cauchy_stress, material_point, von_mises
 
 from conftest import ELEMENTS, rotation
 
@@ -124,6 +124,34 @@ def test_cable_fibre_stress_of_stretch_and_bending(dim):
                                                                                        rel=1e-12)
 
 
+def test_a_rigidly_rotated_curved_3d_cable_has_no_fibre_strain():
+    """The fibre strain uses the curvature change of the bending energy, objective in 3D."""
+    mesh = MeshLine1.init_tensor(np.linspace(0.0, 1.0, 9))
+    k = 0.5
+    arc = cable_coordinates(mesh, lambda x: (
+        np.vstack([np.sin(k * x), (1 - np.cos(k * x)), 0 * x]) / k,
+        np.vstack([np.cos(k * x), np.sin(k * x), 0 * x])))
+    cable = Cable(mesh, arc, RectangularSection(0.03, 0.03), MATERIAL)
+    R = rotation(np.array([0.8, 0.3, -0.4, 0.2]))
+    turned = (arc.reshape(-1, 3) @ R.T).ravel()
+    for s in (0.0, 0.45, 1.0):
+        fibre = material_point(cable, turned, s, R @ (0.0, 0.01, 0.0))["axial_strain"]
+        assert abs(fibre) < 1e-13
+
+
+def test_a_temperature_per_element_or_by_position_is_read_in_the_element_of_the_point():
+    mesh = MeshHex.init_tensor(np.linspace(0, 1, 3), np.linspace(0, 0.2, 2), np.linspace(0, 0.1, 2))
+    body = SolidBody(mesh, Material(E=2e11, nu=0.25, rho=7850.0, thermal_expansion=1e-5))
+    lam = 2e11 * 0.25 / (1.25 * 0.5)  # E nu / ((1 + nu)(1 - 2 nu))
+    mu = 2e11 / 2.5
+    for change, dT in ((np.array([10.0, 30.0]), 30.0), (lambda X: 40.0 * X[0], 40.0 * 0.75)):
+        body.set_temperature_change(change)
+        stress = material_point(body, body.e0, (0.75, 0.1, 0.05))["stress"]
+        # held at e0, E_m = -alpha dT I: S = -(3 lambda + 2 mu) alpha dT I
+        np.testing.assert_allclose(stress, -(3 * lam + 2 * mu) * 1e-5 * dT * np.eye(3),
+                                   rtol=1e-12)
+
+
 def test_von_mises_and_cauchy_helpers():
     tau = 3.0
     shear = np.zeros((3, 3, 1))
@@ -136,3 +164,30 @@ def test_von_mises_and_cauchy_helpers():
     assert cauchy_stress(F, S)[0, 0, 0] == pytest.approx(2.0, rel=1e-15)
     with pytest.raises(TypeError, match="body: expected a Beam, PlanarBeam, Cable or SolidBody"):
         material_point(object(), None, 0.0)
+
+
+def test_material_point_refuses_extra_point_arguments():
+    body = BEAMS["3243"]
+    with pytest.raises(TypeError, match=r"^where: expected s and at most one section point or "
+                                        r"offset, got 3 values$"):
+        material_point(body, body.e0, 0.5, (0.0, 0.0), (0.0, 0.0))
+    mesh = MeshHex.init_tensor(np.linspace(0, 1, 2), np.linspace(0, 0.2, 2), np.linspace(0, 0.1, 2))
+    solid = SolidBody(mesh, MATERIAL)
+    with pytest.raises(TypeError, match=r"^where: expected the reference position X of a solid, "
+                                        r"got 2 values$"):
+        material_point(solid, solid.e0, (0.5, 0.1, 0.05), 1.0)
+    with pytest.raises(ValueError, match=r"^elements: expected indices in \[0, 3\), got values in "
+                                         r"\[3, 3\]$"):
+        BeamPoints(body, np.zeros((3, 1)), [3])
+
+
+def test_points_read_the_temperature_change_of_each_state():
+    """The bases are built once, the thermal strain is read at every evaluation: a free body at
+    its thermal stretch sqrt(1 + 2 alpha dT) is stress-free once heated (dT a function of X)."""
+    body = Beam(MESH, straight_beam(MESH), SECTION, MATERIAL)
+    points = BeamPoints(body, np.array([[0.3, 0.8], [0.02, -0.01], [0.0, 0.01]]))
+    stretched_e = body.e0 * np.sqrt(1 + 2 * 1e-5 * 200.0)
+    assert np.abs(points.fields(stretched_e)["stress"]).max() > 1e-3 * MATERIAL.E
+    body.set_temperature_change(lambda X: np.full(X.shape[1:], 200.0))
+    assert np.abs(points.fields(stretched_e)["stress"]).max() < 1e-15 * MATERIAL.E
+    body.set_temperature_change(0.0)

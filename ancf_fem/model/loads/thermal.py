@@ -22,19 +22,22 @@ def temperature_at(change, basis, name="change"):
     n_elements, n_points) returning values of shape (n_elements, n_points).
     """
     shape = basis.dx.shape
+    n_elements = basis.mesh.t.shape[1]
+    # the basis' elements (tind, None for all): a point basis holds one element of the mesh
+    elements = np.arange(n_elements) if basis.tind is None else basis.tind
     if callable(change):
-        X = np.asarray(basis.mapping.F(basis.X))
+        X = np.asarray(basis.mapping.F(basis.X, tind=basis.tind))
         values = float_array(f"{name}(X)", change(X))
         if values.shape != shape:
             raise ValueError(f"{name}: expected dT(X) of shape {shape} for X of shape {X.shape}, "
                              f"got shape {values.shape}")
     else:
         values = np.asarray(change, dtype=float)
-        if values.shape == (shape[0],):
-            values = values[:, None]
+        if values.shape == (n_elements,):
+            values = values[elements, None]
         elif values.shape != ():
             raise ValueError(f"{name}: expected a number, one value per element (shape "
-                             f"({shape[0]},)) or a function of the reference position, got an "
+                             f"({n_elements},)) or a function of the reference position, got an "
                              f"array of shape {values.shape}")
         values = np.broadcast_to(values, shape)
     if not np.all(np.isfinite(values)):

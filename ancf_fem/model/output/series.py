@@ -21,7 +21,7 @@ from xml.sax.saxutils import quoteattr
 import meshio
 
 from ...validation import flag, positive_int
-from .vtu import DRAWABLE, deformed_mesh
+from .vtu import DEFAULT_FIELDS, DRAWABLE, body_drawing, field_tuple
 
 HEAD = '<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1">\n  <Collection>\n'
 TAIL = "  </Collection>\n</VTKFile>\n"
@@ -35,10 +35,18 @@ class SeriesWriter:
     ``reduced`` is a :class:`~ancf_fem.model.system.reduced_system.ReducedSystem`;
     every body of :data:`~ancf_fem.model.output.vtu.DRAWABLE` is written as
     :func:`~ancf_fem.model.output.vtu.write_vtu` writes it (beams, planar beams and
-    cables as hexahedra swept over their sections with ``n_subdivisions``
+    cables as the cells of their sections swept with ``n_subdivisions``
     slices per element, solids as their meshes), with the point data
-    ``displacement``; bodies without a drawing (rigid bodies) are skipped.
-    ``name.pvd`` lists every file written so far.
+    ``fields`` (default ``("displacement",)``; the module docstring of
+    :mod:`~ancf_fem.model.output.vtu` names them), the velocities of
+    ``"velocity"`` from e' = ``reduced.velocities(v, t)``. Bodies without a
+    drawing (rigid bodies) are skipped. ``name.pvd`` lists every file
+    written so far.
+
+    The drawings are checked when the writer is built, before it touches
+    ``folder``: a body whose section has no ``drawing()`` and a field that
+    a drawn body lacks (a cable has no tensor ``strain``) are refused
+    there, naming the body, and not at the first stored state.
 
     A folder that already holds a series of ``name`` (its index or its
     files) is refused, so that no stale file joins the new series, and so is
@@ -51,7 +59,7 @@ class SeriesWriter:
     """
 
     def __init__(self, reduced, folder, name="state", n_subdivisions=4, resume=False,
-                 replace=False):
+                 replace=False, fields=DEFAULT_FIELDS):
         resume, replace = flag("resume", resume), flag("replace", replace)
         if resume and replace:
             raise ValueError("resume, replace: expected at most one of them True, got both")
@@ -63,6 +71,11 @@ class SeriesWriter:
             raise ValueError(f"name: expected a file name without path separators, got "
                              f"{self.name!r}")
         self.n_subdivisions = positive_int("n_subdivisions", n_subdivisions)
+        self.fields = field_tuple(fields)
+        #: (body index, drawing) of each drawn body
+        self.drawings = [(k, body_drawing(body, n_subdivisions, fields, f"body {k} of reduced"))
+                         for k, body in enumerate(reduced.system.bodies)
+                         if isinstance(body, DRAWABLE)]
         self.folder = Path(folder)
         self.folder.mkdir(parents=True, exist_ok=True)
         self.index = self.folder / f"{self.name}.pvd"
@@ -93,14 +106,14 @@ class SeriesWriter:
                 (self.folder / filename).unlink(missing_ok=True)
             self.entries = [entry for entry in self.entries if entry[0] < t]
         e = self.reduced.coordinates(q, t)
+        edot = self.reduced.velocities(v, t) if "velocity" in self.fields else None
         system = self.reduced.system
         new = []
-        for k, body in enumerate(system.bodies):
-            if not isinstance(body, DRAWABLE):
-                continue
+        for k, drawing in self.drawings:
+            block = system.block(drawing.body)
             filename = f"{self.name}_{self.count:06d}_body{k}.vtu"
             meshio.write(self.folder / filename,
-                         deformed_mesh(body, e[system.block(body)], self.n_subdivisions))
+                         drawing.mesh(e[block], None if edot is None else edot[block]))
             new.append((t, k, filename))
         self.count += 1
         self.entries += new
