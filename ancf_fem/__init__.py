@@ -10,15 +10,19 @@ from .model.geometry import (circular_arc, curved_beam, curved_planar_beam, stra
 from .model.material import Material
 from .model.bodies.planar_beam import PlanarBeam
 from .model.bodies.rigid_body import RigidBody
+from .model.sections.circle import CircularSection, EllipticalSection, HollowCircularSection
+from .model.sections.mesh_section import MeshSection
+from .model.sections.polygon import PolygonSection
 from .model.sections.rectangle import PlanarSection, RectangularSection, timoshenko_shear_factor
 from .model.bodies.solid import SolidBody
 from .model.system.initial_conditions import rigid_motion_velocities
 from .model.system.system import System
 
 __all__ = [
-    "Beam", "Cable", "ElementBeamANCF2232", "ElementBeamANCF3243", "ElementCableANCF2222",
-    "ElementCableANCF3223", "MappingANCF", "Material", "PlanarBeam", "PlanarSection",
-    "RectangularSection", "RigidBody", "SolidBody", "System", "circular_arc", "curved_beam",
-    "curved_planar_beam", "rigid_motion_velocities", "straight_beam", "straight_planar_beam",
-    "timoshenko_shear_factor",
+    "Beam", "Cable", "CircularSection", "ElementBeamANCF2232", "ElementBeamANCF3243",
+    "ElementCableANCF2222", "ElementCableANCF3223", "EllipticalSection",
+    "HollowCircularSection", "MappingANCF", "Material", "MeshSection", "PlanarBeam",
+    "PlanarSection", "PolygonSection", "RectangularSection", "RigidBody", "SolidBody",
+    "System", "circular_arc", "curved_beam", "curved_planar_beam", "rigid_motion_velocities",
+    "straight_beam", "straight_planar_beam", "timoshenko_shear_factor",
 ]

@@ -36,7 +36,9 @@ class Cable(ANCFBody):
         the x-y plane. The cable keeps a read-only copy.
     section
         Cross-section with ``area`` and ``second_moments`` (I2, I3), e.g.
-        :class:`~ancf_fem.model.sections.rectangle.RectangularSection`: a planar cable
+        :class:`~ancf_fem.model.sections.rectangle.RectangularSection` or
+        :class:`~ancf_fem.model.sections.circle.CircularSection` (any section
+        of :mod:`ancf_fem.model.sections`): a planar cable
         bends in its plane with EI = E I3 (the section height in the plane,
         as for :class:`~ancf_fem.model.bodies.beam.Beam` with the section axis x2 in
         the plane); a 3D cable has one bending stiffness and needs I2 = I3.
@@ -89,7 +91,8 @@ class Cable(ANCFBody):
         check_line_mesh(mesh)
         if not all(hasattr(section, name) for name in ("area", "second_moments")):
             raise TypeError("section: expected a cross-section with area and second_moments "
-                            f"such as RectangularSection, got {type(section).__name__}")
+                            "such as RectangularSection or CircularSection, got "
+                            f"{type(section).__name__}")
         instance("material", material, Material, "an ancf_fem.Material")
         if axial not in AXIAL_STRAINS:
             raise ValueError(f"axial: expected one of {AXIAL_STRAINS}, got {axial!r}")

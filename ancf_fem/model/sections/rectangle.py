@@ -6,6 +6,7 @@ import numpy as np
 from scipy.special import zeta
 
 from ...validation import positive, positive_int, real, vector
+from .rules import centre_rule, slope_rule
 
 #: Odd n of the Saint-Venant series kept by :attr:`RectangularSection.torsion_constant`:
 #: the first omitted term, 2 exp(-13 pi) / 13^5 ~ 1e-23, is below round-off for every a >= b.
@@ -96,7 +97,7 @@ class RectangularSection:
 
     def centre(self):
         """One point at the section centre carrying the area: (points (2, 1), weights)."""
-        return np.zeros((2, 1)), np.array([self.area])
+        return centre_rule(self.area)
 
     def drawing(self):
         """Cells that cover the section for the VTU writer: (points (2, 4), [("quad", (1, 4))]).
@@ -119,16 +120,12 @@ class RectangularSection:
 
             sum_k w_k f(x_k)^2 = I f_axis^2:
 
-        the rule sees neither the mean f0 nor the slope along the other axis.
-        :func:`ancf_fem.forms.materials.torsion_correction` integrates its
-        terms with it.
+        the rule sees neither the mean f0 nor the slope along the other axis
+        (:func:`~ancf_fem.model.sections.rules.slope_rule`, shared by every
+        section). :func:`ancf_fem.forms.materials.torsion_correction`
+        integrates its terms with it.
         """
-        if axis not in (2, 3):
-            raise ValueError(f"axis: expected 2 (x2) or 3 (x3), got {axis!r}")
-        side = self.height if axis == 2 else self.width
-        points = np.zeros((2, 3))
-        points[axis - 2, 1:] = np.array([1.0, -1.0]) * side / np.sqrt(12)
-        return points, np.array([-1.0, 0.5, 0.5]) * self.area
+        return slope_rule(self.area, self.second_moments, axis)
 
 
 def timoshenko_shear_factor(nu):
