@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ...validation import positive, positive_int, vector
-from .rules import centre_rule, slope_rule
+from .rules import SectionRules
 
 #: Sides of the polygons that draw a section for the VTU writer (chord error 1 - cos(pi/32) = 0.5 %).
 DRAWING_SEGMENTS = 32
@@ -55,7 +55,7 @@ def ellipse_shear_factor(nu, m):
                                                    + (16 + 10 * nu) * m**2 + nu)
 
 
-class _EllipticAnnulus:
+class _EllipticAnnulus(SectionRules):
     """What the three sections share, from the semi-axes and hole ratio (a, b, m) of their ``_shape()``.
 
     Section coordinates are centroidal principal; ``shear_centre`` is the
@@ -115,18 +115,6 @@ class _EllipticAnnulus:
         points = np.array([a * (r * np.cos(angle)).ravel(), b * (r * np.sin(angle)).ravel()])
         weights = np.outer((1 - m**2) / 2 * w, np.full(2 * n, np.pi / n)) * a * b / 2
         return points, weights.ravel()
-
-    def centre(self):
-        """One point at the centroid carrying the area: (points (2, 1), weights)."""
-        return centre_rule(self.area)
-
-    def slope_rule(self, axis):
-        """The torsion correction's rule along x2 (``axis=2``) or x3 (``3``).
-
-        :func:`~ancf_fem.model.sections.rules.slope_rule` of the section's
-        area and second moments.
-        """
-        return slope_rule(self.area, self.second_moments, axis)
 
     def drawing(self):
         """Cells covering the section for the VTU writer, counter-clockwise in (x2, x3).

@@ -14,7 +14,7 @@ from scipy.sparse.csgraph import connected_components
 from skfem import MeshTri1, MeshTri2
 
 from ...validation import positive_int, real, vector
-from .rules import centre_rule, slope_rule
+from .rules import SectionRules
 from .triangles import barycentric, signed_areas, triangle_rule
 from .warping import solve_saint_venant
 
@@ -49,7 +49,7 @@ def principal_angle(I2, I3, I23):
     return float(theta)
 
 
-class MeshSection:
+class MeshSection(SectionRules):
     """A cross-section covered by the triangles of a ``skfem.MeshTri``, in the user's coordinates (X, Y).
 
     Parameters
@@ -138,18 +138,6 @@ class MeshSection:
     def quadrature(self, n):
         """Conical product rule on every triangle: (points (2, m n^2), weights), exact to degree 2 n - 1."""
         return triangle_rule(self._points, self._triangles, n)
-
-    def centre(self):
-        """One point at the centroid carrying the area: (points (2, 1), weights)."""
-        return centre_rule(self.area)
-
-    def slope_rule(self, axis):
-        """The torsion correction's rule along x2 (``axis=2``) or x3 (``3``).
-
-        :func:`~ancf_fem.model.sections.rules.slope_rule` of the section's
-        area and second moments.
-        """
-        return slope_rule(self.area, self.second_moments, axis)
 
     def drawing(self):
         """The mesh's triangles for the VTU writer, counter-clockwise in (x2, x3).

@@ -6,7 +6,7 @@ import numpy as np
 from scipy.special import zeta
 
 from ...validation import positive, positive_int, real, vector
-from .rules import centre_rule, slope_rule
+from .rules import SectionRules
 
 #: Odd n of the Saint-Venant series kept by :attr:`RectangularSection.torsion_constant`:
 #: the first omitted term, 2 exp(-13 pi) / 13^5 ~ 1e-23, is below round-off for every a >= b.
@@ -14,7 +14,7 @@ _TORSION_SERIES = np.arange(1, 13, 2)
 
 
 @dataclass(frozen=True)
-class RectangularSection:
+class RectangularSection(SectionRules):
     """Rectangle of ``height`` along the section axis x2 and ``width`` along x3.
 
     The section is centred on the beam axis: x2 in [-height/2, height/2],
@@ -95,10 +95,6 @@ class RectangularSection:
         weights = np.outer(0.5 * self.height * w, 0.5 * self.width * w)
         return np.array([x2.ravel(), x3.ravel()]), weights.ravel()
 
-    def centre(self):
-        """One point at the section centre carrying the area: (points (2, 1), weights)."""
-        return centre_rule(self.area)
-
     def drawing(self):
         """Cells that cover the section for the VTU writer: (points (2, 4), [("quad", (1, 4))]).
 
@@ -108,24 +104,6 @@ class RectangularSection:
         half = np.array([[self.height / 2], [self.width / 2]])
         corners = np.array([[-1.0, 1.0, 1.0, -1.0], [-1.0, -1.0, 1.0, 1.0]]) * half
         return corners, [("quad", np.array([[0, 1, 2, 3]]))]
-
-    def slope_rule(self, axis):
-        """Rule that integrates the squared slope of a linear field along x2 (``axis=2``) or x3 (``3``).
-
-        Returns (points (2, 3), weights (3,)): the centre with weight -A and
-        the two points at plus and minus the radius of gyration
-        rho = sqrt(I / A) on the axis with A / 2 each, I = int x_axis^2 dA
-        (I3 for x2, I2 for x3; rho = side / sqrt(12)). The weights sum to zero
-        and A rho^2 = I, so for f = f0 + f2 x2 + f3 x3
-
-            sum_k w_k f(x_k)^2 = I f_axis^2:
-
-        the rule sees neither the mean f0 nor the slope along the other axis
-        (:func:`~ancf_fem.model.sections.rules.slope_rule`, shared by every
-        section). :func:`ancf_fem.forms.materials.torsion_correction`
-        integrates its terms with it.
-        """
-        return slope_rule(self.area, self.second_moments, axis)
 
 
 def timoshenko_shear_factor(nu):

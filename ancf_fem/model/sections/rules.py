@@ -2,20 +2,27 @@
 
 Both depend only on the area A and the second moments (I2, I3) =
 (int x3^2 dA, int x2^2 dA) of a section in centroidal principal
-coordinates, so every section class builds them here from its own
-(A, I2, I3).
+coordinates: every 3D section class inherits them from :class:`SectionRules`
+and provides ``area`` and ``second_moments``.
 """
 
 import numpy as np
 
 
-def centre_rule(area):
-    """One point at the centroid carrying the area: (points (2, 1), weights (1,)).
+class SectionRules:
+    """The centre and slope rules of a section from its ``area`` and ``second_moments``."""
 
-    The ECM centre term of :func:`ancf_fem.forms.enhanced_continuum` samples
-    the section there; the centroid is the origin of the section coordinates.
-    """
-    return np.zeros((2, 1)), np.array([float(area)])
+    def centre(self):
+        """One point at the centroid carrying the area: (points (2, 1), weights (1,)).
+
+        The ECM centre term of :func:`ancf_fem.forms.enhanced_continuum` samples
+        the section there; the centroid is the origin of the section coordinates.
+        """
+        return np.zeros((2, 1)), np.array([float(self.area)])
+
+    def slope_rule(self, axis):
+        """The rule of :func:`slope_rule` for this section."""
+        return slope_rule(self.area, self.second_moments, axis)
 
 
 def slope_rule(area, second_moments, axis):
@@ -24,7 +31,7 @@ def slope_rule(area, second_moments, axis):
     Returns (points (2, 3), weights (3,)): the centroid with weight -A and
     the two points at plus and minus the radius of gyration
     rho = sqrt(I / A) on the axis with A / 2 each, I = int x_axis^2 dA
-    (I3 for x2, I2 for x3). The weights sum to zero and A rho^2 = I, so for
+    (I3 for x2, I2 for x3; a rectangle's rho = side / sqrt(12)). The weights sum to zero and A rho^2 = I, so for
     f = f0 + f2 x2 + f3 x3
 
         sum_k w_k f(x_k)^2 = -A f0^2 + (A / 2) ((f0 + rho f_a)^2 + (f0 - rho f_a)^2)
