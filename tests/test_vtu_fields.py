@@ -199,8 +199,8 @@ def test_quads_sweep_into_hexahedra_and_triangles_into_wedges_of_positive_volume
 
 
 def test_vtk_reads_the_swept_cells_with_positive_volumes(tmp_path):
-    """The file as VTK reads it (when VTK is installed; it is no dependency of the package)."""
-    vtk = pytest.importorskip("vtk")
+    """The file as VTK (ParaView's reader) reads it: meshio's wedge order is not VTK's (vtu.py)."""
+    import vtk  # the test extra's; no dependency of the package
     from vtkmodules.util.numpy_support import vtk_to_numpy
     body = line_body("3243", MixedSection(0.05, 0.03))
     write_vtu(body, body.e0, tmp_path / "mixed.vtu", N_SUBDIVISIONS)

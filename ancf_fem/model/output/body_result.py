@@ -12,7 +12,7 @@ those of :func:`~ancf_fem.model.output.results.material_point`.
 
 import numpy as np
 
-from .results import material_point
+from .results import point_fields
 
 
 class BodyResult:
@@ -51,7 +51,8 @@ class BodyResult:
     def material_point(self, *point):
         """:func:`~ancf_fem.model.output.results.material_point` at the point, at every state:
         a dict of arrays (strain, stress, cauchy, von_mises; a cable's fibre values)."""
-        states = [material_point(self.body, e, *point) for e in self.e]
+        evaluate = point_fields(self.body, *point)
+        states = [evaluate(e) for e in self.e]
         return {name: self._one(np.array([state[name] for state in states]))
                 for name in states[0]}
 

@@ -266,12 +266,6 @@ class CablePoints:
         return {"axial_strain": fibre, "stress": stress, "von_mises": np.abs(stress)}
 
 
-def _solid_point(body, e, X):
-    """The fields of a solid at the reference position X (3,), in the element that holds it."""
-    element, local = body.locate(X)
-    return SolidPoints(body, local, element).fields(e)
-
-
 def _fibre_offset(body, offset=None):
     """A fibre offset as :meth:`CablePoints.fields` takes it, (m, 1, 1, 1): y in the plane, a
     3-vector in 3D; the centreline (zero) if None."""
@@ -288,9 +282,15 @@ def material_point(body, e, *where):
     ``SolidBody`` the reference position X (3,); for a ``Cable`` s and
     optionally the fibre offset (y, or a 3-vector normal to the tangent in
     3D), where the result holds the fibre's ``axial_strain``, ``stress`` and
-    ``von_mises`` = |stress| as floats. One point of :class:`BeamPoints`,
-    :class:`SolidPoints` or :class:`CablePoints`.
+    ``von_mises`` = |stress| as floats. ``point_fields(body, *where)(e)``.
     """
+    return point_fields(body, *where)(e)
+
+
+def point_fields(body, *where):
+    """The function e -> :func:`material_point` (body, e, *where), its bases built once (for
+    many states of one point): one point of :class:`BeamPoints`, :class:`SolidPoints` or
+    :class:`CablePoints`."""
     field_names(body)  # refuses a body without material fields
     if not where:
         raise TypeError("where: expected the point (s, and optionally the section point or "
@@ -299,15 +299,17 @@ def material_point(body, e, *where):
         if len(where) != 1:
             raise TypeError(f"where: expected the reference position X of a solid, got "
                             f"{len(where)} values")
-        return {name: value[..., 0, 0] for name, value in _solid_point(body, e, *where).items()}
+        element, local = body.locate(*where)
+        points = SolidPoints(body, local, element)
+        return lambda e: {name: value[..., 0, 0] for name, value in points.fields(e).items()}
     s, *local = where
     if len(local) > 1:
         raise TypeError(f"where: expected s and at most one section point or offset, got "
                         f"{len(where)} values")
     t, xi = body.locate(s)
     if isinstance(body, Cable):
-        offset = _fibre_offset(body, *local)
-        return {name: float(value[0, 0, 0])
-                for name, value in CablePoints(body, [xi], [t]).fields(e, offset).items()}
-    X = body._local_point(xi, local[0] if local else None)
-    return {name: value[..., 0, 0] for name, value in BeamPoints(body, X, [t]).fields(e).items()}
+        offset, points = _fibre_offset(body, *local), CablePoints(body, [xi], [t])
+        return lambda e: {name: float(value[0, 0, 0])
+                          for name, value in points.fields(e, offset).items()}
+    points = BeamPoints(body, body._local_point(xi, local[0] if local else None), [t])
+    return lambda e: {name: value[..., 0, 0] for name, value in points.fields(e).items()}
