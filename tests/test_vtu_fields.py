@@ -240,12 +240,26 @@ def test_series_writer_writes_the_fields_of_every_body(tmp_path):
                                            expected.point_data[name]).max())
 
 
+def test_each_body_of_a_series_gets_the_fields_it_has(tmp_path):
+    """A beam and a cable: the beam's tensor strain, the cable's fibre strain, the shared ones."""
+    bodies = [BODIES[kind]() for kind in ("3243", "3223")]
+    system = System()
+    for body in bodies:
+        system.add(body)
+    reduced = system.reduce()
+    SeriesWriter(reduced, tmp_path, fields=("strain", "axial_strain", "von_mises"))(
+        0.0, *reduced.initial_state())
+    beam, cable = (meshio.read(tmp_path / f"state_000000_body{k}.vtu") for k in (0, 1))
+    assert sorted(beam.point_data) == ["strain", "von_mises"]
+    assert sorted(cable.point_data) == ["axial_strain", "von_mises"]
+
+
 def test_writers_refuse_at_creation_what_they_cannot_draw(tmp_path):
     """Refused when the writer is built, before the folder is made or a series replaced."""
     reduced = pendulum_cable()
     folder = tmp_path / "new"
-    with pytest.raises(ValueError, match=r"^fields: expected names of the fields that body 0 of "
-                                         r"reduced \(a Cable\) has \(displacement, velocity, "
+    with pytest.raises(ValueError, match=r"^fields: expected names of the fields that a drawn "
+                                         r"body of reduced has \(displacement, velocity, "
                                          r"axial_strain, stress, von_mises\), got 'strain'$"):
         SeriesWriter(reduced, folder, fields=("displacement", "strain"))
     assert not folder.exists()

@@ -21,7 +21,7 @@ from xml.sax.saxutils import quoteattr
 import meshio
 
 from ...validation import flag, positive_int
-from .vtu import DEFAULT_FIELDS, DRAWABLE, body_drawing, field_tuple
+from .vtu import DEFAULT_FIELDS, DRAWABLE, body_drawing, drawn_fields, field_tuple
 
 HEAD = '<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1">\n  <Collection>\n'
 TAIL = "  </Collection>\n</VTKFile>\n"
@@ -43,10 +43,12 @@ class SeriesWriter:
     drawing (rigid bodies) are skipped. ``name.pvd`` lists every file
     written so far.
 
-    The drawings are checked when the writer is built, before it touches
-    ``folder``: a body whose section has no ``drawing()`` and a field that
-    a drawn body lacks (a cable has no tensor ``strain``) are refused
-    there, naming the body, and not at the first stored state.
+    Each drawn body gets the fields it has (a cable has no tensor
+    ``strain``, a beam no fibre ``axial_strain``: a system of both may ask
+    for either). The drawings are checked when the writer is built, before
+    it touches ``folder``: a body whose section has no ``drawing()`` and a
+    field that no drawn body has are refused there, naming them, and not at
+    the first stored state.
 
     A folder that already holds a series of ``name`` (its index or its
     files) is refused, so that no stale file joins the new series, and so is
@@ -72,10 +74,19 @@ class SeriesWriter:
                              f"{self.name!r}")
         self.n_subdivisions = positive_int("n_subdivisions", n_subdivisions)
         self.fields = field_tuple(fields)
-        #: (body index, drawing) of each drawn body
-        self.drawings = [(k, body_drawing(body, n_subdivisions, fields, f"body {k} of reduced"))
-                         for k, body in enumerate(reduced.system.bodies)
-                         if isinstance(body, DRAWABLE)]
+        drawn = [(k, body) for k, body in enumerate(reduced.system.bodies)
+                 if isinstance(body, DRAWABLE)]
+        has = {k: drawn_fields(body) for k, body in drawn}
+        available = list(dict.fromkeys(name for k, _ in drawn for name in has[k]))
+        unknown = [name for name in self.fields if name not in available]
+        if drawn and unknown:
+            raise ValueError(f"fields: expected names of the fields that a drawn body of reduced "
+                             f"has ({', '.join(available)}), got {', '.join(map(repr, unknown))}")
+        #: (body index, drawing) of each drawn body, with the fields it has
+        self.drawings = [(k, body_drawing(body, n_subdivisions,
+                                          tuple(name for name in self.fields if name in has[k]),
+                                          f"body {k} of reduced"))
+                         for k, body in drawn]
         self.folder = Path(folder)
         self.folder.mkdir(parents=True, exist_ok=True)
         self.index = self.folder / f"{self.name}.pvd"
