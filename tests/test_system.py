@@ -93,6 +93,24 @@ def l_frame():
     return system, column, arm
 
 
+def test_planar_l_frame_rigid_connection_carries_the_moment():
+    """The planar L-frame (2232 beams): the same linear theory as the 3D one below."""
+    from ancf_fem import PlanarBeam, straight_planar_beam
+    mesh = MeshLine1.init_tensor(np.linspace(0.0, 1.0, 9))
+    column = PlanarBeam(mesh, straight_planar_beam(mesh, direction=(0.0, 1.0)), SECTION, STEEL)
+    arm = PlanarBeam(mesh, straight_planar_beam(mesh, origin=(0.0, 1.0)), SECTION, STEEL)
+    system = System()
+    system.add(column), system.add(arm)
+    system.clamp(column, 0)
+    system.rigid_connection((column, -1), (arm, 0))
+    P = 1e-4 * EI
+    system.add_load(arm.point_force(1.0, (0.0, -P)), body=arm)
+    reduced = system.reduce()
+    assert reduced.report["kinds"]["rigid connection"]["eliminated"] == 6
+    tip = solve_static(reduced).body(arm).position(1.0)
+    assert -(tip[1] - 1.0) == pytest.approx(P / (3 * EI) + P / EI, rel=2e-3)
+
+
 def test_l_frame_rigid_connection_carries_the_moment():
     """Linear theory for a tip load P on the arm (length b) of an L-frame on a column (a):
     v = P b^3 / (3 EI) + P b^2 a / (EI) (arm bending plus the rotation of the column top),

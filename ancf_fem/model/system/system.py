@@ -376,7 +376,8 @@ class System:
         At a discontinuity (an L-shaped frame) the gradients of the two
         elements differ, but r_x^a = r_y^b (dy/dx) with the constant
         dy/dx = J0_b^-1 J0_a; equivalently J_a J0_a^-1 = J_b J0_b^-1: nine
-        linear equations besides the three of the position.
+        linear equations besides the three of the position (four besides two
+        between planar beams).
 
         ``a`` may be a face of a solid, ``(solid, solid.face(...))``: each of
         its Lagrange nodes, at X_k in the reference state, is tied to the
@@ -386,7 +387,8 @@ class System:
         """
         if _is_point(a) and hasattr(a[0], "face"):
             return self._face_connection(a, b, name, eliminate)
-        parts = [("point_rows", ())] + [("direction_rows", (d,)) for d in np.eye(3)]
+        dim = getattr(a[0], "dim", 3) if _is_point(a) else 3  # planar beams: 2 + 4 equations
+        parts = [("point_rows", ())] + [("direction_rows", (d,)) for d in np.eye(dim)]
         return self._joint("rigid connection", a, b, parts, None, name, eliminate)
 
     def _face_connection(self, a, b, name, eliminate):
