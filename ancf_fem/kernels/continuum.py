@@ -236,7 +236,7 @@ def internal_forces(mode, e, e_previous, dofs, indptr, offsets, dN, W, powers, l
     (t, n_local), ``indptr`` and ``offsets`` (t, n, n) of the pattern
     (:class:`~ancf_fem.kernels.pattern.Pattern`), ``dN`` (q, d, n) the local
     derivatives of the unit-length functions at the rule's points, ``W`` (q,) its
-    weights, ``powers`` (n,), ``lengths`` (t,), ``x0`` (t, n, d), ``local`` the law
+    weights, ``powers`` (n, 3), ``lengths`` (t, 3), ``x0`` (t, n, d), ``local`` the law
     acts in the beam frame, ``theta`` (t, q) the thermal strain or an empty (0, 0)
     array, the law (``kind``, ``params``) of :mod:`ancf_fem.kernels.laws`. ``info``
     (3,) returns (det F, element, point) of the worst inadmissible point (element -1

@@ -5,9 +5,12 @@ respect to the local coordinates is DF = sum_i x0_i (x) ds_i/dxi, and the
 material gradients of the functions are g_i = DF^-T ds_i/dxi (in the beam
 frame Q, Gram-Schmidt of the columns of DF, for a law that acts in it:
 Q^T g_i), with the volume element dx = |det DF| w. The local derivatives are
-those of the element of unit length times l^p_i (the Hermite slope functions
-carry the element length l, ``powers`` p_i = 1; Lagrange functions p_i = 0),
-so one table per rule serves every element and nothing is stored per point
+those of the element of unit extents times prod_k l_k^p_ik, the element's
+extents l_k in parameter space (``lengths`` (t, 3)) to the powers of the
+function (``powers`` (n, 3): a beam's Hermite slope functions carry its
+length, p_i0 = 1; a plate's or brick's gradient functions the extent along
+their direction; Lagrange functions none), so one table per rule serves
+every element and nothing is stored per point
 (:mod:`ancf_fem.kernels.continuum` rebuilds them at each point).
 """
 
@@ -21,9 +24,9 @@ from .dense import invert
 def material_gradients(x0, dN, q, scale, local, G, DF, inverse, M, Q):
     """g_i = grad_X s_i (into G (d, n)) at point q of one element; returns |det DF|.
 
-    ``x0`` (n, d) the element's reference nodal vectors times l^p_i
+    ``x0`` (n, d) the element's reference nodal vectors times their scales
     (:func:`scaled_reference`), ``dN`` (q, d, n) local derivatives of the
-    unit-length functions, ``scale`` (n,) l^p_i. With ``local`` the
+    unit-extent functions, ``scale`` (n,) prod_k l_k^p_ik. With ``local`` the
     gradients are in the frame Q of the reference: Q^T g_i. DF, inverse, M,
     Q (d, d) are scratch space: the point loops neither allocate nor take
     views (each view costs reference counting).
@@ -85,9 +88,13 @@ def frame(DF, Q):
 
 @njit(cache=True)
 def scaled_reference(x0, lengths, powers, t, scale, x0_scaled):
-    """scale_i = l_t^p_i of element t and its reference nodal vectors times them, x0_scaled (n, d)."""
+    """scale_i = prod_k l_tk^p_ik of element t and its reference nodal vectors times them,
+    x0_scaled (n, d): ``lengths`` (t, 3) the element's extents, ``powers`` (n, 3)."""
     for i in range(scale.shape[0]):
-        scale[i] = lengths[t] ** powers[i]
+        scale[i] = 1.0
+        for k in range(lengths.shape[1]):
+            if powers[i, k] != 0:
+                scale[i] *= lengths[t, k] ** powers[i, k]
         for a in range(x0_scaled.shape[1]):
             x0_scaled[i, a] = x0[t, i, a] * scale[i]
 

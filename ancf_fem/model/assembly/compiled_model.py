@@ -97,8 +97,8 @@ def _empty_cable(dtype):
 def _empty_term(dtype):
     """An elastic term without elements: the type of the terms' argument tuples."""
     return (np.zeros((0, 8), dtype=dtype), np.zeros((0, 4, 4), dtype=dtype),
-            np.zeros((1, 2, 4)), np.ones(1), np.zeros(4), np.zeros(0), np.zeros((0, 4, 2)),
-            False, np.zeros((0, 0)), 0, np.zeros(9))
+            np.zeros((1, 2, 4)), np.ones(1), np.zeros((4, 3)), np.zeros((0, 3)),
+            np.zeros((0, 4, 2)), False, np.zeros((0, 0)), 0, np.zeros(9))
 
 
 def _damped_cable(cable, alpha):

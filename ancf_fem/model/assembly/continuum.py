@@ -39,22 +39,44 @@ def compiled_law(law):
                     f"{type(law).__name__}")
 
 
-def reference_derivatives(element, X):
-    """Local derivatives of the scalar functions of unit length at the points X: ((q, d, n), powers (n,)).
+#: Extents per element the kernels take (``lengths`` (t, 3), ``powers`` (n, 3)): a beam's
+#: length, a plate's two sides, a brick's three; the unused ones are 1 with power 0.
+EXTENTS = 3
 
-    An ANCF beam element (``shape_function(i, X, lengths)``) is evaluated at
-    l = 1 with its ``length_powers`` (s_i = l^p_i s_i(l = 1)); a scikit-fem
-    Lagrange element through ``lbasis`` (no length, p_i = 0).
+
+def extents(lengths):
+    """Element extents (t,) or (t, k), k <= 3, as the kernels' (t, 3), padded with ones."""
+    lengths = np.asarray(lengths, dtype=float)
+    lengths = lengths[:, None] if lengths.ndim == 1 else lengths
+    padded = np.ones((lengths.shape[0], EXTENTS))
+    padded[:, :lengths.shape[1]] = lengths
+    return padded
+
+
+def reference_derivatives(element, X):
+    """Local derivatives of the scalar functions of unit extents at the points X: ((q, d, n), powers (n, 3)).
+
+    An ANCF element (``shape_function(i, X, sizes)``) is evaluated at unit
+    extents with its ``size_powers`` (n, k), s_i = prod_k l_k^p_ik s_i(1), or
+    a beam's ``length_powers`` (n,) (its one extent, the length); a
+    scikit-fem Lagrange element through ``lbasis`` (no extent, p_i = 0).
     """
     if hasattr(element, "shape_function"):
         n = element.n_shape_functions
-        dN = np.stack([element.shape_function(i, X, np.ones(1))[1][:, 0] for i in range(n)], -1)
-        powers = np.asarray(element.length_powers, dtype=float)
+        if hasattr(element, "size_powers"):
+            powers = np.asarray(element.size_powers, dtype=float)
+            unit = np.ones((1, powers.shape[1]))
+        else:  # a beam: one extent, its length
+            powers = np.asarray(element.length_powers, dtype=float)[:, None]
+            unit = np.ones(1)
+        dN = np.stack([element.shape_function(i, X, unit)[1][:, 0] for i in range(n)], -1)
     else:
         n = element.doflocs.shape[0]
         dN = np.stack([element.lbasis(X, i)[1] for i in range(n)], -1)
-        powers = np.zeros(n)
-    return np.ascontiguousarray(np.transpose(dN, (1, 0, 2)), dtype=float), powers
+        powers = np.zeros((n, 1))
+    padded = np.zeros((n, EXTENTS))
+    padded[:, :powers.shape[1]] = powers
+    return np.ascontiguousarray(np.transpose(dN, (1, 0, 2)), dtype=float), padded
 
 
 def elastic_term(law, rule, element):
@@ -74,7 +96,7 @@ class ElasticTerm:
     params: np.ndarray
     derivatives: np.ndarray  # (q, d, n)
     weights: np.ndarray  # (q,)
-    powers: np.ndarray  # (n,)
+    powers: np.ndarray  # (n, 3)
     #: theta = alpha_T dT at the points (t, q), or the empty table
     thermal: np.ndarray = field(default_factory=lambda: _NO_THERMAL)
 
@@ -93,7 +115,9 @@ class ContinuumAssembler:
     x0
         Reference nodal vectors (n_elements, n, d).
     lengths
-        Element lengths l (n_elements,) (ones for a Lagrange solid).
+        Element extents in parameter space, (n_elements,) (a beam's lengths;
+        ones for a Lagrange solid) or (n_elements, k) (a plate's two sides, a
+        brick's three): :func:`extents`.
     terms
         ``(law, (X, W), element)`` per term: a law of
         :mod:`ancf_fem.forms.materials` (d-dimensional), its rule in the
@@ -109,7 +133,7 @@ class ContinuumAssembler:
         self.pattern = Pattern(element_dofs, n_dofs, self.dim)
         self.n_dofs = int(n_dofs)
         self.element_dofs = element_dofs
-        self.lengths = np.ascontiguousarray(lengths, dtype=float)
+        self.lengths = np.ascontiguousarray(extents(lengths))
         self.inadmissible_note = inadmissible_note
         self.terms = [term if isinstance(term, ElasticTerm) else elastic_term(*term)
                       for term in terms]
