@@ -1,0 +1,136 @@
+"""The incomplete cubic Hermite functions of the unit square and cube (ANCF plate 3443, brick 3843).
+
+Along one local coordinate t in [0, 1] a node at the corner c = 0 or 1 has
+the linear function L, the cubic Hermite value function H and slope function
+G (:func:`~ancf_fem.elements.hermite_cubic.hermite_cubic`)::
+
+    c = 0:  L = 1 - t,  H = H1 = 1 - 3 t^2 + 2 t^3,  G = H2 = t - 2 t^2 + t^3,
+    c = 1:  L = t,      H = H3 = 3 t^2 - 2 t^3,      G = H4 = -t^2 + t^3.
+
+On the unit k-cube (k = 2 or 3, local points xi = (xi_1, ..., xi_k)) the
+node at the corner (c_1, ..., c_k) has the value function and the k slope
+functions of unit extents::
+
+    s_r   = sum_j H_j prod_{m != j} L_m - (k - 1) prod_m L_m,
+    s_x_j = G_j prod_{m != j} L_m,
+
+H_j, G_j, L_m the functions of xi_j, xi_m for the corner's c_j, c_m. At its
+own node s_r is 1 and s_x_j has the xi_j-derivative 1; every other value
+and first derivative of them at every node is 0. Each term is cubic in one
+coordinate and linear in the others: on a face xi_j = c_j a node's
+functions reduce to those of the face (k - 1 dimensions), those of the
+nodes off the face vanish.
+"""
+
+import numpy as np
+from skfem.element import Element
+
+from .hermite_cubic import hermite_cubic
+
+
+def corner_factors(t, corner):
+    """((L, L'), (H, H'), (G, G')) along t of the node at ``corner`` (0 or 1), shaped like ``t``."""
+    values, first, _ = hermite_cubic(t)
+    linear = (t, np.ones_like(t)) if corner else (1 - t, -np.ones_like(t))
+    return (linear, (values[2 * corner], first[2 * corner]),
+            (values[2 * corner + 1], first[2 * corner + 1]))
+
+
+def _product(factors):
+    """Value and gradient (k, ...) of the product of k one-dimensional factors (f, f')."""
+    value = np.prod([f for f, _ in factors], axis=0)
+    gradient = [np.prod([df if m == j else f for m, (f, df) in enumerate(factors)], axis=0)
+                for j in range(len(factors))]
+    return value, np.array(gradient)
+
+
+def multilinear(xi, corner):
+    """prod_m L_m of the node at ``corner`` of the unit k-cube at ``xi`` (k, ...).
+
+    Returns the value (...) and the derivatives with respect to xi_1..xi_k (k, ...).
+    """
+    return _product([corner_factors(t, c)[0] for t, c in zip(xi, corner)])
+
+
+def incomplete_cubic(xi, corner, direction=None):
+    """s_r (``direction`` None) or s_x_j (``direction`` j) of the node at ``corner``.
+
+    ``xi`` (k, ...) local points of the unit k-cube, ``corner`` k zeros and
+    ones. Returns the value (...) and the derivatives with respect to
+    xi_1..xi_k (k, ...), for unit extents (the caller scales a slope function
+    by its extent).
+    """
+    factors = [corner_factors(t, c) for t, c in zip(xi, corner)]
+    linear = [f[0] for f in factors]
+
+    def replaced(j, kind):  # the product with factor j of the given kind (1: H, 2: G)
+        return _product(linear[:j] + [factors[j][kind]] + linear[j + 1:])
+
+    if direction is not None:
+        return replaced(direction, 2)
+    value, gradient = _product(linear)
+    value, gradient = (1 - len(corner)) * value, (1 - len(corner)) * gradient
+    for j in range(len(corner)):
+        term, dterm = replaced(j, 1)
+        value, gradient = value + term, gradient + dterm
+    return value, gradient
+
+
+class ElementIncompleteCubic(Element):
+    """Base of the fully parameterized plate 3443 (k = 2) and brick 3843 (k = 3).
+
+    Nodes at the corners of the unit k-cube, each with the nodal vectors
+    [r, r_x1, r_x2, r_x3]. Local points X = (xi_1, ..., xi_k, x_{k+1}, ...,
+    x_3): the k local coordinates xi_j = x_j / size_j in [0, 1] of the
+    parameter element, then the physical coordinates (the plate's
+    thickness coordinate x3). Node n's function of vector j (4 n + j) is s_r
+    (j = 0), size_j s_x_j (1 <= j <= k), or x_j prod_m L_m (j > k).
+
+    A subclass gives ``refdom`` (k is its ``dim``), ``nodes`` (the corners in
+    node order), ``doflocs``, ``n_shape_functions`` = 4 len(nodes),
+    ``size_powers`` and ``name`` (for the messages).
+    """
+
+    nodal_dofs = 4
+    maxdeg = 3
+    dofnames = ["u", "u_x1", "u_x2", "u_x3"]
+    #: Names of the nodal vectors, in DOF order.
+    nodal_vectors = ("r", "r_x1", "r_x2", "r_x3")
+
+    def shape_function(self, i, X, sizes):
+        """Value of s_{i+1} and its derivatives with respect to the three local coordinates.
+
+        ``X`` local points (3, n_points) or (3, n_elements, n_points); points
+        of k rows (scikit-fem's reference points) have zero physical
+        coordinates. ``sizes`` (n_elements, k) the element extents in
+        parameter space, or (n_elements, 3) of which the first k are read
+        (the kernels' padded extents). Returns the value (n_elements,
+        n_points) and the derivatives (3, n_elements, n_points).
+        """
+        if not 0 <= i < self.n_shape_functions:
+            raise IndexError(f"i: expected a shape function index in [0, "
+                             f"{self.n_shape_functions}) of the {self.name}, got {i}")
+        k = self.dim
+        X = np.asarray(X, dtype=float)
+        if X.shape[0] == k < 3:
+            X = np.concatenate([X, np.zeros((3 - k,) + X.shape[1:])])
+        sizes = np.asarray(sizes, dtype=float)
+        if sizes.ndim != 2 or sizes.shape[1] not in (k, 3):
+            raise ValueError(f"sizes: expected the element extents of shape (n_elements, "
+                             f"{k}{'' if k == 3 else ' or 3'}) of the {self.name}, got shape "
+                             f"{sizes.shape}")
+        if X.shape[0] != 3 or X.ndim not in (2, 3):
+            raise ValueError(f"X: expected local points of shape (3, n_points) or (3, "
+                             f"n_elements, n_points) of the {self.name}, got shape {X.shape}")
+        X = np.broadcast_to(X if X.ndim == 3 else X[:, None], (3, len(sizes), X.shape[-1]))
+        node, kind = divmod(i, 4)
+        corner = self.nodes[node]
+        dvalue = np.zeros(X.shape)
+        if kind > k:
+            linear, dvalue[:k] = multilinear(X[:k], corner)
+            dvalue *= X[kind - 1]
+            dvalue[kind - 1] = linear
+            return X[kind - 1] * linear, dvalue
+        value, dvalue[:k] = incomplete_cubic(X[:k], corner, kind - 1 if kind else None)
+        scale = sizes[:, kind - 1, None] if kind else 1.0
+        return scale * value, scale * dvalue
