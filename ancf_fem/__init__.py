@@ -1,12 +1,13 @@
 """ancf_fem: absolute nodal coordinate formulation finite elements on scikit-fem."""
 
-from .elements import (ElementBeamANCF2232, ElementBeamANCF3243, ElementCableANCF2222,
-                       ElementCableANCF3223)
+from .elements import (ElementBeamANCF2232, ElementBeamANCF3243, ElementBrickANCF3843,
+                       ElementCableANCF2222, ElementCableANCF3223, ElementPlateANCF3443)
 from .mapping import MappingANCF
 from .model.bodies.beam import Beam
 from .model.bodies.cable import Cable
-from .model.geometry import (circular_arc, curved_beam, curved_planar_beam, straight_beam,
-                             straight_planar_beam)
+from .model.bodies.plate_brick import Brick, Plate
+from .model.geometry import (circular_arc, curved_beam, curved_planar_beam, flat_coordinates,
+                             nodal_coordinates, straight_beam, straight_planar_beam)
 from .model.material import Material
 from .model.bodies.planar_beam import PlanarBeam
 from .model.bodies.rigid_body import RigidBody
@@ -19,10 +20,11 @@ from .model.system.initial_conditions import rigid_motion_velocities
 from .model.system.system import System
 
 __all__ = [
-    "Beam", "Cable", "CircularSection", "ElementBeamANCF2232", "ElementBeamANCF3243",
-    "ElementCableANCF2222", "ElementCableANCF3223", "EllipticalSection",
-    "HollowCircularSection", "MappingANCF", "Material", "MeshSection", "PlanarBeam",
-    "PlanarSection", "PolygonSection", "RectangularSection", "RigidBody", "SolidBody",
-    "System", "circular_arc", "curved_beam", "curved_planar_beam", "rigid_motion_velocities",
+    "Beam", "Brick", "Cable", "CircularSection", "ElementBeamANCF2232", "ElementBeamANCF3243",
+    "ElementBrickANCF3843", "ElementCableANCF2222", "ElementCableANCF3223",
+    "ElementPlateANCF3443", "EllipticalSection", "HollowCircularSection", "MappingANCF",
+    "Material", "MeshSection", "PlanarBeam", "PlanarSection", "Plate", "PolygonSection",
+    "RectangularSection", "RigidBody", "SolidBody", "System", "circular_arc", "curved_beam",
+    "curved_planar_beam", "flat_coordinates", "nodal_coordinates", "rigid_motion_velocities",
     "straight_beam", "straight_planar_beam", "timoshenko_shear_factor",
 ]

@@ -48,6 +48,52 @@ def check_line_mesh(mesh):
     return lengths
 
 
+def _box_corners(mesh):
+    """(corners (k, n_vertices, n_elements) in {0, 1}, sizes (n_elements, k)) of a mesh's elements
+    in their bounding boxes; ValueError unless every vertex is a corner of its box."""
+    P = mesh.p[:, mesh.t]  # (k, n_vertices, n_elements)
+    low, sizes = P.min(axis=1), np.ptp(P, axis=1)
+    if not np.all(sizes > 0):  # NaN-safe
+        bad = int(np.flatnonzero(~np.all(sizes > 0, axis=0))[0])
+        raise ValueError(f"mesh: expected elements of positive extent along every parameter "
+                         f"axis, element {bad} has extents {sizes[:, bad].tolist()}")
+    corners = (P - low[:, None]) / sizes[:, None]
+    rounded = np.round(corners)
+    if np.abs(corners - rounded).max() > 1e-9 or np.any(np.prod(
+            np.ptp(rounded, axis=1), axis=0) == 0):
+        bad = int(np.argmax(np.abs(corners - rounded).max(axis=(0, 1))))
+        raise ValueError(f"mesh: expected axis-aligned rectangular elements in parameter space "
+                         f"(the plate and brick scale their gradient functions by the element's "
+                         f"extents along x1, x2, x3), element {bad} has the vertices "
+                         f"{mesh.p[:, mesh.t[:, bad]].T.tolist()}")
+    return rounded.astype(int), sizes.T
+
+
+def ordered_mesh(mesh, element):
+    """``mesh`` with each element's vertices in ``element.nodes`` order (the corners of its box).
+
+    The incomplete cubic elements (:mod:`ancf_fem.elements.incomplete_cubic`)
+    number their nodes by the corners of the unit square or cube, from the
+    corner of smallest coordinates; scikit-fem's ``init_tensor`` meshes list
+    them in another order, so the columns of ``t`` are permuted here (the
+    vertices and their coordinates are unchanged). ValueError for an element
+    that is not an axis-aligned box.
+    """
+    corners, _ = _box_corners(mesh)
+    code = np.tensordot(2 ** np.arange(corners.shape[0]), corners, axes=1)  # (n_vertices, t)
+    wanted = np.array([sum(c << k for k, c in enumerate(node)) for node in element.nodes])
+    order = np.argsort(code, axis=0)[np.argsort(np.argsort(wanted))]
+    return type(mesh)(mesh.p, np.take_along_axis(mesh.t, order, axis=0))
+
+
+def parameter_extents(mesh):
+    """Element extents in parameter space: the lengths (t,) of a MeshLine1 (:func:`check_line_mesh`)
+    or the sides (t, k) of the axis-aligned elements of a MeshQuad or MeshHex."""
+    if isinstance(mesh, MeshLine1):
+        return check_line_mesh(mesh)
+    return _box_corners(mesh)[1]
+
+
 def _nbytes(arrays):
     return sum(a.nbytes for a in arrays)
 
@@ -89,7 +135,7 @@ class MappingANCF(Mapping):
     def __init__(self, mesh, element, e0, dofs):
         self.mesh = mesh
         self.element = element
-        self.lengths = check_line_mesh(mesh)
+        self.lengths = parameter_extents(mesh)
         e0 = np.asarray(e0, dtype=float)
         if e0.shape != (dofs.N,):
             raise ValueError(f"e0: expected a vector of shape ({dofs.N},), "
@@ -103,7 +149,7 @@ class MappingANCF(Mapping):
         self._cache = OrderedDict()
 
     def element_lengths(self, tind=None):
-        """Element lengths l in parameter space, optionally for ``tind``."""
+        """Element extents in parameter space (lengths (t,), or sides (t, k)), optionally for ``tind``."""
         return self.lengths if tind is None else self.lengths[tind]
 
     def _select(self, tind):
@@ -127,10 +173,14 @@ class MappingANCF(Mapping):
         return position, derivative
 
     def F(self, X, tind=None):
-        return self.evaluate(self._select(tind), local_points(X, self.dim), tind)[0]
+        return self.evaluate(self._select(tind), self._local(X), tind)[0]
+
+    def _local(self, X):
+        """Local points of the element: the reference dimension's rows padded (:func:`local_points`)."""
+        return local_points(X, self.dim, self.mesh.dim())
 
     def _jacobian(self, X, tind):
-        X = local_points(X, self.dim)
+        X = self._local(X)
         key = (X.shape, X.tobytes(),
                None if tind is None else np.asarray(tind).tobytes())
         if key in self._cache:

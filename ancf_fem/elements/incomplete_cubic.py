@@ -23,8 +23,8 @@ nodes off the face vanish.
 """
 
 import numpy as np
-from skfem.element import Element
 
+from .ancf_element import ElementANCF
 from .hermite_cubic import hermite_cubic
 
 
@@ -76,7 +76,7 @@ def incomplete_cubic(xi, corner, direction=None):
     return value, gradient
 
 
-class ElementIncompleteCubic(Element):
+class ElementIncompleteCubic(ElementANCF):
     """Base of the fully parameterized plate 3443 (k = 2) and brick 3843 (k = 3).
 
     Nodes at the corners of the unit k-cube, each with the nodal vectors

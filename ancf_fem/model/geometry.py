@@ -141,3 +141,30 @@ def straight_planar_beam(mesh, origin=(0.0, 0.0), direction=(1.0, 0.0)):
     origin = vector("origin", origin, 2)
     d = _unit("direction", vector("direction", direction, 2))
     return curved_planar_beam(mesh, origin + mesh.p[0][:, None] * d, d)
+
+
+def nodal_coordinates(mesh, positions, gradients):
+    """e0 of a plate (``MeshQuad``) or brick (``MeshHex``) from its nodal vectors (Shabana (2023), sec. 5.9).
+
+    ``positions(x)`` (3, n) and ``gradients(x)`` (3, 3, n) (column j the
+    gradient r_xj) at the mesh vertices x (k, n) in parameter space: 12
+    numbers [r, r_x1, r_x2, r_x3] per vertex, in the DOF order of
+    ``ElementVector(element, dim=3)``. A flat plate and a curved shell differ
+    only in these vectors.
+    """
+    x = mesh.p
+    n = x.shape[1]
+    r = _nodal_array("positions(x)", np.asarray(positions(x.copy()), dtype=float).T, n)
+    J = np.asarray(gradients(x.copy()), dtype=float)
+    if J.shape != (3, 3, n) or not np.all(np.isfinite(J)):
+        raise ValueError(f"gradients: expected finite gradients of shape (3, 3, {n}), got shape "
+                         f"{J.shape}")
+    return np.concatenate([r[:, None, :], J.transpose(2, 1, 0)], axis=1).ravel()
+
+
+def flat_coordinates(mesh):
+    """e0 of the identity parameterization: a flat plate r = (x1, x2, 0) in the x-y plane, or a
+    brick r = (x1, x2, x3), with the gradients [r_x1, r_x2, r_x3] = I at every vertex."""
+    k = mesh.p.shape[0]
+    return nodal_coordinates(mesh, lambda x: np.vstack([x, np.zeros((3 - k, x.shape[1]))]),
+                             lambda x: np.repeat(np.eye(3)[:, :, None], x.shape[1], axis=2))

@@ -20,20 +20,18 @@ import functools
 import warnings
 
 import numpy as np
-import scipy.sparse as sp
 
 from ... import forms
 from ...errors import PoissonLockingWarning
 from ...forms.materials import TRANSVERSE, TRANSVERSE_PLANAR
-from ...mapping import MappingANCF, nodal_vectors
+from ...mapping import MappingANCF
 from ...quadrature import (axial_gauss, beam_quadrature, centreline_quadrature, mass_quadrature,
                           nodal_quadrature, tensor_rule)
 from ...stability import inertia
 from ...validation import positive
-from .ancf_body import ANCFBody
+from .fully_parameterized import FullyParameterizedBody
 from ..assembly.reference import assemble_elastic_forms
 from ..assembly.continuum import ContinuumAssembler
-from ..system.supports import node_index
 from ..loads.thermal import temperature_at
 
 ELASTICITY = ("svk", "ecm", "neo-hookean")
@@ -62,7 +60,7 @@ def check_options(elasticity, transverse, material, shear_name, shear_value):
                          f"got {shear_value!r} with elasticity={elasticity!r}")
 
 
-class ContinuumBeam(ANCFBody):
+class ContinuumBeam(FullyParameterizedBody):
     """Base of the fully parameterized beams (module docstring); not used on its own.
 
     A subclass validates its options (:func:`check_options`), sets
@@ -253,41 +251,12 @@ class ContinuumBeam(ANCFBody):
         previous = None if previous is None else self._coordinates(previous, "previous")
         return assemble_elastic_forms(self.form_terms(), e, previous)
 
-    def positions(self, e, X):
-        """Positions at local points ``X`` (rows as the element's) in every element: (d, n_elements, n_points)."""
-        nodal = nodal_vectors(self._coordinates(e), self.dofs.element_dofs,
-                              self.scalar_element.n_shape_functions)
-        return self.mapping.evaluate(nodal, np.asarray(X, dtype=float))[0]
-
     def moment(self, node, moment, kind="dead"):
         """A moment at ``node`` (a vector; in the plane the scalar about z) as a ``state_load``:
         :func:`~ancf_fem.model.loads.moments.nodal_moment`."""
         from ..loads.moments import nodal_moment  # on use: the moments module checks the body
         return nodal_moment(self, node, moment, kind)
 
-    def direction_rows(self, node, direction):
-        """Rows (d, N) giving J J0^-1 d at ``node``: the image of the reference direction d.
-
-        J = [r_x1, r_x2, r_x3] at the node (planar: [r_x1, r_x2]), J0 its
-        reference value: the rows hold the constant weights w = J0^-1 d of the
-        gradients (Shabana (2023), eq. 1, 9). The 3333 carries only r_x2, r_x3 at its nodes
-        (its r_x1 is C0 between elements): there d must lie in the plane of
-        the reference section vectors.
-        """
-        k = node_index(self, node, None)
-        dim = self.dim
-        start, m = self.node_size * k + dim, len(self.nodal_vectors) - 1
-        J0 = self._e0[start:start + dim * m].reshape(m, dim).T
-        d = self._vector("direction", direction)
-        w = np.linalg.lstsq(J0, d, rcond=None)[0]
-        if np.linalg.norm(J0 @ w - d) > 1e-12 * np.linalg.norm(d):
-            raise ValueError(
-                f"direction: the {type(self.scalar_element).__name__} has no r_x1 at its nodes, "
-                "expected a direction in the plane of the section vectors "
-                f"{', '.join(self.nodal_vectors[1:])} of node {k}, got {tuple(d)}")
-        columns = start + dim * np.arange(m)[:, None] + np.arange(dim)  # [gradient, component]
-        return sp.csr_matrix((np.repeat(w, dim), (np.tile(np.arange(dim), m), columns.ravel())),
-                             shape=(dim, self.n_dofs))
 
 
 def _locking_factor(nu, dim):

@@ -1,0 +1,136 @@
+"""The Plate (3443) and Brick (3843) bodies against Chrono's single-element reference matrices.
+
+Chrono's elements (tests/data/UT_ANCFShell_3443_*, UT_ANCFBrick_3843_*): steel, a 1 x 1 plate
+of thickness 0.01 and a unit cube, gradients along the global axes, the plain St. Venant-
+Kirchhoff law; node B moved by 1 mm in z (the small-displacement files), or given 1 mm/s in z
+with the Kelvin-Voigt coefficient alpha = 0.01 (the velocity files). Chrono's force is
+Q = -(our residual), its Jacobian K = -dQ/de our tangent (R = -dQ/de' our damping matrix).
+
+The default rules integrate the mass exactly and the elastic forms of an undistorted element
+exactly (module docstring of ancf_fem.model.bodies.plate_brick): every level below is round-off
+of sums of O(n_points) terms of the size of the largest entry.
+"""
+
+import numpy as np
+import pytest
+from skfem import MeshHex, MeshQuad
+
+from ancf_fem import Material, System
+from ancf_fem.model.bodies.plate_brick import Brick, Plate
+from ancf_fem.model.geometry import flat_coordinates
+from ancf_fem.model.loads.damping import KelvinVoigt
+from ancf_fem.solvers import integrate
+
+from conftest import DATA
+
+STEEL = Material(E=210e9, nu=0.3, rho=7850.0)
+#: Chrono's nodes A, B, C, ... by their corners of the unit square and cube.
+CORNERS = {"Shell_3443": ((0, 0), (1, 0), (1, 1), (0, 1)),
+           "Brick_3843": ((0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0),
+                          (0, 0, 1), (1, 0, 1), (1, 1, 1), (0, 1, 1))}
+ALPHA = 0.01
+
+
+def plate():
+    return Plate(MeshQuad(), flat_coordinates(MeshQuad()), 0.01, STEEL)
+
+
+def brick():
+    return Brick(MeshHex(), flat_coordinates(MeshHex()), STEEL)
+
+
+BODIES = {"Shell_3443": plate, "Brick_3843": brick}
+
+
+def chrono(code, name):
+    return np.loadtxt(DATA / f"UT_ANCF{code}_{name}.txt")
+
+
+def chrono_order(code, body):
+    """Our coordinate index of each of Chrono's (node, vector, component) entries in its order."""
+    p = body.mesh.p
+    vertices = [int(np.flatnonzero(np.all(p.T == corner, axis=1))[0]) for corner in CORNERS[code]]
+    return np.concatenate([body.node_size * v + np.arange(body.node_size) for v in vertices])
+
+
+def relative_error(a, b):
+    return np.abs(a - b).max() / np.abs(b).max()
+
+
+@pytest.fixture(scope="module", params=list(BODIES))
+def case(request):
+    body = BODIES[request.param]()
+    return request.param, body, chrono_order(request.param, body)
+
+
+def moved(code, body, e):
+    """e with Chrono's node B moved by +0.001 in z (or the same as a velocity)."""
+    e = e.copy()
+    e[chrono_order(code, body)[body.node_size + 2]] += 0.001
+    return e
+
+
+def test_mass_and_gravity_match_chrono(case):
+    code, body, order = case
+    M = body.mass_matrix().toarray()[np.ix_(order, order)]
+    assert relative_error(M, np.kron(chrono(code, "MassMatrix"), np.eye(3))) < 1e-12
+    g = body.gravity((0.0, 0.0, -9.80665))[order]
+    assert relative_error(g, chrono(code, "Grav")) < 1e-12
+    assert g[2::12].sum() == pytest.approx(-9.80665 * STEEL.rho * (
+        0.01 if code == "Shell_3443" else 1.0), rel=1e-12)
+
+
+def test_internal_force_and_tangents_match_chrono(case):
+    code, body, order = case
+    f, K = body.internal_force_and_tangent(moved(code, body, body.e0))
+    assert relative_error(-f[order], chrono(code, "IntFrcSmallDispNoVel")) < 1e-12
+    reference = chrono(code, "JacSmallDispNoVelNoDamping")
+    assert relative_error(K.toarray()[np.ix_(order, order)], reference) < 1e-10
+    K0 = body.internal_force_and_tangent(body.e0)[1].toarray()[np.ix_(order, order)]
+    assert relative_error(K0, chrono(code, "JacNoDispNoVelNoDamping")) < 1e-10
+
+
+def test_kelvin_voigt_damping_matches_chrono(case):
+    code, body, order = case
+    damping = KelvinVoigt(body, ALPHA)
+    edot = moved(code, body, np.zeros(body.n_dofs))
+    f_d, K_d, C = damping.forces(body.e0, edot)
+    assert relative_error(-f_d[order], chrono(code, "IntFrcNoDispSmallVel")) < 1e-12
+    n = body.n_dofs
+    for name, e, rate in (("JacNoDispNoVelWithDamping", body.e0, np.zeros(n)),
+                          ("JacNoDispSmallVelWithDamping", body.e0, edot),
+                          ("JacSmallDispNoVelWithDamping", moved(code, body, body.e0), np.zeros(n))):
+        reference = chrono(code, name)  # K stacked over R
+        K = body.internal_force_and_tangent(e)[1] + damping.forces(e, rate)[1]
+        R = damping.forces(e, rate)[2]
+        assert relative_error(K.toarray()[np.ix_(order, order)], reference[:n]) < 1e-10, name
+        assert relative_error(R.toarray()[np.ix_(order, order)], reference[n:]) < 1e-10, name
+
+
+def test_the_compiled_kernels_reproduce_the_forms(case):
+    """The stock scikit-fem assembly of the forms on the body's basis is the definition."""
+    from skfem import CellBasis
+    from ancf_fem.model.assembly.reference import assemble_elastic_forms
+    code, body, _ = case
+    e = body.e0 + 1e-3 * np.random.default_rng(3).standard_normal(body.n_dofs)
+    basis = CellBasis(body.mesh, body.element, mapping=body.mapping,
+                      quadrature=body.rules[0][1], dofs=body.dofs)
+    f_forms, K_forms = assemble_elastic_forms([(body.law, basis, {})], e, None)
+    f, K = body.internal_force_and_tangent(e)
+    assert relative_error(f, f_forms) < 1e-12
+    assert relative_error(K.toarray(), K_forms.toarray()) < 1e-12
+
+
+@pytest.mark.parametrize("make", [plate, brick])
+def test_a_free_plate_or_brick_falls_as_g_t2_over_2(make):
+    """Under gravity alone every material point falls by g t^2 / 2; generalized-alpha is exact
+    for a constant acceleration, so the positions are exact to the Newton tolerance."""
+    system = System(gravity=(0.0, 0.0, -9.81))
+    body = system.add(make())
+    reduced = system.reduce()
+    result = integrate(reduced, *reduced.initial_state(), 0.1, 0.01, progress=False)
+    drop = result.body(body).position((0.3, 0.6) if body.mesh.p.shape[0] == 2 else (0.3, 0.6, 0.2))
+    start = drop[0]
+    np.testing.assert_allclose(drop[:, 2] - start[2], -9.81 * result.t**2 / 2, atol=1e-12)
+    np.testing.assert_allclose(drop[:, :2] - start[:2], 0.0, atol=1e-12)
+    assert np.abs(result.energies["strain"]).max() < 1e-12
