@@ -175,7 +175,8 @@ BAD_CALLS = [
     ("coordinates", lambda: clamped_beam()[1].coordinates(np.zeros(3), 0.0), ValueError,
      "q: expected a vector of the 24 independent coordinates, got shape"),
     ("nodal_moment", lambda: moment_on(RigidBody(1.0, 0.01 * np.eye(3))), TypeError,
-     r"beam: expected a fully parameterized beam \(a Beam or PlanarBeam\), got a RigidBody: "
+     r"beam: expected a fully parameterized body \(a Beam, PlanarBeam, Plate or Brick\), got "
+     r"a RigidBody: "
      r"a rigid body takes body.moment\(M\)"),
     ("nodal_moment", joint(lambda s, b, r, c: moment_on(c)), TypeError,
      r"got a Cable: a cable's node takes cable.moment\(node, M\)"),

@@ -134,3 +134,21 @@ def test_a_free_plate_or_brick_falls_as_g_t2_over_2(make):
     np.testing.assert_allclose(drop[:, 2] - start[2], -9.81 * result.t**2 / 2, atol=1e-12)
     np.testing.assert_allclose(drop[:, :2] - start[:2], 0.0, atol=1e-12)
     assert np.abs(result.energies["strain"]).max() < 1e-12
+
+
+@pytest.mark.parametrize("make", [plate, brick])
+def test_a_nodal_moment_does_the_work_of_a_small_rotation_and_has_its_jacobian(make):
+    """Shabana (2023), eq. 19 at a plate or brick node: J = [r_x1, r_x2, r_x3] there."""
+    from conftest import central_differences
+    body = make()
+    e = body.e0 + 1e-2 * np.random.default_rng(5).standard_normal(body.n_dofs)
+    M = np.array([0.4, -1.0, 2.0])
+    load = body.moment(2, M)
+    Q, K = load(e)
+    dtheta = np.array([1e-3, -2e-3, 1.5e-3])
+    J = e[body.node_size * 2 + 3:body.node_size * 3].reshape(3, 3).T
+    de = np.zeros(body.n_dofs)
+    de[body.node_size * 2 + 3:body.node_size * 3] = np.cross(dtheta, J.T).ravel()
+    assert Q @ de == pytest.approx(M @ dtheta, rel=1e-12)  # exact for the spin of eq. 17-18
+    np.testing.assert_allclose(K.toarray(), central_differences(lambda x: load(x)[0], e),
+                               atol=1e-7 * np.abs(K.toarray()).max())

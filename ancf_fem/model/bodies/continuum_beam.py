@@ -251,11 +251,6 @@ class ContinuumBeam(FullyParameterizedBody):
         previous = None if previous is None else self._coordinates(previous, "previous")
         return assemble_elastic_forms(self.form_terms(), e, previous)
 
-    def moment(self, node, moment, kind="dead"):
-        """A moment at ``node`` (a vector; in the plane the scalar about z) as a ``state_load``:
-        :func:`~ancf_fem.model.loads.moments.nodal_moment`."""
-        from ..loads.moments import nodal_moment  # on use: the moments module checks the body
-        return nodal_moment(self, node, moment, kind)
 
 
 

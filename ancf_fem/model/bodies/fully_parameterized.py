@@ -46,3 +46,9 @@ class FullyParameterizedBody(ANCFBody):
         columns = start + dim * np.arange(m)[:, None] + np.arange(dim)  # [gradient, component]
         return sp.csr_matrix((np.repeat(w, dim), (np.tile(np.arange(dim), m), columns.ravel())),
                              shape=(dim, self.n_dofs))
+
+    def moment(self, node, moment, kind="dead"):
+        """A moment at ``node`` (a vector; a planar beam's the scalar about z) as a ``state_load``:
+        :func:`~ancf_fem.model.loads.moments.nodal_moment`."""
+        from ..loads.moments import nodal_moment  # on use: the moments module checks the body
+        return nodal_moment(self, node, moment, kind)

@@ -33,7 +33,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from ...validation import index_array, positive_int, real, vector3
-from ..bodies.continuum_beam import ContinuumBeam
+from ..bodies.fully_parameterized import FullyParameterizedBody
 from ..bodies.cable import Cable
 from ..system.supports import node_index
 from ..system.rigid_modes import skew
@@ -113,12 +113,12 @@ def nodal_moment(beam, node, moment, kind="dead"):
     ``"follower"`` (``moment`` given in the reference state and carried by
     the section frame, M = Q(J) Q(J0)^T moment, module docstring).
     """
-    if not isinstance(beam, ContinuumBeam):
+    if not isinstance(beam, FullyParameterizedBody):
         hint = ("a cable's node takes cable.moment(node, M)" if isinstance(beam, Cable) else
                 "a rigid body takes body.moment(M)" if hasattr(beam, "orientation") else
                 "apply a moment to it as a couple of point forces")
-        raise TypeError(f"beam: expected a fully parameterized beam (a Beam or PlanarBeam), got "
-                        f"a {type(beam).__name__}: {hint}")
+        raise TypeError(f"beam: expected a fully parameterized body (a Beam, PlanarBeam, Plate or "
+                        f"Brick), got a {type(beam).__name__}: {hint}")
     dim = beam.dim
     M = vector3("moment", moment) if dim == 3 else real("moment", moment)
     if kind not in MOMENT_KINDS:
@@ -126,13 +126,15 @@ def nodal_moment(beam, node, moment, kind="dead"):
     if dim == 2:
         kind = "dead"  # a moment about z turns with no section in the plane: both kinds agree
     k = node_index(beam, node, None)
-    t, xi = beam.locate(beam.mesh.p[0, k])
-    length = beam.mapping.lengths[t]
+    point = beam.mesh.p[:, k]
+    t, xi = beam.locate(point[0] if point.size == 1 else point)
+    extents = beam.mapping.element_lengths(np.array([t]))  # (1,) a beam's length, (1, k) sides
     element = beam.scalar_element
-    X = np.zeros((dim, 1))
-    X[0, 0] = xi
-    D = np.array([element.shape_function(i, X, np.array([length]))[1][:, 0, 0]
-                  for i in range(element.n_shape_functions)]) / np.r_[length, np.ones(dim - 1)]
+    X = beam._local_point(xi)  # the node on the centreline or mid-surface
+    # local derivatives to parameter ones: xi_k = x_k / extent_k, the physical coordinates after
+    scale = np.r_[np.ravel(extents), np.ones(dim - np.size(extents))]
+    D = np.array([element.shape_function(i, X, extents)[1][:, 0, 0]
+                  for i in range(element.n_shape_functions)]) / scale
     dofs = beam.dofs.element_dofs[:, t]  # ordered (shape function i, component a)
     rows, cols = np.repeat(dofs, dofs.size), np.tile(dofs, dofs.size)
     n = beam.n_dofs
