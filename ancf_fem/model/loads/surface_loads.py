@@ -1,0 +1,130 @@
+"""Loads on a plate's mid-surface and edges: follower pressure (with its tangent), dead tractions.
+
+The mid-surface of a :class:`~ancf_fem.model.bodies.plate_brick.Plate` is
+r(x1, x2) = S(x1, x2, 0) e over the parameter mesh. A pressure p is a
+follower load: it acts along the current normal on the current area,
+
+    t da = p (r_x1 x r_x2) dx1 dx2,     Q(e) = int p S^T (r_x1 x r_x2) dx1 dx2,
+
+positive towards the side of r_x3 (the normal of the parameterization,
+r_x1 x r_x2). Q depends on the state, so it is a ``state_load``
+``load(e) -> (Q, dQ/de)`` for :func:`~ancf_fem.solvers.static.solve_static`,
+with d(a x b) = a x db - b x da:
+
+    dQ/de = int p S^T (skew(r_x1) dr_x2/de - skew(r_x2) dr_x1/de) dx1 dx2,
+
+not symmetric in general (a follower load has no potential unless the
+boundary is held). A dead traction t per reference area and a dead load q
+per reference length of an edge are constant generalized forces
+int S^T t dA0 and int S^T q ds0, with dA0 = |R_x1 x R_x2| dx1 dx2 and
+ds0 = |R_xk| dxk of the reference mid-surface R. Each is integrated with a
+tensor Gauss rule on the mid-surface; the defaults (5 points per direction)
+integrate the pressure exactly on a flat element (S cubic times a product
+of two quadratic-by-cubic derivatives: degree 9 per direction), the dead
+loads exactly on flat elements (degree 3).
+"""
+
+import numpy as np
+import scipy.sparse as sp
+
+from ...validation import positive_int, real, vector3
+from ..bodies.plate_brick import Plate, gauss_rule, product_rule
+
+#: Gauss points per direction of the mid-surface rules (module docstring).
+SURFACE_POINTS = 5
+
+
+def _plate(plate):
+    if not isinstance(plate, Plate):
+        raise TypeError(f"plate: expected a Plate, got {type(plate).__name__}")
+    return plate
+
+
+def _mid_surface(plate, rule, elements=None):
+    """Values N (t, n, q), parameter derivatives dN (t, 2, n, q) of the scalar functions on the
+    mid-surface points of ``rule`` ((2, q) local points, weights (q,)) times the parameter weights
+    a b w (t, q), and the elements' DOFs (n_local, t)."""
+    elements = np.arange(plate.mesh.t.shape[1]) if elements is None else elements
+    X, W = rule
+    local = np.vstack([X, np.zeros((1, X.shape[1]))])
+    extents = plate.mapping.element_lengths(elements)  # (t, 2)
+    element = plate.scalar_element
+    values, derivatives = zip(*(element.shape_function(i, local, extents)
+                                for i in range(element.n_shape_functions)))
+    N = np.stack(values, axis=1)  # (t, n, q)
+    dN = np.stack(derivatives, axis=2)[:2] / extents.T[:, :, None, None]  # d/dx_k, (2, t, n, q)
+    weights = np.prod(extents, axis=1)[:, None] * W[None]
+    return N, np.moveaxis(dN, 0, 1), weights, plate.dofs.element_dofs[:, elements]
+
+
+def _tangents(e, dofs, dN):
+    """r_x1, r_x2 (t, 3, q) at the points from the element coordinates."""
+    nodal = np.asarray(e)[dofs].T.reshape(dofs.shape[1], -1, 3)  # (t, n, 3)
+    return np.einsum("tni,tnq->tiq", nodal, dN[:, 0]), np.einsum("tni,tnq->tiq", nodal, dN[:, 1])
+
+
+def pressure(plate, p, n_points=SURFACE_POINTS):
+    """The follower pressure ``p`` on the mid-surface as a ``state_load`` (module docstring)."""
+    plate, p = _plate(plate), real("p", p)
+    N, dN, weights, dofs = _mid_surface(plate, product_rule(*[gauss_rule(positive_int(
+        "n_points", n_points))] * 2))
+    n, size = plate.n_dofs, dofs.shape[0]
+    rows, cols = np.repeat(dofs.T, size, axis=1).ravel(), np.tile(dofs.T, size).ravel()
+
+    def load(e):
+        r1, r2 = _tangents(e, dofs, dN)
+        normal = np.cross(r1, r2, axis=1)  # (t, 3, q)
+        local = np.einsum("tnq,tiq,tq->tni", N, normal, p * weights).reshape(len(weights), -1)
+        Q = np.zeros(n)
+        np.add.at(Q, dofs.T, local)
+        # d(r1 x r2) = skew(r1) dr2 - skew(r2) dr1 with dr_k = sum_j dN_j,k de_j
+        K = (np.einsum("tnq,tijq,tmq,tq->tnimj", N, skew_field(r1), dN[:, 1], p * weights)
+             - np.einsum("tnq,tijq,tmq,tq->tnimj", N, skew_field(r2), dN[:, 0], p * weights))
+        return Q, sp.csr_matrix((K.reshape(len(weights), size, size).ravel(), (rows, cols)),
+                                shape=(n, n))
+    return load
+
+
+def skew_field(a):
+    """skew(a) (t, 3, 3, q) of vectors a (t, 3, q): skew(a) b = a x b."""
+    S = np.zeros((a.shape[0], 3, 3, a.shape[2]))
+    S[:, 0, 1], S[:, 0, 2], S[:, 1, 2] = -a[:, 2], a[:, 1], -a[:, 0]
+    S[:, 1, 0], S[:, 2, 0], S[:, 2, 1] = a[:, 2], -a[:, 1], a[:, 0]
+    return S
+
+
+def surface_traction(plate, traction, n_points=SURFACE_POINTS):
+    """Generalized force int S^T t dA0 of a dead traction ``t`` per reference mid-surface area."""
+    plate, t = _plate(plate), vector3("traction", traction)
+    N, dN, weights, dofs = _mid_surface(plate, product_rule(*[gauss_rule(positive_int(
+        "n_points", n_points))] * 2))
+    R1, R2 = _tangents(plate.e0, dofs, dN)
+    area = np.linalg.norm(np.cross(R1, R2, axis=1), axis=1) * weights  # dA0 (t, q)
+    Q = np.zeros(plate.n_dofs)
+    np.add.at(Q, dofs.T, np.einsum("tnq,i,tq->tni", N, t, area).reshape(len(area), -1))
+    return Q
+
+
+def edge_load(plate, q, x1=None, x2=None, n_points=SURFACE_POINTS):
+    """Generalized force int S^T q ds0 of a dead load ``q`` per reference length along the
+    boundary edge x1 = ``x1`` or x2 = ``x2`` of the parameter mesh (one of them)."""
+    plate, q = _plate(plate), vector3("q", q)
+    if (x1 is None) == (x2 is None):
+        raise TypeError(f"x1, x2: expected exactly one edge coordinate, got x1={x1!r}, x2={x2!r}")
+    axis, value = (0, real("x1", x1)) if x1 is not None else (1, real("x2", x2))
+    name, low, extents = ("x1", "x2")[axis], plate.mesh.p[:, plate.mesh.t[0]], plate.mapping.lengths
+    starts, ends = np.isclose(low[axis], value), np.isclose(low[axis] + extents[:, axis], value)
+    if starts.any() == ends.any():
+        raise ValueError(f"{name}: expected the coordinate of a boundary edge of the mesh, got "
+                         f"{value!r}, " + ("a line between elements" if starts.any() else
+                                           "no edge"))
+    elements = np.flatnonzero(starts | ends)
+    along, weights = gauss_rule(positive_int("n_points", n_points))
+    X = np.empty((2, along.size))
+    X[axis], X[1 - axis] = 0.0 if starts.any() else 1.0, along
+    N, dN, _, dofs = _mid_surface(plate, (X, weights), elements)
+    tangent = _tangents(plate.e0, dofs, dN)[1 - axis]  # R_xk along the edge, (t, 3, q)
+    ds = np.linalg.norm(tangent, axis=1) * extents[elements, 1 - axis, None] * weights
+    Q = np.zeros(plate.n_dofs)
+    np.add.at(Q, dofs.T, np.einsum("tnq,i,tq->tni", N, q, ds).reshape(elements.size, -1))
+    return Q
