@@ -253,8 +253,8 @@ def test_series_writer_draws_every_body_of_a_system(tmp_path):
 
 def test_bad_input_is_refused_by_name(tmp_path):
     cable = straight_cable(2)
-    with pytest.raises(TypeError, match=r"^body: expected a Beam, PlanarBeam, Cable or SolidBody, "
-                                        r"got RigidBody"):
+    with pytest.raises(TypeError, match=r"^body: expected a Beam, PlanarBeam, Cable, SolidBody, "
+                                        r"Plate or Brick, got RigidBody"):
         write_vtu(RigidBody(1.0, np.eye(3)), np.zeros(12), tmp_path / "rigid.vtu")
     with pytest.raises(TypeError, match=r"^body: expected a line body \(a Beam, PlanarBeam or "
                                         r"Cable\) to sweep, got SolidBody"):

@@ -152,3 +152,35 @@ def test_a_nodal_moment_does_the_work_of_a_small_rotation_and_has_its_jacobian(m
     assert Q @ de == pytest.approx(M @ dtheta, rel=1e-12)  # exact for the spin of eq. 17-18
     np.testing.assert_allclose(K.toarray(), central_differences(lambda x: load(x)[0], e),
                                atol=1e-7 * np.abs(K.toarray()).max())
+
+
+def hexahedron_volumes(points, cells):
+    """Volumes of hexahedra (VTK order) by five tetrahedra: exact for affine hexahedra."""
+    a, b, c, d, e, f, g, h = (points[cells[:, i]] for i in range(8))
+    return sum(np.einsum("ij,ij->i", np.cross(q - p, r - p), s - p) / 6 for p, q, r, s in
+               ((a, b, d, e), (b, c, d, g), (b, e, f, g), (d, e, g, h), (b, d, e, g)))
+
+
+@pytest.mark.parametrize("make", [plate, brick])
+def test_the_drawing_fills_the_body_and_carries_its_material_fields(make, tmp_path):
+    from ancf_fem.model.output.results import material_point
+    from ancf_fem.model.output.series import SeriesWriter
+    from ancf_fem.model.output.vtu import ParameterDrawing, deformed_mesh
+    body = make()
+    volume = 0.01 if isinstance(body, Plate) else 1.0
+    drawn = deformed_mesh(body, body.e0, 2, fields=("displacement", "strain", "von_mises"))
+    volumes = hexahedron_volumes(drawn.points, drawn.cells[0].data)
+    assert volumes.min() > 0 and volumes.sum() == pytest.approx(volume, rel=1e-12)
+    e = body.e0 + 1e-3 * np.random.default_rng(4).standard_normal(body.n_dofs)
+    drawn = deformed_mesh(body, e, 2, fields=("strain",))
+    # drawn point 7 of the one element (the unit square or cube: local = parameter coordinates)
+    local = ParameterDrawing(body, 2).local[:, 7]
+    point = (local[:2], local[2]) if isinstance(body, Plate) else (local,)
+    np.testing.assert_allclose(drawn.point_data["strain"][7].reshape(3, 3),
+                               material_point(body, e, *point)["strain"], atol=1e-14)
+    system = System()
+    system.add(body)
+    reduced = system.reduce()
+    SeriesWriter(reduced, tmp_path, fields=("displacement", "velocity", "stress"))(
+        0.0, *reduced.initial_state())
+    assert (tmp_path / "state_000000_body0.vtu").exists()

@@ -369,8 +369,8 @@ def test_clamp_by_node_coordinate():
 
 def test_write_vtu_takes_the_model_first(tmp_path):
     beam = beam_along_x()
-    with pytest.raises(TypeError, match=r"^body: expected a Beam, PlanarBeam, Cable or SolidBody, "
-                                        r"got PosixPath"):
+    with pytest.raises(TypeError, match=r"^body: expected a Beam, PlanarBeam, Cable, SolidBody, "
+                                        r"Plate or Brick, got PosixPath"):
         write_vtu(tmp_path / "beam.vtu", beam, beam.e0)
 
 

@@ -162,7 +162,8 @@ def test_von_mises_and_cauchy_helpers():
     F = np.diag([2.0, 1.0, 1.0])[:, :, None]
     S = np.diag([1.0, 0.0, 0.0])[:, :, None]
     assert cauchy_stress(F, S)[0, 0, 0] == pytest.approx(2.0, rel=1e-15)
-    with pytest.raises(TypeError, match="body: expected a Beam, PlanarBeam, Cable or SolidBody"):
+    with pytest.raises(TypeError, match="body: expected a Beam, PlanarBeam, Plate, Brick, Cable "
+                                        "or SolidBody"):
         material_point(object(), None, 0.0)
 
 

@@ -17,6 +17,10 @@ from .ancf_body import ANCFBody
 class FullyParameterizedBody(ANCFBody):
     """Base of the fully parameterized bodies (module docstring); not used on its own."""
 
+    #: terms of ``rules`` that act with the strain of the section centre (a beam's ECM centre
+    #: term, :func:`~ancf_fem.model.output.results.material_point`); none unless a body says so
+    centre_terms = ()
+
     def positions(self, e, X):
         """Positions at local points ``X`` (rows as the element's) in every element: (d, n_elements, n_points)."""
         nodal = nodal_vectors(self._coordinates(e), self.dofs.element_dofs,

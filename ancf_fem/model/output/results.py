@@ -42,7 +42,7 @@ from ...validation import index_array, real, vector, vector3
 from ...forms.elasticity import mechanical_strain
 from ...mapping import nodal_vectors
 from ..bodies.cable import Cable
-from ..bodies.continuum_beam import ContinuumBeam
+from ..bodies.fully_parameterized import FullyParameterizedBody
 from ..bodies.solid import SolidBody
 from ..loads.thermal import temperature_at
 
@@ -56,9 +56,9 @@ def field_names(body):
     """The names of the fields that :func:`material_point` gives for ``body``."""
     if isinstance(body, Cable):
         return FIBRE_FIELDS
-    if isinstance(body, (ContinuumBeam, SolidBody)):
+    if isinstance(body, (FullyParameterizedBody, SolidBody)):
         return TENSOR_FIELDS
-    raise TypeError(f"body: expected a Beam, PlanarBeam, Cable or SolidBody, got "
+    raise TypeError(f"body: expected a Beam, PlanarBeam, Plate, Brick, Cable or SolidBody, got "
                     f"{type(body).__name__}")
 
 
@@ -311,5 +311,5 @@ def point_fields(body, *where):
         offset, points = _fibre_offset(body, *local), CablePoints(body, [xi], [t])
         return lambda e: {name: float(value[0, 0, 0])
                           for name, value in points.fields(e, offset).items()}
-    points = BeamPoints(body, body._local_point(xi, local[0] if local else None), [t])
+    points = BeamPoints(body, body._local_point(xi, *local), [t])
     return lambda e: {name: value[..., 0, 0] for name, value in points.fields(e).items()}

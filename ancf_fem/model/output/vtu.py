@@ -59,13 +59,14 @@ from ...validation import float_array, positive_int, vector
 from ..bodies.beam import Beam
 from ..bodies.cable import Cable
 from ..bodies.planar_beam import PlanarBeam
+from ..bodies.plate_brick import IncompleteCubicBody, Plate
 from ..bodies.solid import SolidBody
 from .cable_frame import cable_frame, centreline_field
 from .results import BeamPoints, CablePoints, SolidPoints, field_names
 
 #: The bodies that :func:`write_vtu` draws (the others, e.g. rigid bodies, have no volume mesh).
-DRAWABLE = (Beam, PlanarBeam, Cable, SolidBody)
-_DRAWABLE_NAMES = "a Beam, PlanarBeam, Cable or SolidBody"
+DRAWABLE = (Beam, PlanarBeam, Cable, SolidBody, IncompleteCubicBody)
+_DRAWABLE_NAMES = "a Beam, PlanarBeam, Cable, SolidBody, Plate or Brick"
 #: The point data of the motion, which every drawing can carry.
 MOTION_FIELDS = ("displacement", "velocity")
 DEFAULT_FIELDS = ("displacement",)
@@ -95,6 +96,8 @@ def body_drawing(body, n_subdivisions=4, fields=DEFAULT_FIELDS, name="body"):
     """
     if isinstance(body, SolidBody):
         return SolidDrawing(body, fields, name)
+    if isinstance(body, IncompleteCubicBody):
+        return ParameterDrawing(body, n_subdivisions, fields, name)
     if isinstance(body, DRAWABLE):
         return LineDrawing(body, n_subdivisions, fields, name)
     raise TypeError(f"{name}: expected {_DRAWABLE_NAMES}, got {type(body).__name__}")
@@ -308,6 +311,48 @@ class LineDrawing(_Drawing):
         else:
             v = self.body.positions(edot, self.local)
         return np.concatenate([v, np.zeros((3 - self.body.dim,) + v.shape[1:])]).reshape(3, -1).T
+
+
+class ParameterDrawing(_Drawing):
+    """A plate or brick drawn as hexahedra of its elements cut ``n_subdivisions`` times per
+    parameter direction (a plate between its faces x3 = -h/2 and h/2).
+
+    The drawn points of an element are the images x = S(X) e of a tensor grid
+    of local points X (:attr:`local`), element after element; a hexahedron
+    joins the grid's neighbours in VTK order, positive in volume for a
+    right-handed reference (r_x3 on the side of r_x1 x r_x2). The material
+    fields are those of :class:`~ancf_fem.model.output.results.BeamPoints`
+    at the drawn points.
+    """
+
+    def __init__(self, body, n_subdivisions=4, fields=DEFAULT_FIELDS, name="body"):
+        super().__init__(body, fields, name)
+        grid = np.linspace(0.0, 1.0, positive_int("n_subdivisions", n_subdivisions) + 1)
+        third = (np.array([-0.5, 0.5]) * body.thickness if isinstance(body, Plate) else grid)
+        axes = (grid, grid, third)
+        #: the local points of one element's drawn points, (3, n_grid)
+        self.local = np.array([x.ravel() for x in np.meshgrid(*axes, indexing="ij")])
+        index = np.arange(self.local.shape[1]).reshape([len(a) for a in axes])
+        low, high = slice(None, -1), slice(1, None)
+        corners = [index[i, j, k] for k in (low, high)
+                   for i, j in ((low, low), (high, low), (high, high), (low, high))]
+        local_cells = np.stack([c.ravel() for c in corners], axis=1)
+        n_elements = body.mesh.t.shape[1]
+        self.cells = [("hexahedron", (local_cells[None] + self.local.shape[1] * np.arange(
+            n_elements)[:, None, None]).reshape(-1, 8))]
+        self.sampler = BeamPoints(body, self.local) if self.material else None
+
+    def _coordinates(self, value, name):
+        return self.body._coordinates(value, name)
+
+    def _evaluate(self, e, names):
+        points = self.body.positions(e, self.local).reshape(3, -1).T
+        values = self.sampler.fields(e) if names else {}
+        return points, {name: _point_data(values[name], len(points)) for name in names}
+
+    def _velocities(self, edot):
+        """S(X) e' at the drawn points (n, 3)."""
+        return self.body.positions(edot, self.local).reshape(3, -1).T
 
 
 def section_drawing(section, name="body"):
