@@ -144,8 +144,9 @@ class BeamPoints:
     """Local points of a fully parameterized beam, where its strain and stresses are evaluated.
 
     ``X``: local points (dim, n), rows (xi, x2, x3) (planar (xi, x2)), the
-    same in each of ``elements`` (indices, default all). Built once: the
-    scalar basis at X and at the section centres (xi, 0, 0), their gradient
+    same in each of ``elements`` (indices, default all); a plate's
+    (xi1, xi2, x3), a brick's xi. Built once: the scalar basis at X and at
+    the section centres (xi, 0, 0) (a plate's mid-surface), their gradient
     tables and beam frames, so that :meth:`fields` at a state costs the
     interpolation and the laws only.
     """
@@ -154,7 +155,8 @@ class BeamPoints:
         self.body, self.X = body, np.asarray(X, dtype=float)
         self.elements = _elements(body, elements)
         self.point = self._point_set(self.X)
-        centre = np.vstack([self.X[:1], np.zeros_like(self.X[1:])])
+        k = body.mesh.p.shape[0]  # the parameter rows: a beam's xi, a plate's (xi1, xi2)
+        centre = np.vstack([self.X[:k], np.zeros_like(self.X[k:])])
         self.centre = self._point_set(centre) if body.centre_terms else None
 
     def _point_set(self, X):
