@@ -184,3 +184,10 @@ def test_the_drawing_fills_the_body_and_carries_its_material_fields(make, tmp_pa
     SeriesWriter(reduced, tmp_path, fields=("displacement", "velocity", "stress"))(
         0.0, *reduced.initial_state())
     assert (tmp_path / "state_000000_body0.vtu").exists()
+
+
+def test_a_node_of_a_plate_is_named_by_its_index_not_by_a_coordinate():
+    system = System()
+    body = system.add(plate())
+    with pytest.raises(TypeError, match=r"at: expected None for a body on a 2D parameter mesh"):
+        system.clamp(body, at=0.0)

@@ -13,6 +13,10 @@ def node_index(beam, node, at=None):
         raise TypeError(f"node, at: expected exactly one of a node index or a node coordinate, "
                         f"got node={node!r}, at={at!r}")
     n = beam.n_nodes
+    if at is not None and beam.mesh.p.shape[0] > 1:
+        raise TypeError(f"at: expected None for a body on a {beam.mesh.p.shape[0]}D parameter "
+                        f"mesh (a coordinate x1 names a line of nodes there, not one node): give "
+                        f"the node index, got at={at!r}")
     if at is not None:
         x1 = beam.mesh.p[0]
         at = real("at", at)
