@@ -11,6 +11,7 @@ from .model.geometry import (circular_arc, curved_beam, curved_planar_beam, flat
 from .model.material import Material
 from .model.bodies.planar_beam import PlanarBeam
 from .model.bodies.rigid_body import RigidBody
+from .model.surfaces import cylinder, hemisphere, sphere, surface_coordinates
 from .model.sections.circle import CircularSection, EllipticalSection, HollowCircularSection
 from .model.sections.mesh_section import MeshSection
 from .model.sections.polygon import PolygonSection
@@ -25,6 +26,7 @@ __all__ = [
     "ElementPlateANCF3443", "EllipticalSection", "HollowCircularSection", "MappingANCF",
     "Material", "MeshSection", "PlanarBeam", "PlanarSection", "Plate", "PolygonSection",
     "RectangularSection", "RigidBody", "SolidBody", "System", "circular_arc", "curved_beam",
-    "curved_planar_beam", "flat_coordinates", "nodal_coordinates", "rigid_motion_velocities",
-    "straight_beam", "straight_planar_beam", "timoshenko_shear_factor",
+    "curved_planar_beam", "cylinder", "flat_coordinates", "hemisphere", "nodal_coordinates",
+    "rigid_motion_velocities", "sphere", "straight_beam", "straight_planar_beam",
+    "surface_coordinates", "timoshenko_shear_factor",
 ]

@@ -23,7 +23,7 @@ from .elasticity import (discrete_gradient_force, discrete_gradient_tangent, int
 from .inertia import mass
 from .loads import distributed_force, gravity, point_force, traction
 from .materials import (LinearElasticLaw, NeoHookean, enhanced_continuum,
-                        planar_enhanced_continuum, st_venant_kirchhoff)
+                        planar_enhanced_continuum, plate_enhanced_continuum, st_venant_kirchhoff)
 from .strain import green_lagrange
 
 __all__ = [
@@ -32,6 +32,7 @@ __all__ = [
     "bending_strain_energy", "bending_tangent", "damping_force", "damping_matrix",
     "damping_tangent", "discrete_gradient_force", "discrete_gradient_tangent", "dissipation",
     "distributed_force", "enhanced_continuum", "gravity", "green_lagrange", "internal_force",
-    "mass", "mechanical_strain", "planar_enhanced_continuum", "point_force", "st_venant_kirchhoff",
+    "mass", "mechanical_strain", "planar_enhanced_continuum", "plate_enhanced_continuum",
+    "point_force", "st_venant_kirchhoff",
     "strain_energy", "tangent", "traction"
 ]

@@ -181,6 +181,30 @@ def planar_enhanced_continuum(E, nu, k=1.0):
     return _enhanced_split(E, plane_stress_voigt(E, nu), (k * G,))
 
 
+def plate_enhanced_continuum(E, nu):
+    """Poisson-thickness locking relief of the fully parameterized plate: a split of the SVK law.
+
+    Returns ``(full, mid)`` in the plate's local frame (axes 1, 2 in the
+    mid-surface, 3 its normal; Voigt order 11, 22, 33, 23, 13, 12): ``full``
+    is the plane-stress law of the in-plane strains (E / (1 - nu^2) [[1, nu],
+    [nu, 1]] and G on 2 E12), E on E33 and G on the transverse shears 2 E23,
+    2 E13, integrated through the whole thickness; ``mid`` = (isotropic D) -
+    ``full``, integrated at the mid-surface only. For uniform strain their sum
+    is the isotropic law. The plate's r_x3 is independent of x3, so its
+    thickness strain E33 cannot vary through the thickness, and in bending
+    the isotropic coupling lambda (E11 + E22) E33 would stiffen the plate to
+    the plane-strain modulus (Poisson thickness locking); on the full rule the
+    in-plane stresses of bending are those of plane stress, the Kirchhoff
+    plate's (the beams' split of :func:`enhanced_continuum`, Nachbagauer,
+    Gruber and Gerstmayr 2013, carried over with the plane-stress block kept).
+    """
+    G = E / (2 * (1 + nu))
+    full = np.diag([0.0, 0.0, E, G, G, G])
+    full[:2, :2] = E / (1 - nu**2) * np.array([[1.0, nu], [nu, 1.0]])
+    return (LinearElasticLaw(full, local=True),
+            LinearElasticLaw(isotropic_voigt(E, nu) - full, local=True))
+
+
 def torsion_correction(E, nu, J, second_moments, k2=1.0, k3=1.0):
     """Terms that give the locking-relieved law the torsional stiffness G J.
 

@@ -16,6 +16,7 @@ import pytest
 from skfem import MeshHex, MeshQuad
 
 from ancf_fem import Material, System
+from ancf_fem.solvers.static import solve_static
 from ancf_fem.model.bodies.plate_brick import Brick, Plate
 from ancf_fem.model.geometry import flat_coordinates
 from ancf_fem.model.loads.damping import KelvinVoigt
@@ -32,7 +33,7 @@ ALPHA = 0.01
 
 
 def plate():
-    return Plate(MeshQuad(), flat_coordinates(MeshQuad()), 0.01, STEEL)
+    return Plate(MeshQuad(), flat_coordinates(MeshQuad()), 0.01, STEEL, elasticity="svk")
 
 
 def brick():
@@ -107,15 +108,23 @@ def test_kelvin_voigt_damping_matches_chrono(case):
         assert relative_error(R.toarray()[np.ix_(order, order)], reference[n:]) < 1e-10, name
 
 
-def test_the_compiled_kernels_reproduce_the_forms(case):
-    """The stock scikit-fem assembly of the forms on the body's basis is the definition."""
+@pytest.mark.parametrize("make", [plate, brick, lambda: Plate(
+    MeshQuad.init_tensor(np.linspace(0, 1, 3), np.linspace(0, 0.5, 2)),
+    flat_coordinates(MeshQuad.init_tensor(np.linspace(0, 1, 3), np.linspace(0, 0.5, 2))), 0.05,
+    STEEL, n_points=4, n_thickness=2)], ids=["plate", "brick", "plate-ecm"])
+def test_the_compiled_kernels_reproduce_the_forms(make):
+    """The stock scikit-fem assembly of the forms on the body's bases is the definition (the
+    locking-relieved plate: its full and mid-surface terms, in the plate frame)."""
     from skfem import CellBasis
     from ancf_fem.model.assembly.reference import assemble_elastic_forms
-    code, body, _ = case
+    body = make()
     e = body.e0 + 1e-3 * np.random.default_rng(3).standard_normal(body.n_dofs)
-    basis = CellBasis(body.mesh, body.element, mapping=body.mapping,
-                      quadrature=body.rules[0][1], dofs=body.dofs)
-    f_forms, K_forms = assemble_elastic_forms([(body.law, basis, {})], e, None)
+    terms = []
+    for law, rule in body.rules:
+        basis = CellBasis(body.mesh, body.element, mapping=body.mapping, quadrature=rule,
+                          dofs=body.dofs)
+        terms.append((law, basis, {"frame": body.mapping.frame(basis.X)}))
+    f_forms, K_forms = assemble_elastic_forms(terms, e, None)
     f, K = body.internal_force_and_tangent(e)
     assert relative_error(f, f_forms) < 1e-12
     assert relative_error(K.toarray(), K_forms.toarray()) < 1e-12
@@ -191,3 +200,37 @@ def test_a_node_of_a_plate_is_named_by_its_index_not_by_a_coordinate():
     body = system.add(plate())
     with pytest.raises(TypeError, match=r"at: expected None for a body on a 2D parameter mesh"):
         system.clamp(body, at=0.0)
+
+
+def end_moment_rotation(elasticity, n_elements, nu=0.3):
+    """Tip rotation of a clamped strip (L = 1, b = 0.1, h = 0.01) under a small end moment about
+    x2, over the beam theory's M L / (E I) (the strip's free long edges: uniaxial bending)."""
+    L, b, h = 1.0, 0.1, 0.01
+    material = Material(E=1e7, nu=nu, rho=1.0)
+    EI = material.E * b * h**3 / 12
+    mesh = MeshQuad.init_tensor(np.linspace(0, L, n_elements + 1), np.linspace(0, b, 2))
+    body = Plate(mesh, flat_coordinates(mesh), h, material, elasticity=elasticity)
+    system = System()
+    system.add(body)
+    x1 = body.mesh.p[0]
+    for node in np.flatnonzero(x1 == 0.0):
+        system.clamp(body, int(node))
+    M = 1e-4 * EI
+    tip = np.flatnonzero(np.isclose(x1, L))
+    result = solve_static(system, state_load=[(body, body.moment(int(k), (0.0, -M / 2, 0.0)))
+                                               for k in tip])
+    gradients = result.e.reshape(-1, 4, 3)[tip, 1]  # r_x1 at the tip nodes
+    return np.mean(np.arctan2(gradients[:, 2], gradients[:, 0])) / (M * L / EI)
+
+
+def test_the_plate_split_relieves_poisson_thickness_locking():
+    """At nu = 0.3 the plain law's constant thickness strain locks bending: the strip is 11 %
+    too stiff and stays so under refinement; the split's plane-stress bending gives the beam
+    value up to the clamped root, where the plate cannot curve anticlastically (a stiffening of
+    about nu^2 b / L = 0.9 %); at nu = 0 both are the same law."""
+    svk = [end_moment_rotation("svk", n) for n in (4, 8)]
+    ecm = [end_moment_rotation("ecm", n) for n in (4, 8)]
+    assert max(svk) < 0.9 and abs(svk[1] - svk[0]) < 0.01  # locked, not converging away
+    assert min(ecm) > 0.98 and ecm[1] > ecm[0]
+    assert end_moment_rotation("ecm", 4, nu=0.0) == pytest.approx(
+        end_moment_rotation("svk", 4, nu=0.0), rel=1e-10)

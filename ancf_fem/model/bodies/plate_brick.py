@@ -12,14 +12,25 @@ put in the element's corner order (:func:`~ancf_fem.mapping.ordered_mesh`);
 the geometry is that of e0 alone (Shabana (2023), sec. 5.9): a flat plate
 and a curved shell differ only in their nodal vectors.
 
-The law is plain St. Venant-Kirchhoff on a tensor Gauss rule. The defaults
-integrate the elastic forms of an undistorted element exactly (degree 12
-in each in-plane coordinate, 7 points; the plate's thickness, degree 4, 3
-points), the rule of the Chrono unit-test matrices that the tests match;
-the mass rule is exact for every geometry given by the element's functions
-(degree 6 per direction, 4 points; the plate's thickness, degree 2, 2
-points). Locking relief, surface loads and the other loads of the issue
-list are not part of these bodies yet.
+The brick's law is plain St. Venant-Kirchhoff on a tensor Gauss rule; the
+plate's is by default the locking-relieved split of
+:func:`~ancf_fem.forms.plate_enhanced_continuum` (``elasticity="ecm"``),
+plain St. Venant-Kirchhoff with ``"svk"``. The defaults integrate the
+elastic forms of an undistorted element exactly (degree 12 in each
+in-plane coordinate, 7 points; the plate's thickness, degree 4, 3 points),
+the rule of the Chrono unit-test matrices that the tests match; the mass
+rule is exact on undistorted (affine) references (degree 6 per direction,
+4 points; the plate's thickness, degree 2, 2 points), and converges on
+curved ones, whose det J0 is of higher degree. Loads on the mid-surface
+and edges are in :mod:`ancf_fem.model.loads.surface_loads`.
+
+The reference geometry is checked when a body is built
+(:meth:`IncompleteCubicBody._check_reference_geometry`): J0 regular and
+right-handed wherever the body evaluates it, the nodal gradients the
+derivatives with respect to the mesh's parameters along every element edge
+(the parameters need not be arc lengths: a stretch alpha_l of Shabana
+(2023), eq. 8, is allowed), and for a plate r_x3 the unit normal at the
+nodes. The builders of curved plates are in :mod:`ancf_fem.model.surfaces`.
 """
 
 import numpy as np
@@ -31,7 +42,14 @@ from ...mapping import MappingANCF, ordered_mesh
 from ...validation import instance, positive, positive_int, vector
 from ..assembly.continuum import ContinuumAssembler
 from ..material import Material
+from .continuum_beam import GRADIENT_TOLERANCE
 from .fully_parameterized import FullyParameterizedBody
+
+#: Gauss points of the arc length of an element edge (as the beams' centreline lengths).
+EDGE_POINTS = 8
+#: Points x elements of one evaluation of J0 in the construction check: the mapping's peak is
+#: about 330 bytes each (DF, its inverse and the temporaries, measured), some 43 MB.
+CHECK_BATCH = 2**17
 
 
 def gauss_rule(n, low=0.0, high=1.0):
@@ -63,7 +81,7 @@ class IncompleteCubicBody(FullyParameterizedBody):
     #: a plate's thickness (degree 2).
     MASS_POINTS = (4, 2)
 
-    def _build(self, mesh, e0, material, n_points, n_thickness):
+    def _build(self, mesh, e0, material, n_points, n_thickness, geometry_tolerance):
         instance("mesh", mesh, self.mesh_class, f"a skfem.{self.mesh_class.__name__} in "
                  "parameter space")
         instance("material", material, Material, "an ancf_fem.Material")
@@ -71,14 +89,98 @@ class IncompleteCubicBody(FullyParameterizedBody):
         self._setup(ordered_mesh(mesh, element), e0, ElementVector(element, dim=3), element,
                     material)
         self.mapping = MappingANCF(self.mesh, element, self._e0, self.dofs)
-        self.law = forms.st_venant_kirchhoff(material.E, material.nu)
-        #: (law, quadrature (X, W)) of the elastic term
-        self.rules = [(self.law, self._rule(positive_int("n_points", n_points),
-                                            positive_int("n_thickness", n_thickness)))]
+        #: (law, quadrature (X, W)) of each elastic term
+        self.rules = self._elastic_terms(positive_int("n_points", n_points),
+                                         positive_int("n_thickness", n_thickness))
+        self._check_reference_geometry(positive("geometry_tolerance", geometry_tolerance))
         self.temperature_change = 0.0
         self.assembler = ContinuumAssembler(
             self.dofs.element_dofs, self.dofs.N, self.mapping.nodal, self.mapping.lengths,
             [(law, rule, element) for law, rule in self.rules])
+
+    def _elastic_terms(self, n_points, n_thickness):
+        """[(plain St. Venant-Kirchhoff, the full rule)]."""
+        return [(forms.st_venant_kirchhoff(self.material.E, self.material.nu),
+                 self._rule(n_points, n_thickness))]
+
+    def _check_reference_geometry(self, tolerance):
+        """e0 against the mesh: the edges' arc lengths (:meth:`_check_edges`), J0 (:meth:`_check_jacobian`)."""
+        self._check_edges(tolerance)
+        self._check_jacobian()
+
+    def _check_edges(self, tolerance):
+        """Refuse nodal gradients that are not derivatives with respect to the mesh's parameters.
+
+        The analogue of the beams' check (the centreline arc length of an
+        element against its mesh length), for parameters that need not be arc
+        lengths: along each element edge in the direction x_j, of parameter
+        length a_j, the arc length L of the interpolated edge (Gauss,
+        :data:`EDGE_POINTS` points) must equal a_j (|r_xj^1| + |r_xj^2|) / 2,
+        the trapezoidal rule of the speed |dr/dx_j| from its two nodes, to
+        the relative ``tolerance``. For parameters proportional to arc length
+        along each edge (the speed constant along it: a plane or a cylinder
+        in arc lengths, a sphere in latitude and longitude, any of them in
+        angles) the trapezoid is the edge's exact length and the mismatch is
+        the interpolation error of L alone, as for a beam (a quarter circle on
+        one element: 7.7e-3); a speed that varies along an edge adds the
+        trapezoid's error, O(a_j^2) relative. Gradients given for other
+        parameters (unit tangents for an angle, or another mesh) miss it by
+        their ratio.
+        """
+        mapping, corners = self.mapping, np.array(self.scalar_element.nodes)
+        k = corners.shape[1]
+        code = corners @ 2 ** np.arange(k)  # node number by its corner
+        edges = [(j, start, int(np.flatnonzero(code == code[start] + 2**j)[0]))
+                 for j in range(k) for start in np.flatnonzero(corners[:, j] == 0)]
+        along, w = gauss_rule(EDGE_POINTS)
+        X = np.zeros((3, len(edges), EDGE_POINTS))
+        for n, (j, start, _) in enumerate(edges):
+            X[:k, n] = corners[start][:, None]
+            X[j, n] = along
+        DF = mapping.evaluate(mapping.nodal, X.reshape(3, -1))[1]
+        DF = DF.reshape(3, 3, -1, len(edges), EDGE_POINTS)
+        direction = [j for j, _, _ in edges]
+        # |dX/dxi_j| = a_j |dr/dx_j| along each edge: (edge, element, point)
+        speed = np.linalg.norm(DF[:, direction, :, range(len(edges))], axis=1)
+        length = (speed @ w).T  # (element, edge)
+        ends = np.stack([np.linalg.norm(mapping.nodal[:, [4 * a + 1 + j, 4 * b + 1 + j]],
+                                        axis=-1) for j, a, b in edges], axis=1)  # (el., edge, 2)
+        trapezoid = mapping.lengths[:, direction] * ends.mean(axis=2)
+        mismatch = np.abs(length - trapezoid) / trapezoid
+        if not np.all(mismatch <= tolerance):  # NaN-safe
+            e, n = np.unravel_index(np.argmax(mismatch), mismatch.shape)  # the largest, or a NaN
+            j, a, b = edges[n]
+            raise ValueError(
+                f"e0: the edge of element {e} from node {self.mesh.t[a, e]} to node "
+                f"{self.mesh.t[b, e]} along x{j + 1} is {length[e, n]:.6g} long, but its "
+                f"parameter length {mapping.lengths[e, j]:.6g} times the mean length of "
+                f"r_x{j + 1} at its nodes ({ends[e, n, 0]:.6g}, {ends[e, n, 1]:.6g}) gives "
+                f"{trapezoid[e, n]:.6g} (relative mismatch {mismatch[e, n]:.3g} > "
+                f"geometry_tolerance {tolerance:g}): the nodal gradients must be the "
+                "derivatives dr/dx of the reference position with respect to the mesh's "
+                "parameters")
+
+    def _check_jacobian(self):
+        """Ask :class:`~ancf_fem.mapping.MappingANCF` for J0 wherever the body evaluates it.
+
+        At the points of the elastic rules, of the mass rule and at the nodes
+        (on a plate's mid-surface): the mapping raises ValueError for a
+        singular or inverted J0 (det J0 <= 1e-12 times the product of its
+        columns' lengths). All elements at once, the points in batches of at
+        most :data:`CHECK_BATCH` points x elements (the mapping keeps only
+        what fits its cache).
+        """
+        n_elements = self.mesh.t.shape[1]
+        step = max(1, CHECK_BATCH // n_elements)
+        nodes = np.array(self.scalar_element.nodes, dtype=float).T
+        for name, X in ([("the elastic rule", rule[0]) for _, rule in self.rules]
+                        + [("the mass rule", self._mass_quadrature()[0]), ("the nodes", nodes)]):
+            for first in range(0, X.shape[1], step):
+                try:
+                    self.mapping.detDF(X[:, first:first + step])
+                except ValueError as error:
+                    offset = f", local points counted from {first}" if first else ""
+                    raise ValueError(f"{error} (checked at {name}{offset})") from None
 
     @property
     def mass_density(self):
@@ -111,23 +213,78 @@ class IncompleteCubicBody(FullyParameterizedBody):
         return t, np.clip((x - low[:, t]) / sizes[:, t], 0.0, 1.0)
 
 
+#: The laws of a plate: the locking-relieved split (default) and plain St. Venant-Kirchhoff.
+ELASTICITY = ("ecm", "svk")
+
+
 class Plate(IncompleteCubicBody):
     """A fully parameterized ANCF plate of 3443 elements on a parameter-space ``MeshQuad``.
 
     ``e0`` the reference nodal vectors [r, r_x1, r_x2, r_x3] (48 per element,
-    shared nodes once; r_x3 the unit normal of a mid-surface parameterized by
-    arc lengths), ``thickness`` h (x3 in [-h/2, h/2]), ``n_points`` Gauss
-    points per in-plane direction and ``n_thickness`` through the thickness
-    (module docstring: the defaults are exact for undistorted elements).
+    shared nodes once; r_x1, r_x2 the derivatives of the mid-surface with
+    respect to the parameters, r_x3 its unit normal:
+    :mod:`ancf_fem.model.surfaces`), ``thickness`` h (x3 in [-h/2, h/2]),
+    ``elasticity`` ``"ecm"`` (default: the Poisson-thickness locking relief
+    of :func:`~ancf_fem.forms.plate_enhanced_continuum`, plane stress in the
+    mid-surface) or ``"svk"`` (plain St. Venant-Kirchhoff, the Chrono
+    element, which locks at nu > 0), ``n_points`` Gauss points per in-plane
+    direction and ``n_thickness`` through the thickness (module docstring:
+    the defaults are exact for undistorted elements), ``geometry_tolerance`` the allowed relative
+    mismatch of an element edge's arc length against its nodal gradients
+    (:meth:`~IncompleteCubicBody._check_edges`, default 1e-2 as the beams').
     Points are (x1, x2) in parameter space and optionally x3.
     """
 
     element_class = ElementPlateANCF3443
     mesh_class = MeshQuad
 
-    def __init__(self, mesh, e0, thickness, material, n_points=7, n_thickness=3):
+    def __init__(self, mesh, e0, thickness, material, elasticity="ecm", n_points=7,
+                 n_thickness=3, geometry_tolerance=1e-2):
         self.thickness = positive("thickness", thickness)
-        self._build(mesh, e0, material, n_points, n_thickness)
+        if elasticity not in ELASTICITY:
+            raise ValueError(f"elasticity: expected one of {ELASTICITY}, got {elasticity!r}")
+        self.elasticity = elasticity
+        self._build(mesh, e0, material, n_points, n_thickness, geometry_tolerance)
+
+    def _elastic_terms(self, n_points, n_thickness):
+        """Plain St. Venant-Kirchhoff (``"svk"``) on the full rule, or the split of
+        :func:`~ancf_fem.forms.plate_enhanced_continuum` (``"ecm"``): its full part on the
+        full rule, its Poisson-thickness coupling on the mid-surface points (weight h)."""
+        if self.elasticity == "svk":
+            return super()._elastic_terms(n_points, n_thickness)
+        full, mid = forms.plate_enhanced_continuum(self.material.E, self.material.nu)
+        line = gauss_rule(n_points)
+        self.centre_terms = (1,)  # the mid term acts with the mid-surface strain
+        return [(full, self._rule(n_points, n_thickness)),
+                (mid, product_rule(line, line, (np.zeros(1), np.array([self.thickness]))))]
+
+    def _check_reference_geometry(self, tolerance):
+        """Also: r_x3 = (r_x1 x r_x2) / |r_x1 x r_x2| at every node.
+
+        The thickness coordinate x3 is then the distance from the
+        mid-surface along its normal, so that the rule through [-h/2, h/2]
+        integrates over the physical thickness h, and J0 = [r_x1, r_x2, r_x3]
+        is right-handed at the nodes; allowed deviation
+        ``GRADIENT_TOLERANCE`` (1e-6, the beams' for their unit gradients: the
+        builders meet it to round-off, data of 7 significant digits pass).
+        """
+        J = self._e0.reshape(-1, 4, 3)
+        normal = np.cross(J[:, 1], J[:, 2])
+        area = np.linalg.norm(normal, axis=1)
+        if not np.all(area > 0):  # NaN-safe
+            k = int(np.flatnonzero(~(area > 0))[0])
+            raise ValueError(f"e0: expected independent r_x1, r_x2 at every node (the "
+                             f"tangents of the mid-surface), they are parallel or zero at "
+                             f"node {k}")
+        deviation = np.linalg.norm(J[:, 3] - normal / area[:, None], axis=1)
+        if not np.all(deviation <= GRADIENT_TOLERANCE):
+            k = int(np.argmax(deviation))
+            raise ValueError(
+                f"e0: expected r_x3 = (r_x1 x r_x2) / |r_x1 x r_x2| at every node (the unit "
+                f"normal of the mid-surface, [r_x1, r_x2, r_x3] right-handed, so that x3 is "
+                f"the distance from it), got |r_x3| = {np.linalg.norm(J[k, 3]):.6g} and "
+                f"|r_x3 - n| = {deviation[k]:.3g} > {GRADIENT_TOLERANCE:g} at node {k}")
+        super()._check_reference_geometry(tolerance)
 
     def _rule(self, n, n_thickness):
         """In-plane Gauss n x n on [0, 1]^2 times Gauss through the thickness (physical x3)."""
@@ -144,15 +301,17 @@ class Brick(IncompleteCubicBody):
     """A fully parameterized ANCF solid of 3843 elements on a parameter-space ``MeshHex``.
 
     ``e0`` the reference nodal vectors [r, r_x1, r_x2, r_x3] (96 per
-    element, shared nodes once), ``n_points`` Gauss points per direction
-    (module docstring). Points are (x1, x2, x3) in parameter space.
+    element, shared nodes once; the derivatives of the reference position
+    with respect to the parameters), ``n_points`` Gauss points per direction
+    (module docstring), ``geometry_tolerance`` as the :class:`Plate`'s (on
+    all twelve edges). Points are (x1, x2, x3) in parameter space.
     """
 
     element_class = ElementBrickANCF3843
     mesh_class = MeshHex
 
-    def __init__(self, mesh, e0, material, n_points=7):
-        self._build(mesh, e0, material, n_points, 1)
+    def __init__(self, mesh, e0, material, n_points=7, geometry_tolerance=1e-2):
+        self._build(mesh, e0, material, n_points, 1, geometry_tolerance)
 
     def _rule(self, n, _):
         """Gauss n x n x n on [0, 1]^3 (no thickness rule)."""
