@@ -192,11 +192,12 @@ class MappingANCF(Mapping):
             scale = np.prod(np.linalg.norm(DFt, axis=-2), axis=-1)
             if not np.all(det > 1e-12 * scale):
                 t, q = np.unravel_index(np.argmin(det / scale), det.shape)
+                element = t if tind is None else int(np.ravel(tind)[t])  # the mesh's number
                 coordinates = ", ".join(f"x{k + 1}" for k in range(self.dim))
                 gradients = ", ".join(f"r_x{k + 1}" for k in range(self.dim))
                 raise ValueError(
                     f"e0: the reference Jacobian dX/d({coordinates}) is singular or "
-                    f"inverted (det = {det[t, q]:.3e}) in element {t} at "
+                    f"inverted (det = {det[t, q]:.3e}) in element {element} at "
                     f"local point {q}; "
                     f"the gradient vectors {gradients} must be "
                     "independent and right-handed")
