@@ -98,6 +98,7 @@ def test_the_end_shear_strip_locks_in_large_rotation_then_converges():
     assert 6.5e-4 < rows[1]["error"] < 7.5e-4
 
 
+@pytest.mark.slow  # 7 s; the plate's nodal moments: tests/test_plate_brick.py (end moment, locking)
 def test_the_end_moment_rolls_the_strip_into_a_circle():
     """M = 2 pi EI / L from the flat state by solve_static's adaptive load steps (8, 3 of them
     rejected). Measured tip errors / L against the closed circle 0.203 and 0.0195 at 16 and 32
