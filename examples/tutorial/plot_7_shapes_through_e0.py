@@ -61,7 +61,7 @@ for name, e0 in beam_e0.items():
 # about an axis along x1 (``cylinder``: x2 is the arc length around the axis, radius 1). The
 # third is the saddle z = k (x1 - 1/2) (x2 - 1), given by a function of the parameters that
 # returns the points and the two tangents r_x1, r_x2 (``surface_coordinates``); every builder
-# computes the unit normal r_x3 = r_x1 x r_x2 / |r_x1 x r_x2|. A plate refuses an e0 whose
+# computes the unit normal r_x3 = ``(r_x1 x r_x2) / |r_x1 x r_x2|``. A plate refuses an e0 whose
 # r_x3 is not that normal at the nodes, whose reference Jacobian is singular or inverted at a
 # quadrature point, or whose gradients do not fit the mesh's parameter lengths.
 sheet = MeshQuad.init_tensor(np.linspace(0.0, 1.0, 2), np.linspace(0.0, 2.0, 3))
@@ -82,7 +82,7 @@ plates = {name: Plate(sheet, e0, thickness, material) for name, e0 in plate_e0.i
 
 # %%
 # Each shape is the reference state of its body, so it is stress-free: the internal force at
-# e0 is round-off, here against |K0 e0|, the force of a unit strain (e0 taken as the
+# e0 is round-off, here against ``|K0 e0|``, the force of a unit strain (e0 taken as the
 # displacement u = X). The volume comes from the mass matrix (the gravity force over rho):
 # the curved one's is short of the rolled rectangle's 2 h because its r_x3 is interpolated
 # bilinearly between the nodal normals, theta = 1 rad apart, and is shorter than 1 between
