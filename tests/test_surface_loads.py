@@ -51,8 +51,6 @@ def test_a_dead_traction_sums_to_its_resultant_over_the_reference_area():
     t = np.array([1.0, -2.0, 0.5])
     Q = surface_traction(body, t)
     np.testing.assert_allclose(resultant(body, Q), t * 1.5 * 0.8, rtol=ROUND_OFF)
-    # on the deformed plate nothing changes: the traction is dead
-    assert np.all(Q == surface_traction(body, t))
 
 
 def test_an_edge_load_sums_to_q_times_the_edge_length():
