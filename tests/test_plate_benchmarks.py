@@ -60,10 +60,11 @@ def test_end_moments_share_the_moment_by_the_hat_integrals():
 
 
 def test_at_nu_zero_the_split_law_is_plain_svk():
-    """The default ``"ecm"`` split is the isotropic law at nu = 0 (its mid-surface part vanishes):
-    the same strip to round-off of the Newton solution (residual 1e-8 of the load)."""
-    tips = [plates.solve_strip(8, 10.0, force=(0.0, 0.0, 4.0), elasticity=law)["tip"]
-            for law in ("ecm", "svk")]
+    """The ``"ecm"`` split is the isotropic law at nu = 0 (its mid-surface part vanishes): on the
+    same rule (``thickness_strain="gauss"``) the same strip to round-off of the Newton solution
+    (residual 1e-8 of the load)."""
+    tips = [plates.solve_strip(8, 10.0, force=(0.0, 0.0, 4.0), elasticity=law,
+                               thickness_strain="gauss")["tip"] for law in ("ecm", "svk")]
     np.testing.assert_allclose(tips[0], tips[1], rtol=0, atol=1e-9)
 
 
@@ -84,11 +85,12 @@ def test_the_linear_strip_converges_at_second_order_to_the_shear_flexible_beam()
 
 
 def test_the_end_shear_strip_locks_in_large_rotation_then_converges():
-    """k = 4: the bilinear r_x3 shortens between nodal normals turned apart (thickness locking),
-    an error of order l^4 / h^2 on coarse meshes. Measured errors / L against the elastica
-    1.055e-2 and 7.03e-4 at 16 and 32 elements (order 3.91; 3.20 from 8, where the locked
-    tip reaches only 89 % of w; O(l^2) beyond 64, tests below)."""
-    rows, _ = plates.tip_shear_series((16, 32))
+    """k = 4, the thickness strain on the Gauss points: the bilinear r_x3 shortens between nodal
+    normals turned apart (thickness locking), an error of order l^4 / h^2 on coarse meshes.
+    Measured errors / L against the elastica 1.055e-2 and 7.03e-4 at 16 and 32 elements (order
+    3.91; 3.20 from 8, where the locked tip reaches only 89 % of w; O(l^2) beyond 64, tests
+    below)."""
+    rows, _ = plates.tip_shear_series((16, 32), thickness_strain="gauss")
     for row in rows:
         json.dumps(row)
         assert row["n_dofs"] == 12 * 2 * (row["mesh"][0] + 1)
@@ -98,12 +100,25 @@ def test_the_end_shear_strip_locks_in_large_rotation_then_converges():
     assert 6.5e-4 < rows[1]["error"] < 7.5e-4
 
 
+def test_the_nodal_thickness_strain_unlocks_the_end_shear_strip():
+    """The default (``thickness_strain="nodes"``): E33 at the nodes, where r_x3 is a nodal unit
+    vector, carries no shortening. Measured errors / L against the elastica 3.59e-2, 2.33e-3,
+    9.41e-4 at 4, 8, 16 elements (against 0.352, 0.0973, 0.0106 on the Gauss points); against
+    the strip's own limit O(l^2) from 16 on (orders 1.97 at 32 and 64, the corner rule's
+    error), 8.8e-5 L from the elastica like the Gauss rule's limit (5.5e-5 L; both
+    Richardson estimates). The bounds: the measured values with 10 % margins."""
+    rows, _ = plates.tip_shear_series((4, 8, 16))
+    assert all(row["thickness_strain"] == "nodes" for row in rows)
+    errors = [row["error"] for row in rows]
+    assert errors[0] < 0.04 and errors[1] < 2.6e-3 and errors[2] < 1.05e-3
+    assert errors[1] < errors[0] / 10
+
 @pytest.mark.slow  # 7 s; the plate's nodal moments: tests/test_plate_brick.py (end moment, locking)
 def test_the_end_moment_rolls_the_strip_into_a_circle():
     """M = 2 pi EI / L from the flat state by solve_static's adaptive load steps (8, 3 of them
     rejected). Measured tip errors / L against the closed circle 0.203 and 0.0195 at 16 and 32
     elements (order 3.38, the large-rotation locking as in the end shear)."""
-    rows, _ = plates.roll_up_series((16, 32))
+    rows, _ = plates.roll_up_series((16, 32), thickness_strain="gauss")
     assert rows[1]["error"] < 0.02 and 3.2 < rows[1]["order"] < 3.6
     assert rows[1]["rejected_steps"] <= rows[1]["load_steps"]
 
@@ -172,8 +187,10 @@ def test_thickness_modes_are_identified_by_their_kinetic_energy():
     """Every mode of the 4 x 4 plate at a/h = 10 is one kind (shares in one symmetry pair); the
     lowest of each against its closed form: measured flexural 2.5e-2 (the mesh), thickness-twist
     2.1e-4, in-plane shear wave 3.2e-6, thickness-stretch 1.8e-4 (the default law; plain SVK
-    differs in the flexural modes only)."""
-    rows = plates.thickness_modes(4, 10.0)
+    differs in the flexural modes only), all with the thickness strain on the Gauss points; on
+    the nodes (the default) the stretch is 8.1e-2 high on 4 x 4 and 1.9e-2 on 8 x 8 (order 2.07,
+    the corner rule's error) and the other kinds do not change."""
+    rows = plates.thickness_modes(4, 10.0, thickness_strain="gauss")
     json.dumps(rows)
     assert sum(row["count"] for row in rows) == 188
     bounds = {"flexural": 3e-2, "thickness-shear": 1e-3, "in-plane": 1e-5,
@@ -187,6 +204,12 @@ def test_thickness_modes_are_identified_by_their_kinetic_energy():
     # The thickness modes are 36 (thickness-shear) and 68 (stretch) times the lowest flexural.
     omega = {row["kind"]: row["omega"] for row in rows}
     assert omega["thickness-shear"] > 30 * omega["flexural"]
+    nodal = [{row["kind"]: row["error"] for row in plates.thickness_modes(n, 10.0)} for n in (4, 8)]
+    for kind in ("flexural", "thickness-shear", "in-plane"):
+        assert nodal[0][kind] == pytest.approx(  # the same stiffness: E33 = 0 in these modes
+            next(row["error"] for row in rows if row["kind"] == kind), abs=1e-9)
+    stretch = [errors["thickness-stretch"] for errors in nodal]
+    assert 0 < stretch[1] < stretch[0] < 0.09 and 1.9 < np.log2(stretch[0] / stretch[1]) < 2.2
 
 
 def test_benchmark_script_rows():
@@ -202,11 +225,11 @@ def test_full_strip_series_reach_their_limits_at_second_order():
     """Measured: end shear to the Richardson limit of 128, 256, 512 elements at order 2.11, a
     model difference of 9.1e-5 L to the elastica; the roll-up at order 2.4 (not yet 2),
     1.28e-3 L off the closed circle (O((kappa h)^2), kappa h = 0.052)."""
-    shear, summary = plates.tip_shear_series()
+    shear, summary = plates.tip_shear_series(thickness_strain="gauss")
     assert 1.9 < summary["limit_order"] < 2.3
     assert summary["model_difference"] == pytest.approx(9.06e-5, rel=0.02)
     assert shear[-1]["error"] == pytest.approx(summary["model_difference"], rel=0.02)
-    roll, summary = plates.roll_up_series()
+    roll, summary = plates.roll_up_series(thickness_strain="gauss")
     assert 2.0 < summary["limit_order"] < 2.8
     assert summary["model_difference"] == pytest.approx(1.28e-3, rel=0.02)
 
@@ -235,5 +258,5 @@ def test_the_code_block_of_the_plates_page_computes_what_it_says():
     exec(compile(block, "docs/howto/plates.md", "exec"), namespace)
     row = plates.solve_strip(16, 10.0, force=(0.0, 0.0, 4.0))
     np.testing.assert_allclose(namespace["tip"] - (10.0, 0.5, 0.0), row["tip"], rtol=0, atol=1e-9)
-    assert row["tip"][0] == pytest.approx(-3.2167, abs=5e-5)
-    assert row["tip"][2] == pytest.approx(6.6232, abs=5e-5)
+    assert row["tip"][0] == pytest.approx(-3.2970, abs=5e-5)
+    assert row["tip"][2] == pytest.approx(6.7052, abs=5e-5)

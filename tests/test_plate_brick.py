@@ -202,14 +202,15 @@ def test_a_node_of_a_plate_is_named_by_its_index_not_by_a_coordinate():
         system.clamp(body, at=0.0)
 
 
-def end_moment_rotation(elasticity, n_elements, nu=0.3):
+def end_moment_rotation(elasticity, n_elements, nu=0.3, thickness_strain="auto"):
     """Tip rotation of a clamped strip (L = 1, b = 0.1, h = 0.01) under a small end moment about
     x2, over the beam theory's M L / (E I) (the strip's free long edges: uniaxial bending)."""
     L, b, h = 1.0, 0.1, 0.01
     material = Material(E=1e7, nu=nu, rho=1.0)
     EI = material.E * b * h**3 / 12
     mesh = MeshQuad.init_tensor(np.linspace(0, L, n_elements + 1), np.linspace(0, b, 2))
-    body = Plate(mesh, flat_coordinates(mesh), h, material, elasticity=elasticity)
+    body = Plate(mesh, flat_coordinates(mesh), h, material, elasticity=elasticity,
+                 thickness_strain=thickness_strain)
     system = System()
     system.add(body)
     x1 = body.mesh.p[0]
@@ -227,10 +228,11 @@ def test_the_plate_split_relieves_poisson_thickness_locking():
     """At nu = 0.3 the plain law's constant thickness strain locks bending: the strip is 11 %
     too stiff and stays so under refinement; the split's plane-stress bending gives the beam
     value up to the clamped root, where the plate cannot curve anticlastically (a stiffening of
-    about nu^2 b / L = 0.9 %); at nu = 0 both are the same law."""
+    about nu^2 b / L = 0.9 %); at nu = 0 both are the same law (on the same rule: the default
+    "ecm" integrates the thickness strain at the nodes)."""
     svk = [end_moment_rotation("svk", n) for n in (4, 8)]
     ecm = [end_moment_rotation("ecm", n) for n in (4, 8)]
     assert max(svk) < 0.9 and abs(svk[1] - svk[0]) < 0.01  # locked, not converging away
     assert min(ecm) > 0.98 and ecm[1] > ecm[0]
-    assert end_moment_rotation("ecm", 4, nu=0.0) == pytest.approx(
+    assert end_moment_rotation("ecm", 4, nu=0.0, thickness_strain="gauss") == pytest.approx(
         end_moment_rotation("svk", 4, nu=0.0), rel=1e-10)

@@ -143,17 +143,18 @@ def edge_nodes(plate, axis, value):
     return on[np.argsort(p[1 - axis, on])]
 
 
-def strip(n_elements, length, n_width=1, elasticity="ecm"):
+def strip(n_elements, length, n_width=1, **options):
     """(system, plate): the strip of ``n_elements`` x ``n_width`` 3443's, clamped at x1 = 0.
 
     Every coordinate of the root nodes is fixed (``System.clamp``: r and the
-    three gradients, r_x3 included, module docstring). ``elasticity`` is the
-    Plate's law; at nu = 0 the default split ``"ecm"`` is plain ``"svk"``.
+    three gradients, r_x3 included, module docstring). ``options`` are the
+    Plate's (``elasticity``, ``thickness_strain``); at nu = 0 the split
+    ``"ecm"`` is plain ``"svk"`` (on the same rule: ``thickness_strain="gauss"``).
     """
     mesh = MeshQuad.init_tensor(np.linspace(0.0, positive("length", length),
                                             positive_int("n_elements", n_elements) + 1),
                                 np.linspace(0.0, WIDTH, positive_int("n_width", n_width) + 1))
-    plate = Plate(mesh, flat_coordinates(mesh), THICKNESS, STRIP_MATERIAL, elasticity)
+    plate = Plate(mesh, flat_coordinates(mesh), THICKNESS, STRIP_MATERIAL, **options)
     system = System()
     system.add(plate)
     for node in edge_nodes(plate, 0, 0.0):
@@ -198,15 +199,15 @@ def end_moments(plate, x1, moment):
     return [(plate, plate.moment(int(node), w * moment)) for node, w in zip(nodes, weights)]
 
 
-def solve_strip(n_elements, length, *, force=None, moment=None, elasticity="ecm"):
+def solve_strip(n_elements, length, *, force=None, moment=None, **options):
     """Solve the strip of ``n_elements`` x 1 under the end ``force`` (:func:`end_force`) or
-    ``moment`` (:func:`end_moments`), both (3,) at x1 = ``length``; a dict: ``mesh``,
-    ``elasticity``, ``n_dofs`` (all coordinates), ``n_free`` (after the clamp), ``tip`` (3,),
+    ``moment`` (:func:`end_moments`), both (3,) at x1 = ``length``, ``options`` the Plate's;
+    a dict: ``mesh``, ``elasticity``, ``thickness_strain`` (the plate's), ``n_dofs`` (all coordinates), ``n_free`` (after the clamp), ``tip`` (3,),
     the displacement of the mid-surface point (L, b/2), ``load_steps``, ``rejected_steps``,
     ``newton_iterations`` and the seconds to build (``t_build_s``, with the reduction) and to
     solve (``t_solve_s``)."""
     start = time.perf_counter()
-    system, plate = strip(n_elements, length, elasticity=elasticity)
+    system, plate = strip(n_elements, length, **options)
     state_load = None
     if force is not None:
         system.add_load(end_force(plate, length, force), plate)
@@ -217,20 +218,21 @@ def solve_strip(n_elements, length, *, force=None, moment=None, elasticity="ecm"
     result = solve_static(system, state_load=state_load)
     solved = time.perf_counter()
     tip = result.body(plate).position((length, WIDTH / 2)) - (length, WIDTH / 2, 0.0)
-    return {"mesh": [int(n_elements), 1], "elasticity": elasticity, "n_dofs": int(plate.n_dofs),
+    return {"mesh": [int(n_elements), 1], "elasticity": plate.elasticity,
+            "thickness_strain": plate.thickness_strain, "n_dofs": int(plate.n_dofs),
             "n_free": int(n_free), "tip": [float(x) for x in tip],
             "load_steps": len(result.load_levels), "rejected_steps": int(result.rejected_steps),
             "newton_iterations": int(result.total_iterations), "t_build_s": built - start,
             "t_solve_s": solved - built}
 
 
-def _strip_series(problem, meshes, length, reference, elasticity, **load):
+def _strip_series(problem, meshes, length, reference, options, **load):
     """Rows of a strip series (:func:`tip_shear_series`) and its summary."""
     meshes = [positive_int("meshes[]", n) for n in meshes]
     if len(meshes) < 2 or sorted(set(meshes)) != meshes:
         raise ValueError(f"meshes: expected at least two increasing element counts, got "
                          f"{meshes}")
-    rows = [solve_strip(n, length, elasticity=elasticity, **load) for n in meshes]
+    rows = [solve_strip(n, length, **options, **load) for n in meshes]
     tips = np.array([[row["tip"][0], row["tip"][2]] for row in rows])  # (u, w)
     reference = np.asarray(reference, dtype=float)
     h = length / np.array(meshes, dtype=float)
@@ -252,7 +254,7 @@ def _strip_series(problem, meshes, length, reference, elasticity, **load):
     return rows, summary
 
 
-def tip_shear_series(meshes=SHEAR_MESHES, force=SHEAR["force"], elasticity="ecm"):
+def tip_shear_series(meshes=SHEAR_MESHES, force=SHEAR["force"], **options):
     """Problem 3.1: the strip (L = 10) under the end shear ``force`` (z) on n x 1 meshes.
 
     Returns (rows, summary). A row is :func:`solve_strip`'s with ``problem``,
@@ -270,10 +272,10 @@ def tip_shear_series(meshes=SHEAR_MESHES, force=SHEAR["force"], elasticity="ecm"
     exact = elastica_tip_load(force * length**2 / EI)
     reference = (-length * exact.tip_shortening, length * exact.tip_deflection)
     return _strip_series(f"3.1 end shear k = {force * length**2 / EI:g}", meshes, length,
-                         reference, elasticity, force=(0.0, 0.0, force))
+                         reference, options, force=(0.0, 0.0, force))
 
 
-def roll_up_series(meshes=ROLL_UP_MESHES, fraction=1.0, elasticity="ecm"):
+def roll_up_series(meshes=ROLL_UP_MESHES, fraction=1.0, **options):
     """Problem 3.2: the strip (L = 12) under the end moment ``fraction`` 2 pi EI / L, n x 1 meshes.
 
     The moment (0, -M, 0) bends the strip towards +z; the Euler-Bernoulli
@@ -286,7 +288,7 @@ def roll_up_series(meshes=ROLL_UP_MESHES, fraction=1.0, elasticity="ecm"):
     phi = 2 * np.pi * number_in("fraction", fraction, 0.0)
     reference = (length * np.sin(phi) / phi - length, length * (1 - np.cos(phi)) / phi)
     return _strip_series(f"3.2 end moment {fraction:g} x 2 pi EI / L", meshes, length,
-                         reference, elasticity,
+                         reference, options,
                          moment=(0.0, -fraction * 2 * np.pi * EI / length, 0.0))
 
 
@@ -397,17 +399,17 @@ def _offsets(plate, vectors, components):
             for v in vectors for c in components]
 
 
-def square_plate(n_elements, slenderness, material=PLATE_MATERIAL, elasticity="ecm"):
+def square_plate(n_elements, slenderness, material=PLATE_MATERIAL, **options):
     """(system, plate): the square a = 1, h = a / ``slenderness``, n x n 3443's, simply supported.
 
     The supports fix :data:`SIMPLE_SUPPORT` on the four edges (the corner
-    nodes take both sets), eliminated in the reduced system; ``elasticity``
-    the Plate's law.
+    nodes take both sets), eliminated in the reduced system; ``options``
+    the Plate's (``elasticity``, ``thickness_strain``).
     """
     n = positive_int("n_elements", n_elements)
     mesh = MeshQuad.init_tensor(*(np.linspace(0.0, SIDE, n + 1),) * 2)
     plate = Plate(mesh, flat_coordinates(mesh), SIDE / positive("slenderness", slenderness),
-                  material, elasticity)
+                  material, **options)
     fixed = set()
     for axis, supported in SIMPLE_SUPPORT.items():
         offsets = [o for v, c in supported for o in _offsets(plate, (v,), c)]
@@ -476,12 +478,12 @@ def mode_families(reduced, plate, result, kinds):
     return families
 
 
-def frequency_series(slenderness, meshes=PLATE_MESHES, material=PLATE_MATERIAL, elasticity="ecm",
-                     n_modes=16):
+def frequency_series(slenderness, meshes=PLATE_MESHES, material=PLATE_MATERIAL, n_modes=16,
+                     **options):
     """The lowest omega of each of :data:`FAMILIES` on n x n meshes of the simply supported square.
 
-    One row per mesh and family: ``slenderness``, ``nu``, ``elasticity`` (the
-    Plate's law, :func:`square_plate`), ``mesh``, ``n_dofs``, ``n_free``, ``family``,
+    One row per mesh and family: ``slenderness``, ``nu``, ``elasticity`` and
+    ``thickness_strain`` (the Plate's, ``options`` of :func:`square_plate`), ``mesh``, ``n_dofs``, ``n_free``, ``family``,
     ``omega`` [rad/s] (the lowest flexural mode of the family among the
     ``n_modes`` lowest modes; None if it is not among them), ``kirchhoff``,
     ``mindlin`` (kappa^2 = pi^2 / 12) and ``limit``
@@ -495,7 +497,7 @@ def frequency_series(slenderness, meshes=PLATE_MESHES, material=PLATE_MATERIAL, 
     rows = []
     for n in meshes:
         start = time.perf_counter()
-        system, plate = square_plate(n, slenderness, material, elasticity)
+        system, plate = square_plate(n, slenderness, material, **options)
         reduced = system.reduce()
         built = time.perf_counter()
         result = modal_analysis(reduced, reduced.q0, min(n_modes, reduced.n_coordinates - 1))
@@ -508,8 +510,9 @@ def frequency_series(slenderness, meshes=PLATE_MESHES, material=PLATE_MATERIAL, 
             references = {"kirchhoff": kirchhoff_frequency(*family, SIDE, h, material),
                           "mindlin": mindlin_reference(*family, SIDE, h, material),
                           "limit": continuum_limit_frequencies(*family, SIDE, h, material,
-                                                               elasticity)["flexural"]}
-            row = {"slenderness": slenderness, "nu": material.nu, "elasticity": elasticity,
+                                                               plate.elasticity)["flexural"]}
+            row = {"slenderness": slenderness, "nu": material.nu, "elasticity": plate.elasticity,
+                   "thickness_strain": plate.thickness_strain,
                    "mesh": [int(n), int(n)],
                    "n_dofs": int(plate.n_dofs), "n_free": int(reduced.n_coordinates),
                    "family": list(family), "omega": omega, **references}
@@ -527,7 +530,7 @@ def frequency_series(slenderness, meshes=PLATE_MESHES, material=PLATE_MATERIAL, 
     return rows
 
 
-def thickness_modes(n_elements, slenderness, material=PLATE_MATERIAL, elasticity="ecm"):
+def thickness_modes(n_elements, slenderness, material=PLATE_MATERIAL, **options):
     """Every mode of an n x n plate (dense), the lowest of each kind against its closed form.
 
     Returns a list of rows: ``kind`` (:func:`mode_kinds`), ``omega`` (the
@@ -539,22 +542,23 @@ def thickness_modes(n_elements, slenderness, material=PLATE_MATERIAL, elasticity
     ``count``, the number of modes of that kind.
     """
     h = SIDE / positive("slenderness", slenderness)
-    system, plate = square_plate(n_elements, slenderness, material, elasticity)
+    system, plate = square_plate(n_elements, slenderness, material, **options)
     reduced = system.reduce()
     result = modal_analysis(reduced, reduced.q0, reduced.n_coordinates, method="dense")
     shares, kinds = mode_kinds(reduced, plate, result)
-    limit = continuum_limit_frequencies(1, 1, SIDE, h, material, elasticity)
+    limit = continuum_limit_frequencies(1, 1, SIDE, h, material, plate.elasticity)
     _, mu = _lame(material)
     exact = {"flexural": ((1, 1), "flexural", limit["flexural"]),
              "thickness-shear": ((1, 0), "thickness-twist", continuum_limit_frequencies(
-                 1, 0, SIDE, h, material, elasticity)["thickness-twist"]),
+                 1, 0, SIDE, h, material, plate.elasticity)["thickness-twist"]),
              "in-plane": ((0, 1), "in-plane shear", np.pi * np.sqrt(mu / material.rho) / SIDE),
              "thickness-stretch": ((1, 1), "thickness-stretch", limit["thickness-stretch"])}
     rows = []
     for kind, (wave, branch, value) in exact.items():
         which = np.flatnonzero(kinds == kind)
         omega = float(result.angular_frequencies[which[0]]) if which.size else None
-        rows.append({"slenderness": float(slenderness), "elasticity": elasticity,
+        rows.append({"slenderness": float(slenderness), "elasticity": plate.elasticity,
+                     "thickness_strain": plate.thickness_strain,
                      "mesh": [int(n_elements)] * 2,
                      "kind": kind, "count": int(which.size), "omega": omega,
                      "shares": None if omega is None else [float(s) for s in shares[which[0]]],

@@ -215,6 +215,25 @@ class IncompleteCubicBody(FullyParameterizedBody):
 
 #: The laws of a plate: the locking-relieved split (default) and plain St. Venant-Kirchhoff.
 ELASTICITY = ("ecm", "svk")
+#: Where a plate integrates its thickness strain (:meth:`Plate._elastic_terms`).
+THICKNESS_STRAIN = ("auto", "nodes", "gauss")
+#: The one-dimensional rule of the element's corners (the trapezoid on [0, 1]).
+CORNERS = (np.array([0.0, 1.0]), np.array([0.5, 0.5]))
+
+
+def _thickness_strain(value, elasticity):
+    """The plate's ``thickness_strain``: "auto" is "nodes" with "ecm", "gauss" with "svk"."""
+    if value not in THICKNESS_STRAIN:
+        raise ValueError(f"thickness_strain: expected one of {THICKNESS_STRAIN}, got {value!r}")
+    if value == "auto":
+        return "nodes" if elasticity == "ecm" else "gauss"
+    if value == "nodes" and elasticity != "ecm":
+        raise ValueError(
+            f"thickness_strain: 'nodes' integrates the split of elasticity='ecm' (its thickness "
+            f"strain is decoupled from the other strains), got elasticity={elasticity!r}: the "
+            "plain law couples E33 to every normal strain, whose parts on different rules "
+            "could make the tangent indefinite")
+    return value
 
 
 class Plate(IncompleteCubicBody):
@@ -231,7 +250,12 @@ class Plate(IncompleteCubicBody):
     direction and ``n_thickness`` through the thickness (module docstring:
     the defaults are exact for undistorted elements), ``geometry_tolerance`` the allowed relative
     mismatch of an element edge's arc length against its nodal gradients
-    (:meth:`~IncompleteCubicBody._check_edges`, default 1e-2 as the beams').
+    (:meth:`~IncompleteCubicBody._check_edges`, default 1e-2 as the beams'),
+    ``thickness_strain`` where the thickness strain is integrated:
+    ``"nodes"`` (the curvature-thickness locking relief of
+    :meth:`_elastic_terms`, only with ``"ecm"``), ``"gauss"`` (the full
+    rule) or ``"auto"`` (default: ``"nodes"`` with ``"ecm"``, ``"gauss"``
+    with ``"svk"``; :attr:`thickness_strain` says which).
     Points are (x1, x2) in parameter space and optionally x3.
     """
 
@@ -239,24 +263,56 @@ class Plate(IncompleteCubicBody):
     mesh_class = MeshQuad
 
     def __init__(self, mesh, e0, thickness, material, elasticity="ecm", n_points=7,
-                 n_thickness=3, geometry_tolerance=1e-2):
+                 n_thickness=3, geometry_tolerance=1e-2, thickness_strain="auto"):
         self.thickness = positive("thickness", thickness)
         if elasticity not in ELASTICITY:
             raise ValueError(f"elasticity: expected one of {ELASTICITY}, got {elasticity!r}")
         self.elasticity = elasticity
+        #: where the thickness strain E33 is integrated: "nodes" or "gauss" (:meth:`_elastic_terms`)
+        self.thickness_strain = _thickness_strain(thickness_strain, elasticity)
         self._build(mesh, e0, material, n_points, n_thickness, geometry_tolerance)
 
     def _elastic_terms(self, n_points, n_thickness):
         """Plain St. Venant-Kirchhoff (``"svk"``) on the full rule, or the split of
         :func:`~ancf_fem.forms.plate_enhanced_continuum` (``"ecm"``): its full part on the
-        full rule, its Poisson-thickness coupling on the mid-surface points (weight h)."""
+        full rule, its Poisson-thickness coupling on the mid-surface points (weight h).
+
+        With ``thickness_strain="nodes"`` (the default of ``"ecm"``) the
+        thickness-stretch energy E E33^2 of the full part is integrated at
+        the element's corners instead (the corner rule of weights 1/4, times
+        the thickness rule). Between nodes whose directors r_x3 differ by an
+        angle Delta (a curved reference, or a bent plate) the bilinear r_x3
+        is shorter than the nodal unit vectors, by cos(Delta / 2) at the
+        midpoint: a spurious thickness strain of order -Delta^2 / 8 whose
+        energy stiffens bending (curvature-thickness locking, Bischoff and
+        Ramm 1997). At the nodes r_x3 is a nodal vector and E33 carries no
+        interpolation error, as in the assumed thickness strain interpolated
+        from the nodes (Betsch and Stein 1995). The mid-surface term stays on
+        the Gauss points: it is not positive semi-definite on its own
+        (isotropic minus plane stress), and moved to the corners it makes the
+        tangent indefinite (measured: negative eigenvalues of the simply
+        supported plate). Near a flat state E33 is bilinear and the corner
+        rule of its square, a lumped mass matrix, bounds the exact integral
+        from above (lumped minus consistent is semi-definite), so the
+        stiffness is at least that of the Gauss rule: no zero-energy mode
+        appears (a free plate keeps exactly its six rigid modes, tested).
+        The price is the corner rule's O(l^2) error in the thickness-stretch
+        energy: the strip converges at second order to its limit, and the
+        lowest thickness-stretch frequency is 8 % high on a 4 x 4 plate
+        (docs/howto/plates.md has the measured series).
+        """
         if self.elasticity == "svk":
             return super()._elastic_terms(n_points, n_thickness)
         full, mid = forms.plate_enhanced_continuum(self.material.E, self.material.nu)
         line = gauss_rule(n_points)
         self.centre_terms = (1,)  # the mid term acts with the mid-surface strain
-        return [(full, self._rule(n_points, n_thickness)),
-                (mid, product_rule(line, line, (np.zeros(1), np.array([self.thickness]))))]
+        mid_term = (mid, product_rule(line, line, (np.zeros(1), np.array([self.thickness]))))
+        if self.thickness_strain == "gauss":
+            return [(full, self._rule(n_points, n_thickness)), mid_term]
+        rest, stretch = full.split([2])
+        across = gauss_rule(n_thickness, -self.thickness / 2, self.thickness / 2)
+        return [(rest, self._rule(n_points, n_thickness)), mid_term,
+                (stretch, product_rule(CORNERS, CORNERS, across))]
 
     def _check_reference_geometry(self, tolerance):
         """Also: r_x3 = (r_x1 x r_x2) / |r_x1 x r_x2| at every node.
