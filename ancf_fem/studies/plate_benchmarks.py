@@ -60,13 +60,19 @@ ways, measured in the series:
   is free of it (its constrained space, C1 quadratics, is rich enough): it
   converges at O(l^2) from 2 elements on (:func:`tip_shear_series` with a
   small load: the error falls 4.0-fold per halving);
-* large rotations lock the strip: the bilinear r_x3 between nodal normals
-  that differ by an angle dtheta has the length cos(dtheta / 2) in
-  between, a spurious thickness strain -dtheta^2 / 8 whose energy against
-  bending is of order (l / h)^2 (kappa l)^2: again an error of order
-  l^4 / h^2 that refinement removes, O(l^2) beyond (measured: |r_x3| - 1
-  alternates between +5.5e-3 at the nodes and -3.2e-3 at the element
-  middles of the 4-element strip under k = 4).
+* large rotations lock the strip when the thickness strain is integrated
+  on the Gauss points (``thickness_strain="gauss"``): the bilinear r_x3
+  between nodal normals that differ by an angle dtheta has the length
+  cos(dtheta / 2) in between, a spurious thickness strain -dtheta^2 / 8
+  whose energy against bending is of order (l / h)^2 (kappa l)^2: again an
+  error of order l^4 / h^2 that refinement removes, O(l^2) beyond
+  (measured: |r_x3| - 1 alternates between +5.5e-3 at the nodes and
+  -3.2e-3 at the element middles of the 4-element strip under k = 4). The
+  default of the split law integrates it at the nodes
+  (``thickness_strain="nodes"``), where r_x3 is a nodal vector: the
+  coarse strips are 10 to 40 times closer to the elastica (2.3e-3 L
+  against 9.7e-2 L at 8 elements), and the series converges at O(l^2)
+  (the corner rule) to a limit as close to the elastica.
 
 So the frequencies converge to those of that plate, the "continuum limit"
 (:func:`continuum_limit_frequencies`: Mindlin's closed form with D or D*,
