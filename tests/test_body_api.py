@@ -121,7 +121,8 @@ def test_faces_are_selected_by_coordinates_and_errors_name_the_criteria():
         body.face()
     with pytest.raises(ValueError, match="where: expected a function returning"):
         body.face(where=lambda X: X[0])
-    with pytest.raises(TypeError, match=r"at: expected None for a solid \(clamp a face"):
+    with pytest.raises(TypeError,
+                       match=r"at: expected None when clamping a face \(clamp\(body, body.face"):
         System().clamp(body, at=0.0)
 
 

@@ -44,6 +44,7 @@ from ..assembly.continuum import ContinuumAssembler
 from ..material import Material
 from .continuum_beam import GRADIENT_TOLERANCE
 from .fully_parameterized import FullyParameterizedBody
+from .solid_selection import Face, select_facets
 
 #: Gauss points of the arc length of an element edge (as the beams' centreline lengths).
 EDGE_POINTS = 8
@@ -193,6 +194,42 @@ class IncompleteCubicBody(FullyParameterizedBody):
     def _line_quadrature(self):
         raise TypeError(f"line_load: a {type(self).__name__} has no centreline (edge loads are "
                         "not part of it yet); apply point_force or volume_load")
+
+    def face(self, x1=None, x2=None, x3=None):
+        """The boundary face on the parameter plane x_j = c: a :class:`~ancf_fem.model.bodies.solid_selection.Face`.
+
+        Exactly one of ``x1``, ``x2`` (and for a brick ``x3``) is given: a
+        brick's face, or a plate's edge x1 or x2 = c through its thickness
+        (a plate's faces x3 = +-h / 2 are its surfaces, loaded by
+        :mod:`~ancf_fem.model.loads.surface_loads`). The positions on the
+        face depend only on r and the in-face gradients of its nodes, since
+        the functions of the gradient normal to it vanish there (the
+        conformity of :class:`~ancf_fem.elements.ElementBrickANCF3843`); a
+        plate edge x1 = c is r(x2) + x3 r_x3(x2), from r, r_x2 and r_x3. The
+        face's ``dofs`` are those coordinates: fixed
+        (``System.clamp(body, face)``) they hold the whole face in place
+        and leave the normal gradient free, so the material at the face may
+        still stretch and shear across it, as a clamped continuum does (the
+        node clamp also fixes r_x_j, a zero strain along x_j at the face
+        nodes). ``nodes`` are the face's mesh nodes, ``positions`` their
+        reference positions (3, n).
+        """
+        given = [(j, value) for j, value in enumerate((x1, x2, x3)) if value is not None]
+        k = self.mesh.p.shape[0]
+        if len(given) != 1 or given[0][0] >= k:
+            names = ", ".join(f"x{j + 1}" for j in range(k))
+            got = ", ".join(f"x{j + 1}={value!r}" for j, value in given) or "none"
+            raise TypeError(f"face: expected exactly one of {names} (a parameter plane of the "
+                            f"{type(self).__name__}'s mesh), got {got}")
+        j, value = given[0]
+        planes = [None] * 3
+        planes[j] = value
+        facets = select_facets(self.mesh, *planes, names=("x1", "x2", "x3"))
+        nodes = np.unique(self.mesh.facets[:, facets])
+        vectors = [0] + [1 + d for d in range(3) if d != j]  # r and the in-face gradients
+        dofs = (self.node_size * nodes[:, None, None] + self.dim * np.array(vectors)[:, None]
+                + np.arange(self.dim)).ravel()
+        return Face(facets, np.sort(dofs), nodes, self._e0.reshape(-1, 4, 3)[nodes, 0].T.copy())
 
     def locate(self, point):
         """Element index and local coordinates (k,) in [0, 1] of the parameter point ``point`` (k,).

@@ -26,20 +26,22 @@ class Face:
     positions: np.ndarray
 
 
-def select_facets(mesh, x=None, y=None, z=None, where=None):
+def select_facets(mesh, x=None, y=None, z=None, where=None, names=("x", "y", "z")):
     """Indices of the boundary facets whose every vertex meets the criteria.
 
     ``x``, ``y``, ``z``: the vertex lies on that coordinate plane (within
     :data:`PLANE_TOLERANCE` times the mesh's extent); ``where``: a function
-    of the vertices' reference positions X (3, n) returning n booleans. Every
+    of the vertices' coordinates X (d, n) returning n booleans. Every
     criterion given must hold; at least one must be given. ValueError if no
-    facet is selected, with the mesh's bounds.
+    facet is selected, with the mesh's bounds. ``names`` are the
+    coordinates' names in the messages (an ANCF body's parameters: x1, x2, x3).
     """
     planes = {axis: real(name, value) for axis, (name, value) in enumerate(
-        (("x", x), ("y", y), ("z", z))) if value is not None}
+        zip(names, (x, y, z))) if value is not None}
     if not planes and where is None:
-        raise TypeError("face: expected at least one of x, y, z (a coordinate plane) or where "
-                        "(a function of the reference positions X (3, n)), got none")
+        raise TypeError(f"face: expected at least one of {', '.join(names[:mesh.p.shape[0]])} "
+                        "(a coordinate plane) or where (a function of the coordinates X "
+                        f"({mesh.p.shape[0]}, n)), got none")
     p = mesh.p
     extent = float(np.max(p.max(axis=1) - p.min(axis=1)))
     on = np.ones(p.shape[1], dtype=bool)
@@ -59,8 +61,8 @@ def select_facets(mesh, x=None, y=None, z=None, where=None):
     facets = boundary[np.all(on[mesh.facets[:, boundary]], axis=0)]
     if facets.size == 0:
         bounds = ", ".join(f"{name} in [{low:g}, {high:g}]" for name, low, high in
-                           zip("xyz", p.min(axis=1), p.max(axis=1)))
-        given = ", ".join([f"{'xyz'[axis]}={value:g}" for axis, value in planes.items()]
+                           zip(names, p.min(axis=1), p.max(axis=1)))
+        given = ", ".join([f"{names[axis]}={value:g}" for axis, value in planes.items()]
                           + (["where"] if where is not None else []))
         raise ValueError(f"face: expected criteria ({given}) that select boundary facets, got "
                          f"none selected on a mesh with {bounds}")

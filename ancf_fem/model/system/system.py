@@ -27,6 +27,7 @@ from .linear_constraints import Constant, LinearConstraint
 from .reduced_system import ReducedSystem, check_satisfied
 from .rigid_modes import skew
 from ..assembly.system import SystemAssembly
+from ..bodies.solid_selection import Face
 from .nonlinear_constraints import NonlinearConstraint, QuadraticConstraint
 
 
@@ -325,19 +326,23 @@ class System:
                               name, eliminate, kind)
 
     def clamp(self, body, where=None, *, at=None, name=None, eliminate=True):
-        """Fully clamp a beam or cable node (position and gradients), or a face of a solid.
+        """Fully clamp a node (position and gradients), or a face of a solid, plate or brick.
 
         For a beam or cable ``where`` is the node index, or ``at`` its mesh
         coordinate (:func:`~ancf_fem.model.system.supports.clamp`); for a
         solid ``where`` is a face, ``solid.face(x=0.0)``, whose every DOF is
-        fixed.
+        fixed. A plate or brick takes either a node index (all its vectors
+        fixed) or a face, ``plate.face(x1=0.0)``, whose positions are fixed
+        (r and the in-face gradients; the normal gradient stays free:
+        :meth:`~ancf_fem.model.bodies.plate_brick.IncompleteCubicBody.face`).
         """
         _require_nodes(body, "clamp", solids=True)
-        if hasattr(body, "face"):
+        if isinstance(where, Face) or not hasattr(body, "nodal_vectors"):
             if at is not None:
-                raise TypeError(f"at: expected None for a solid (clamp a face: "
-                                f"clamp(solid, solid.face(x={at!r}))), got {at!r}")
-            return self.fix(body, body._face(where).dofs, name, eliminate, kind="clamp")
+                raise TypeError(f"at: expected None when clamping a face (clamp(body, "
+                                f"body.face(...))), got {at!r}")
+            face = where if hasattr(body, "nodal_vectors") else body._face(where)
+            return self.fix(body, face.dofs, name, eliminate, kind="clamp")
         return self.fix(body, clamp_dofs(body, where, at=at), name, eliminate, kind="clamp")
 
     def clamp_position(self, body, node=None, *, at=None, name=None, eliminate=True):
@@ -385,7 +390,11 @@ class System:
         of it, x_k = r_b + (J J0^-1)_b (X_k - X_b) (for a rigid body
         r + A A0^T (X_k - X_b)): 3 linear equations per node.
         """
-        if _is_point(a) and hasattr(a[0], "face"):
+        if _is_point(a) and isinstance(a[1], Face):
+            if hasattr(a[0], "nodal_vectors"):
+                raise TypeError(f"a: a face connection ties the Lagrange nodes of a solid's face, "
+                                f"got a face of a {type(a[0]).__name__}: connect its nodes "
+                                "(rigid_connection((body, node), b) for each)")
             return self._face_connection(a, b, name, eliminate)
         dim = getattr(a[0], "dim", 3) if _is_point(a) else 3  # planar beams: 2 + 4 equations
         parts = [("point_rows", ())] + [("direction_rows", (d,)) for d in np.eye(dim)]
