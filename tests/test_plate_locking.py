@@ -13,43 +13,19 @@ from skfem import MeshQuad
 
 from ancf_fem.model.bodies.plate_brick import Plate
 from ancf_fem.model.geometry import flat_coordinates
-from ancf_fem.model.loads.surface_loads import edge_load
 from ancf_fem.model.material import Material
 from ancf_fem.model.surfaces import cylinder
-from ancf_fem.model.system.system import System
-from ancf_fem.solvers.static import solve_static
-from ancf_fem.studies.plate_benchmarks import edge_nodes
-
-RADIUS, WIDTH, THICKNESS = 1.0, 0.1, 0.01  # R / h = 100
-MATERIAL = Material(E=1.0e7, nu=0.0, rho=1.0)
-EI = MATERIAL.E * WIDTH * THICKNESS**3 / 12
-
-
-def quarter_ring_deflection(n_elements, thickness_strain):
-    """A quarter cylinder strip clamped at the arc's start under a small tip force across its tip
-    tangent, as a ratio to the thin curved beam's pi F R^3 / (4 EI) (Castigliano; the membrane
-    and shear parts are O((h / R)^2) = 1e-4 of it)."""
-    arc = np.pi * RADIUS / 2
-    mesh = MeshQuad.init_tensor(np.linspace(0.0, WIDTH, 2), np.linspace(0.0, arc, n_elements + 1))
-    plate = Plate(mesh, cylinder(mesh, RADIUS), THICKNESS, MATERIAL,
-                  thickness_strain=thickness_strain)
-    system = System()
-    system.add(plate)
-    for node in edge_nodes(plate, 1, 0.0):
-        system.clamp(plate, int(node))
-    force = 1e-6 * EI / RADIUS**2  # linear: rotations of 1e-6
-    system.add_load(edge_load(plate, (0.0, force / WIDTH, 0.0), x2=arc), plate)
-    tip = solve_static(system).body(plate).position((WIDTH / 2, arc))
-    return (tip[1] - RADIUS) / (np.pi * force * RADIUS**3 / (4 * EI))
+from ancf_fem.studies.plate_locking import MATERIAL, quarter_ring
 
 
 def test_the_nodal_thickness_strain_relieves_curvature_thickness_locking():
-    """Measured deflection ratios: on the Gauss points 0.039 and 0.447 at 4 and 8 elements
+    """The quarter ring (R / h = 100, ancf_fem.studies.plate_locking) against the thin ring's
+    pi F R^3 / (4 EI). Measured deflection ratios: on the Gauss points 0.039 and 0.447 at 4 and 8 elements
     (locked); on the nodes 0.667, 1.0038, then 1.0031 and 1.0008 at 16 and 32 (order 1.93 towards
     the beam, the corner rule's O(l^2)). Bounds: those values with margins of a few per cent of
     each, far from the locked ones."""
-    gauss = [quarter_ring_deflection(n, "gauss") for n in (4, 8)]
-    nodes = [quarter_ring_deflection(n, "nodes") for n in (4, 8, 16, 32)]
+    gauss = [quarter_ring(n, thickness_strain="gauss")["ratio"] for n in (4, 8)]
+    nodes = [quarter_ring(n, thickness_strain="nodes")["ratio"] for n in (4, 8, 16, 32)]
     assert gauss[0] < 0.05 and gauss[1] < 0.5
     assert nodes[0] > 0.6 and abs(nodes[1] - 1) < 5e-3
     errors = np.abs(np.array(nodes[2:]) - 1)
