@@ -20,7 +20,11 @@ in the section, M = Q(J) Q(J0)^T M_ref with the orthonormal section frame Q
 of :func:`section_frame`, Gram-Schmidt of r_x1, r_x2, so that a rigid rotation
 R turns it into R M_ref, again without a polar decomposition). They differ
 once the section turns about an axis other than M: for bending in a plane
-with M normal to it the two are the same vector.
+with M normal to it the two are the same vector. :func:`moment_force` and
+:func:`section_frame` take a batch of points (leading axes), and
+:func:`gradient_moment` holds the dead-or-follower rule once for the nodal
+moment here and the plate's distributed edge moment
+(:func:`~ancf_fem.model.loads.surface_loads.edge_moment`).
 
 A cable has only the tangent r' = r_x at a point: its rotation is
 delta theta = r' x delta r' / |r'|^2 (the part normal to r'; a twist about
@@ -59,17 +63,22 @@ def moment_force(J, M, dM=None):
     depends on J (a follower) passes its derivative ``dM`` (3, 3, 3),
     dM[k, m, n] = dM_k / dJ[m, n], which adds dQ_l / dM = -(1/2) skew(a_l).
     In the plane (J 2 x 2) M is the scalar moment about z and M x a_l =
-    M (-a_l2, a_l1); Q is (4,) and its Jacobian (4, 4).
+    M (-a_l2, a_l1); Q is (4,) and its Jacobian (4, 4). Batched: J (..., d, d)
+    with M (..., 3) or (3,) (in the plane (...,) or a scalar) and dM
+    (..., 3, 3, 3) give Q (..., d^2) and the Jacobian (..., d^2, d^2).
     """
+    J = np.asarray(J, dtype=float)
     A = np.linalg.inv(J)
-    if J.shape == (2, 2):
-        moments = 0.5 * M * A @ np.array([[0.0, 1.0], [-1.0, 0.0]])  # row l: (1/2) M z x a_l
+    if J.shape[-2:] == (2, 2):
+        moments = 0.5 * np.asarray(M)[..., None, None] * A @ np.array([[0.0, 1.0], [-1.0, 0.0]])
     else:
-        moments = 0.5 * np.cross(M, A)  # row l: (1/2) M x a_l
-    jacobian = -np.einsum("lm,ni->linm", A, moments)
+        moments = 0.5 * np.cross(np.asarray(M)[..., None, :], A)  # row l: (1/2) M x a_l
+    jacobian = -np.einsum("...lm,...ni->...linm", A, moments)
     if dM is not None:
-        jacobian -= 0.5 * np.einsum("lik,kmn->linm", np.array([skew(a) for a in A]), dM)
-    return moments.ravel(), jacobian.reshape(moments.size, moments.size)
+        jacobian -= 0.5 * np.einsum("...lik,...kmn->...linm", skew(A), dM)
+    size = moments.shape[-1] ** 2
+    return (moments.reshape(moments.shape[:-2] + (size,)),
+            jacobian.reshape(jacobian.shape[:-4] + (size, size)))
 
 
 def section_frame(J):
@@ -77,23 +86,59 @@ def section_frame(J):
 
     t = r_x1 / |r_x1|, n the unit part of r_x2 normal to t. Returns Q (3, 3)
     and dQ (3, 3, 3, 3) with dQ[i, j, m, c] = dQ_ij / dJ_mc (r_x3 does not enter).
-    For J = R J0 with a rotation R, Q(J) = R Q(J0).
+    For J = R J0 with a rotation R, Q(J) = R Q(J0). Batched: J (..., 3, 3)
+    gives Q (..., 3, 3) and dQ (..., 3, 3, 3, 3).
     """
-    a, b = J[:, 0], J[:, 1]
-    t = a / np.linalg.norm(a)
-    dt_da = (np.eye(3) - np.outer(t, t)) / np.linalg.norm(a)
-    u = b - (b @ t) * t
-    n = u / np.linalg.norm(u)
-    dn_du = (np.eye(3) - np.outer(n, n)) / np.linalg.norm(u)
-    dn_da = dn_du @ -(np.outer(t, b) + (b @ t) * np.eye(3)) @ dt_da
-    dn_db = dn_du @ (np.eye(3) - np.outer(t, t))
-    dQ = np.zeros((3, 3, 3, 3))
-    dQ[:, 0, :, 0] = dt_da
-    dQ[:, 1, :, 0], dQ[:, 1, :, 1] = dn_da, dn_db
+    J = np.asarray(J, dtype=float)
+    eye = np.eye(3)
+
+    def unit(v):  # v / |v| and its derivative (1 - u u^T) / |v|
+        length = np.linalg.norm(v, axis=-1)[..., None]
+        u = v / length
+        return u, (eye - u[..., :, None] * u[..., None, :]) / length[..., None]
+
+    a, b = J[..., :, 0], J[..., :, 1]
+    t, dt_da = unit(a)
+    bt = np.sum(b * t, axis=-1)[..., None, None]
+    n, dn_du = unit(b - bt[..., 0] * t)  # u = b - (b . t) t
+    dn_da = dn_du @ -(t[..., :, None] * b[..., None, :] + bt * eye) @ dt_da
+    dn_db = dn_du @ (eye - t[..., :, None] * t[..., None, :])
+    dQ = np.zeros(J.shape[:-2] + (3, 3, 3, 3))
+    dQ[..., :, 0, :, 0] = dt_da
+    dQ[..., :, 1, :, 0], dQ[..., :, 1, :, 1] = dn_da, dn_db
     # d(t x n) = t x dn - n x dt
-    dQ[:, 2, :, 0] = skew(t) @ dn_da - skew(n) @ dt_da
-    dQ[:, 2, :, 1] = skew(t) @ dn_db
-    return np.column_stack([t, n, np.cross(t, n)]), dQ
+    dQ[..., :, 2, :, 0] = skew(t) @ dn_da - skew(n) @ dt_da
+    dQ[..., :, 2, :, 1] = skew(t) @ dn_db
+    return np.stack([t, n, np.cross(t, n)], axis=-1), dQ
+
+
+def moment_kind(kind):
+    """``kind`` if it is one of :data:`MOMENT_KINDS`, else ValueError naming it."""
+    if not isinstance(kind, str) or kind not in MOMENT_KINDS:
+        raise ValueError(f"kind: expected one of {MOMENT_KINDS}, got {kind!r}")
+    return kind
+
+
+def gradient_moment(moment, kind, J0):
+    """The generalized moment on the gradient columns at points of reference gradients ``J0``.
+
+    Returns ``law(J) -> (Q, dQ/dJ)`` of :func:`moment_force` (batched as
+    it): for ``kind="dead"`` the vector ``moment`` fixed in space; for
+    ``"follower"`` its components in the section frame of J0 carried by
+    the section, M(J) = Q(J) Q(J0)^T ``moment`` (:func:`section_frame`),
+    with dM/dJ = dQ(J) Q(J0)^T ``moment`` passed to :func:`moment_force`.
+    ``J0`` (..., 3, 3) sets the points; in the plane (J0 (..., 2, 2),
+    ``moment`` the scalar about z) only ``"dead"`` exists.
+    """
+    if moment_kind(kind) == "dead":
+        return lambda J: moment_force(J, moment)
+    section = np.einsum("...ji,j->...i", section_frame(J0)[0], moment)  # Q(J0)^T M
+
+    def law(J):
+        frame, dframe = section_frame(J)
+        return moment_force(J, np.einsum("...ij,...j->...i", frame, section),
+                            np.einsum("...ijmn,...j->...imn", dframe, section))
+    return law
 
 
 def nodal_moment(beam, node, moment, kind="dead"):
@@ -121,8 +166,7 @@ def nodal_moment(beam, node, moment, kind="dead"):
                         f"Brick), got a {type(beam).__name__}: {hint}")
     dim = beam.dim
     M = vector3("moment", moment) if dim == 3 else real("moment", moment)
-    if kind not in MOMENT_KINDS:
-        raise ValueError(f"kind: expected one of {MOMENT_KINDS}, got {kind!r}")
+    moment_kind(kind)
     if dim == 2:
         kind = "dead"  # a moment about z turns with no section in the plane: both kinds agree
     k = node_index(beam, node, None)
@@ -142,17 +186,10 @@ def nodal_moment(beam, node, moment, kind="dead"):
     def gradient_matrix(e):
         return np.asarray(e)[dofs].reshape(-1, dim).T @ D
 
-    if kind == "follower":
-        section = section_frame(gradient_matrix(beam.e0))[0].T @ M  # M in the section frame
+    law = gradient_moment(M, kind, gradient_matrix(beam.e0))
 
     def load(e):
-        J = gradient_matrix(e)
-        if kind == "dead":
-            Q_columns, jacobian = moment_force(J, M)
-        else:
-            frame, dframe = section_frame(J)
-            Q_columns, jacobian = moment_force(J, frame @ section,
-                                               np.einsum("ijmn,j->imn", dframe, section))
+        Q_columns, jacobian = law(gradient_matrix(e))
         Q = np.zeros(n)
         np.add.at(Q, dofs, (D @ Q_columns.reshape(dim, dim)).ravel())
         local = np.einsum("ic,cadb,jd->iajb", D, jacobian.reshape((dim,) * 4), D)

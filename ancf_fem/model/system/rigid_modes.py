@@ -4,8 +4,8 @@ import numpy as np
 
 
 def skew(w):
-    """The cross-product matrix [w]_x: [w]_x v = w x v."""
-    return -np.cross(np.eye(3), w).T
+    """The cross-product matrix [w]_x: [w]_x v = w x v; batched, w (..., 3) gives (..., 3, 3)."""
+    return -np.swapaxes(np.cross(np.eye(3), np.asarray(w)[..., None, :]), -1, -2)
 
 
 def rigid_motion_modes(e, vectors_per_node):
