@@ -1,4 +1,5 @@
-"""The plate benchmarks of the 3443 over mesh series (:mod:`ancf_fem.studies.plate_benchmarks`).
+"""The plate benchmarks of the 3443 over mesh series (:mod:`ancf_fem.studies.plate_strip`,
+:mod:`ancf_fem.studies.plate_frequencies`).
 
 Parts (``--part``, default all):
 
@@ -6,6 +7,10 @@ Parts (``--part``, default all):
   (end shear, k = 4), n x 1 meshes, against the elastica;
 * ``roll-up``: problem 3.2, the end moment 2 pi EI / L that rolls the strip
   into a full circle;
+
+  both strip parts with the thickness strain at the nodes (the default of
+  the split law) and on the Gauss points (``thickness_strain``, whose
+  large-rotation locking the series show), rows labelled by it;
 * ``frequencies``: the simply supported square plate's lowest frequencies
   of four mode families at a/h = 100 and 10 (nu = 0.3), with the plain
   St. Venant-Kirchhoff law (Poisson thickness locking) and the default
@@ -15,10 +20,12 @@ Parts (``--part``, default all):
   of each kind (flexural, thickness-shear, in-plane, thickness-stretch)
   against its closed form.
 
-Prints one JSON object per row (each with ``part``), then per strip part
+Prints one JSON object per row (each with ``part``), then per strip series
 a summary line (the Richardson limit of the three finest meshes and its
-distance to the reference). ``--quick`` runs the smallest meshes only (the
-strip 4 to 32 elements, the plate 4 and 8).
+distance to the reference, with the series' ``thickness_strain``).
+``--quick`` runs the smallest meshes only (the end shear on 4 to 16
+elements, the roll-up on 4 and 8, the plate on 4 and 8: the short series of
+the report's plate sections).
 
     python benchmarks/bench_plates.py [--quick] [--part shear|roll-up|frequencies|thickness ...]
 """
@@ -26,26 +33,28 @@ strip 4 to 32 elements, the plate 4 and 8).
 import argparse
 import json
 
-from ancf_fem.studies import plate_benchmarks as plates
+from ancf_fem.studies import plate_frequencies as plates
+from ancf_fem.studies import plate_strip as strips
 
 PARTS = ("shear", "roll-up", "frequencies", "thickness")
-QUICK_STRIP = (4, 8, 16, 32)
-QUICK_PLATE = (4, 8)
-#: (a/h, the Plate's elasticity) of the frequency series.
-FREQUENCY_CASES = ((100.0, "svk"), (10.0, "svk"), (100.0, "ecm"), (10.0, "ecm"))
 
 
 def run(part, quick=False):
     """The JSON rows (dicts) of one part."""
     if part not in PARTS:
         raise ValueError(f"part: expected one of {PARTS}, got {part!r}")
-    if part in ("shear", "roll-up"):
-        series = plates.tip_shear_series if part == "shear" else plates.roll_up_series
-        rows, summary = series(QUICK_STRIP) if quick else series()
-        return [{"part": part, **row} for row in rows + [summary]]
+    if part in strips.STRIP_SERIES:
+        series = strips.STRIP_SERIES[part]
+        out = []
+        for rule in strips.THICKNESS_STRAINS:
+            rows, summary = (series(strips.QUICK_MESHES[part], thickness_strain=rule) if quick
+                             else series(thickness_strain=rule))
+            out += [{"part": part, **row} for row in rows]
+            out.append({"part": part, **summary, "thickness_strain": rule})
+        return out
     if part == "frequencies":
-        meshes = QUICK_PLATE if quick else plates.PLATE_MESHES
-        return [{"part": part, **row} for slenderness, elasticity in FREQUENCY_CASES
+        meshes = plates.QUICK_MESHES if quick else plates.PLATE_MESHES
+        return [{"part": part, **row} for slenderness, elasticity in plates.FREQUENCY_CASES
                 for row in plates.frequency_series(slenderness, meshes, elasticity=elasticity)]
     return [{"part": part, **row} for row in plates.thickness_modes(4, 10.0)]
 

@@ -1,29 +1,12 @@
-"""Plate benchmarks of the 3443 (:class:`~ancf_fem.model.bodies.plate_brick.Plate`), mesh series.
+"""The simply supported square plate of 3443's (:class:`~ancf_fem.model.bodies.plate_brick.Plate`).
 
-Two scenes, each a refinement series of rows (mesh, coordinates, result,
-error against the reference, observed order, seconds):
+Its lowest frequencies over mesh series and its thickness modes, against
+closed forms: rows of mesh, coordinates, result, error against the
+reference, observed order, seconds.
 
-**The cantilever strip** of K. Y. Sze, X. H. Liu and S. H. Lo, Popular
-benchmark problems for geometric nonlinear analysis of shells, Finite
-Elements in Analysis and Design 40 (2004) 1551-1569, problems 3.1 and 3.2
-(docs/benchmarks.rst sec. 6): L = 10 (3.2: 12), b = 1, h = 0.1, E = 1.2e6,
-nu = 0, so EI = E b h^3 / 12 = 100; meshes of n x 1 elements (nu = 0: the
-strip bends cylindrically, one element across the width suffices). Clamp:
-every nodal vector of the nodes at x1 = 0 fixed (:func:`strip`): r, r_x1,
-r_x2 and r_x3, so the normal fibre at the root neither turns nor stretches
-(no transverse shear and no thickness strain E33 there) and the root edge
-keeps its length. :func:`tip_shear_series` loads the end x1 = L by P = 4
-(k = P L^2 / EI = 4) as a dead line load along the edge (:func:`end_force`)
-against the inextensible elastica (-u = 3.2894, w = 6.6996);
-:func:`roll_up_series` loads it by the end moment M = 2 pi EI / L, which
-rolls an Euler-Bernoulli strip into a full circle, the tip back at the
-root (:func:`end_moments`: the spin-tensor moments of Shabana (2023), eq. 19
-at the end nodes). Both solve from the flat state by
-:func:`~ancf_fem.solvers.static.solve_static` with its adaptive load steps.
-
-**The simply supported square plate** (side a = 1, steel E = 2.1e11,
-nu = 0.3, rho = 7850) at a/h = 100 and 10 (:func:`square_plate`,
-:func:`frequency_series`): the lowest frequencies of
+**The plate** (side a = 1, steel E = 2.1e11, nu = 0.3, rho = 7850) at
+a/h = 100 and 10 (:func:`square_plate`, :func:`frequency_series`,
+:data:`FREQUENCY_CASES`): the lowest frequencies of
 :func:`~ancf_fem.solvers.modal.modal_analysis` on the reduced system against
 Kirchhoff's omega_mn = pi^2 (m^2 + n^2) sqrt(D / (rho h)) / a^2,
 D = E h^3 / (12 (1 - nu^2)) (:func:`kirchhoff_frequency`) and Mindlin's
@@ -57,22 +40,9 @@ ways, measured in the series:
   (l / a)^2, l the element length: errors of order l^4 / h^2 on coarse
   meshes, O(l^2) once l is of the order of h (measured orders 4.0, 3.6,
   3.0 at a/h = 100, 2.4, 2.1, 2.0 at a/h = 10, both laws); the linear strip
-  is free of it (its constrained space, C1 quadratics, is rich enough): it
-  converges at O(l^2) from 2 elements on (:func:`tip_shear_series` with a
-  small load: the error falls 4.0-fold per halving);
-* large rotations lock the strip when the thickness strain is integrated
-  on the Gauss points (``thickness_strain="gauss"``): the bilinear r_x3
-  between nodal normals that differ by an angle dtheta has the length
-  cos(dtheta / 2) in between, a spurious thickness strain -dtheta^2 / 8
-  whose energy against bending is of order (l / h)^2 (kappa l)^2: again an
-  error of order l^4 / h^2 that refinement removes, O(l^2) beyond
-  (measured: |r_x3| - 1 alternates between +5.5e-3 at the nodes and
-  -3.2e-3 at the element middles of the 4-element strip under k = 4). The
-  default of the split law integrates it at the nodes
-  (``thickness_strain="nodes"``), where r_x3 is a nodal vector: the
-  coarse strips are 10 to 40 times closer to the elastica (2.3e-3 L
-  against 9.7e-2 L at 8 elements), and the series converges at O(l^2)
-  (the corner rule) to a limit as close to the elastica.
+  is free of it (:mod:`~ancf_fem.studies.plate_strip`, which also has the
+  strip's locking in large rotations and the nodal thickness strain that
+  relieves it).
 
 So the frequencies converge to those of that plate, the "continuum limit"
 (:func:`continuum_limit_frequencies`: Mindlin's closed form with D or D*,
@@ -83,7 +53,10 @@ thickness-shear and twist; stretching: thickness-stretch) are identified by
 the kinetic energy of the mode (:func:`mode_kinds`) and compared with their
 closed forms in :func:`thickness_modes`.
 
-``benchmarks/bench_plates.py`` prints the rows as JSON lines;
+The supports take the nodes of the edges from
+:func:`~ancf_fem.studies.plate_strip.edge_nodes`.
+``benchmarks/bench_plates.py`` prints the rows as JSON lines, the report's
+plate sections (:mod:`~ancf_fem.studies.report_plates`) tabulate them;
 docs/howto/plates.md has the measured tables.
 """
 
@@ -93,38 +66,30 @@ import numpy as np
 from scipy.linalg import eigh
 from skfem import MeshQuad
 
-from ..elastica import elastica_tip_load
 from ..model.bodies.plate_brick import Plate
 from ..model.geometry import flat_coordinates
-from ..model.loads.surface_loads import edge_load
 from ..model.material import Material
 from ..model.output.mode_shapes import mode_coordinates
 from ..model.system.system import System
 from ..solvers.modal import modal_analysis
-from ..solvers.static import solve_static
-from ..validation import number_in, positive, positive_int, vector3
-from .harness import Reference, observed_orders
+from ..validation import positive, positive_int
+from .harness import observed_orders
+from .plate_strip import edge_nodes
 
-__all__ = ["FAMILIES", "ROLL_UP", "SHEAR", "SIMPLE_SUPPORT", "continuum_limit_frequencies",
-           "edge_nodes", "end_force", "end_moments", "frequency_series", "kirchhoff_frequency",
+__all__ = ["FAMILIES", "FREQUENCY_CASES", "MINDLIN_SHEAR_FACTOR", "PLATE_MATERIAL",
+           "PLATE_MESHES", "QUICK_MESHES", "SHARES", "SIDE", "SIMPLE_SUPPORT",
+           "continuum_limit_frequencies", "frequency_series", "kirchhoff_frequency",
            "mindlin_frequencies", "mindlin_reference", "mode_families", "mode_kinds",
-           "roll_up_series", "solve_strip", "square_plate", "strip", "thickness_modes",
-           "tip_shear_series"]
-
-#: The strip of Sze, Liu and Lo (2004): width, thickness, material (rho is not used by statics).
-WIDTH, THICKNESS = 1.0, 0.1
-STRIP_MATERIAL = Material(E=1.2e6, nu=0.0, rho=1.0)
-EI = STRIP_MATERIAL.E * WIDTH * THICKNESS**3 / 12
-#: Problem 3.1: length and end shear (k = P L^2 / EI = 4); problem 3.2: length.
-SHEAR = {"length": 10.0, "force": 4.0}
-ROLL_UP = {"length": 12.0}
-SHEAR_MESHES = (4, 8, 16, 32, 64, 128, 256, 512)
-ROLL_UP_MESHES = (4, 8, 16, 32, 64, 128, 256, 512)
+           "square_plate", "thickness_modes"]
 
 #: The square plate: side, material, meshes n x n.
 SIDE = 1.0
 PLATE_MATERIAL = Material(E=2.1e11, nu=0.3, rho=7850.0)
 PLATE_MESHES = (4, 8, 16, 32)
+#: The short series (the benchmark's and the report's quick mode).
+QUICK_MESHES = (4, 8)
+#: (a/h, the Plate's elasticity) of the frequency series: thin and thick, both laws.
+FREQUENCY_CASES = ((100.0, "svk"), (10.0, "svk"), (100.0, "ecm"), (10.0, "ecm"))
 #: Mindlin's shear factor (Mindlin 1951: the exact thickness-shear frequency).
 MINDLIN_SHEAR_FACTOR = np.pi**2 / 12
 #: Mode families {(m, n), (n, m)} of the rows (m <= n), lowest first in Kirchhoff's order.
@@ -135,167 +100,6 @@ SIMPLE_SUPPORT = {0: (("r", "yz"), ("r_x2", "yz"), ("r_x3", "yz")),
 #: Kinetic energy shares of a mode (:func:`mode_kinds`): their nodal vectors and components.
 SHARES = {"flexural": (("r", "r_x1", "r_x2"), "z"), "in-plane": (("r", "r_x1", "r_x2"), "xy"),
           "thickness-shear": (("r_x3",), "xy"), "thickness-stretch": (("r_x3",), "z")}
-
-
-# The strip ------------------------------------------------------------------------------------
-
-def edge_nodes(plate, axis, value):
-    """Mesh nodes on the line x_axis = ``value`` (axis 0: x1, 1: x2), sorted along the other."""
-    p = plate.mesh.p
-    on = np.flatnonzero(np.abs(p[axis] - value) <= 1e-12 * np.abs(p).max())
-    if not on.size:
-        raise ValueError(f"value: expected a mesh line x{axis + 1} = const in "
-                         f"[{p[axis].min():g}, {p[axis].max():g}], got {value!r}")
-    return on[np.argsort(p[1 - axis, on])]
-
-
-def strip(n_elements, length, n_width=1, **options):
-    """(system, plate): the strip of ``n_elements`` x ``n_width`` 3443's, clamped at x1 = 0.
-
-    Every coordinate of the root nodes is fixed (``System.clamp``: r and the
-    three gradients, r_x3 included, module docstring). ``options`` are the
-    Plate's (``elasticity``, ``thickness_strain``); at nu = 0 the split
-    ``"ecm"`` is plain ``"svk"`` (on the same rule: ``thickness_strain="gauss"``).
-    """
-    mesh = MeshQuad.init_tensor(np.linspace(0.0, positive("length", length),
-                                            positive_int("n_elements", n_elements) + 1),
-                                np.linspace(0.0, WIDTH, positive_int("n_width", n_width) + 1))
-    plate = Plate(mesh, flat_coordinates(mesh), THICKNESS, STRIP_MATERIAL, **options)
-    system = System()
-    system.add(plate)
-    for node in edge_nodes(plate, 0, 0.0):
-        system.clamp(plate, int(node))
-    return system, plate
-
-
-def end_force(plate, x1, force):
-    """Generalized force of the dead ``force`` (3,) spread uniformly along the edge x1 = const.
-
-    The line load q = force / b (b the edge's length) on the mid-surface,
-    :func:`~ancf_fem.model.loads.surface_loads.edge_load`: int S^T q dx2. On
-    the edge the functions of the edge nodes are those of a cubic Hermite
-    beam in x2 (s_r = H, s_x2 = b_e G; ElementPlateANCF3443, conformity) and
-    the others vanish, so the integrand is cubic in each edge segment of
-    length b_e and its Gauss rule exact: q b_e / 2 on r of each of the
-    segment's nodes and +-q b_e^2 / 12 on their r_x2 (nothing on r_x3:
-    s_x3 = x3 L vanishes on the mid-surface).
-    """
-    force = vector3("force", force)
-    x2 = plate.mesh.p[1, edge_nodes(plate, 0, x1)]
-    return edge_load(plate, force / (x2[-1] - x2[0]), x1=x1)
-
-
-def end_moments(plate, x1, moment):
-    """The dead moment ``moment`` (3,) spread along the edge x1 = const: ``state_load`` pairs.
-
-    Node k of the edge carries M w_k, w_k its share of a uniform line moment
-    M / b (the integral of its linear hat function along the edge, b_e / 2
-    per segment end, over b), as the generalized moment G^T M_k of its nodal
-    J = [r_x1 r_x2 r_x3] (Shabana (2023), eq. 19; ``plate.moment``, i.e.
-    :func:`~ancf_fem.model.loads.moments.nodal_moment`). With nu = 0 and the
-    load uniform across the width the strip bends cylindrically, every edge
-    node turns alike, and the lumped moments do the line moment's work. For
-    bending in the plane normal to M a dead moment stays normal to that plane
-    (a follower too), so M = 2 pi EI / L rolls the strip up.
-    """
-    moment = vector3("moment", moment)
-    nodes = edge_nodes(plate, 0, x1)
-    segments = np.diff(plate.mesh.p[1, nodes])
-    weights = (np.r_[segments, 0.0] + np.r_[0.0, segments]) / (2 * segments.sum())
-    return [(plate, plate.moment(int(node), w * moment)) for node, w in zip(nodes, weights)]
-
-
-def solve_strip(n_elements, length, *, force=None, moment=None, **options):
-    """Solve the strip of ``n_elements`` x 1 under the end ``force`` (:func:`end_force`) or
-    ``moment`` (:func:`end_moments`), both (3,) at x1 = ``length``, ``options`` the Plate's;
-    a dict: ``mesh``, ``elasticity``, ``thickness_strain`` (the plate's), ``n_dofs`` (all coordinates), ``n_free`` (after the clamp), ``tip`` (3,),
-    the displacement of the mid-surface point (L, b/2), ``load_steps``, ``rejected_steps``,
-    ``newton_iterations`` and the seconds to build (``t_build_s``, with the reduction) and to
-    solve (``t_solve_s``)."""
-    start = time.perf_counter()
-    system, plate = strip(n_elements, length, **options)
-    state_load = None
-    if force is not None:
-        system.add_load(end_force(plate, length, force), plate)
-    if moment is not None:
-        state_load = end_moments(plate, length, moment)
-    n_free = system.reduce().n_coordinates
-    built = time.perf_counter()
-    result = solve_static(system, state_load=state_load)
-    solved = time.perf_counter()
-    tip = result.body(plate).position((length, WIDTH / 2)) - (length, WIDTH / 2, 0.0)
-    return {"mesh": [int(n_elements), 1], "elasticity": plate.elasticity,
-            "thickness_strain": plate.thickness_strain, "n_dofs": int(plate.n_dofs),
-            "n_free": int(n_free), "tip": [float(x) for x in tip],
-            "load_steps": len(result.load_levels), "rejected_steps": int(result.rejected_steps),
-            "newton_iterations": int(result.total_iterations), "t_build_s": built - start,
-            "t_solve_s": solved - built}
-
-
-def _strip_series(problem, meshes, length, reference, options, **load):
-    """Rows of a strip series (:func:`tip_shear_series`) and its summary."""
-    meshes = [positive_int("meshes[]", n) for n in meshes]
-    if len(meshes) < 2 or sorted(set(meshes)) != meshes:
-        raise ValueError(f"meshes: expected at least two increasing element counts, got "
-                         f"{meshes}")
-    rows = [solve_strip(n, length, **options, **load) for n in meshes]
-    tips = np.array([[row["tip"][0], row["tip"][2]] for row in rows])  # (u, w)
-    reference = np.asarray(reference, dtype=float)
-    h = length / np.array(meshes, dtype=float)
-    fit = Reference.richardson(tips[-3:], h[-3:]) if len(meshes) >= 3 else None
-    limit = None if fit is None else fit.value
-    errors = {"": np.linalg.norm(tips - reference, axis=1) / length}
-    if limit is not None:
-        errors["_to_limit"] = np.linalg.norm(tips - limit, axis=1) / length
-    for name, error in errors.items():
-        for row, value, order in zip(rows, error, observed_orders(error, h)):
-            row[f"error{name}"], row[f"order{name}"] = float(value), float(order)
-    for row, (u, w) in zip(rows, tips):
-        row.update(problem=problem, u=float(u), w=float(w))
-    summary = {"problem": problem, "summary": "limit", "reference": reference.tolist(),
-               "limit": None if limit is None else limit.tolist(),
-               "limit_order": None if fit is None else float(fit.order),
-               "model_difference": None if limit is None
-               else float(np.linalg.norm(limit - reference) / length)}
-    return rows, summary
-
-
-def tip_shear_series(meshes=SHEAR_MESHES, force=SHEAR["force"], **options):
-    """Problem 3.1: the strip (L = 10) under the end shear ``force`` (z) on n x 1 meshes.
-
-    Returns (rows, summary). A row is :func:`solve_strip`'s with ``problem``,
-    the tip displacement ``u``, ``w`` (x and z), ``error`` |(u, w) - reference| / L
-    against the inextensible elastica of k = force L^2 / EI and its observed
-    ``order`` log(e_{i-1} / e_i) / log(h_{i-1} / h_i) (NaN first), and with
-    three meshes or more the same against the Richardson limit of the three
-    finest (``error_to_limit``, ``order_to_limit``;
-    :meth:`~ancf_fem.studies.harness.Reference.richardson`). The summary has
-    the reference, the ``limit``, the order the extrapolation fitted
-    (``limit_order``) and the ``model_difference`` |limit - reference| / L.
-    """
-    length = SHEAR["length"]
-    force = positive("force", force)
-    exact = elastica_tip_load(force * length**2 / EI)
-    reference = (-length * exact.tip_shortening, length * exact.tip_deflection)
-    return _strip_series(f"3.1 end shear k = {force * length**2 / EI:g}", meshes, length,
-                         reference, options, force=(0.0, 0.0, force))
-
-
-def roll_up_series(meshes=ROLL_UP_MESHES, fraction=1.0, **options):
-    """Problem 3.2: the strip (L = 12) under the end moment ``fraction`` 2 pi EI / L, n x 1 meshes.
-
-    The moment (0, -M, 0) bends the strip towards +z; the Euler-Bernoulli
-    strip becomes an arc of angle phi = 2 pi ``fraction`` with the tip at
-    (u, w) = (L sin(phi) / phi - L, L (1 - cos(phi)) / phi), for
-    ``fraction`` = 1 back at the root. Rows and summary as
-    :func:`tip_shear_series`.
-    """
-    length = ROLL_UP["length"]
-    phi = 2 * np.pi * number_in("fraction", fraction, 0.0)
-    reference = (length * np.sin(phi) / phi - length, length * (1 - np.cos(phi)) / phi)
-    return _strip_series(f"3.2 end moment {fraction:g} x 2 pi EI / L", meshes, length,
-                         reference, options,
-                         moment=(0.0, -fraction * 2 * np.pi * EI / length, 0.0))
 
 
 # The square plate: closed forms -----------------------------------------------------------------
@@ -489,10 +293,10 @@ def frequency_series(slenderness, meshes=PLATE_MESHES, material=PLATE_MATERIAL, 
     """The lowest omega of each of :data:`FAMILIES` on n x n meshes of the simply supported square.
 
     One row per mesh and family: ``slenderness``, ``nu``, ``elasticity`` and
-    ``thickness_strain`` (the Plate's, ``options`` of :func:`square_plate`), ``mesh``, ``n_dofs``, ``n_free``, ``family``,
-    ``omega`` [rad/s] (the lowest flexural mode of the family among the
-    ``n_modes`` lowest modes; None if it is not among them), ``kirchhoff``,
-    ``mindlin`` (kappa^2 = pi^2 / 12) and ``limit``
+    ``thickness_strain`` (the Plate's, ``options`` of :func:`square_plate`),
+    ``mesh``, ``n_dofs``, ``n_free``, ``family``, ``omega`` [rad/s] (the
+    lowest flexural mode of the family among the ``n_modes`` lowest modes;
+    None if it is not among them), ``kirchhoff``, ``mindlin`` (kappa^2 = pi^2 / 12) and ``limit``
     (:func:`continuum_limit_frequencies`), the relative errors against each,
     the observed ``order`` of the error against the limit, the eigensolver's
     ``method`` and the seconds of building (with the reduction) and of the

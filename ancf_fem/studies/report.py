@@ -78,7 +78,10 @@ these keys. The hooks:
 - 4. modal comparison: ``ancf_fem.studies.free_beam_modes.compare``;
 - 5. pendulum and spin-up: ``ancf_fem.studies.dynamics.work_precision`` and
   ``write_work_precision``;
-- 6. peers: ``ancf_fem.studies.peers.peer_comparison`` and ``PEER_COMPARISON_COLUMNS``.
+- 6. peers: ``ancf_fem.studies.peers.peer_comparison`` and ``PEER_COMPARISON_COLUMNS``;
+- 7. plate strip: ``ancf_fem.studies.report_plates.strip_rows`` and ``STRIP_ROWS_COLUMNS``;
+- 8. square plate frequencies: ``ancf_fem.studies.report_plates.frequency_rows`` and
+  ``FREQUENCY_ROWS_COLUMNS``.
 
 The pendulum and the spin-up share one section: ``work_precision`` returns
 the studies of both in one call.
@@ -88,7 +91,8 @@ Modules
 This module is the command line and the assembly of ``report.md``; the
 sections live beside it: :mod:`~ancf_fem.studies.report_scenes` (1, 2),
 :mod:`~ancf_fem.studies.report_solids` (3), :mod:`~ancf_fem.studies.report_hooks`
-(the hooks), on the modes, section records and writers of
+(the hooks), :mod:`~ancf_fem.studies.report_plates` (the rows of hooks 7 and 8),
+on the modes, section records and writers of
 :mod:`~ancf_fem.studies.report_parts`.
 """
 

@@ -1,7 +1,8 @@
 """The report's hooks: the sections other studies provide (the contract: ancf_fem.studies.report).
 
 A :class:`Hook` names a module and its function; :data:`HOOKS` are the
-modal comparison, the pendulum and spin-up, and the peers.
+modal comparison, the pendulum and spin-up, the peers, and the plate strip
+and the square plate's frequencies.
 """
 
 from __future__ import annotations
@@ -121,6 +122,21 @@ HOOKS = (
          "The planar cable pendulum in ancf_fem and in the peer code Exudyn (the optional "
          "extra `peers`): each code against a fine reference of its own model, the time to "
          "reach an error, and the difference of the two models."),
+    Hook("Plate strip (Sze, Liu and Lo)", "ancf_fem.studies.report_plates", "strip_rows",
+         "plate_strip",
+         "The cantilever strip of 3443 plate elements (h = 0.1, L = 10 and 12, nu = 0; "
+         "docs/benchmarks.rst sec. 6) under the end shear k = 4 and rolled up by the end "
+         "moment 2 pi EI / L, with the thickness strain at the nodes (the default) and on the "
+         "Gauss points: `error` is the tip's distance / L to the inextensible elastica and to "
+         "the closed circle, `error_to_limit` (full mode) to the strip's own Richardson limit."),
+    Hook("Square plate frequencies", "ancf_fem.studies.report_plates", "frequency_rows",
+         "plate_frequencies",
+         "The lowest frequencies of the simply supported square plate of 3443's at a/h = 100 "
+         "and 10, nu = 0.3, with the plain St. Venant-Kirchhoff law (`svk`: Poisson thickness "
+         "locking) and the default split (`ecm`): `error` is the (1, 1) frequency against the "
+         "plate the element converges to (Mindlin's closed form with kappa^2 = 1), "
+         "`error_kirchhoff` and `error_mindlin` (kappa^2 = pi^2 / 12) against the plate "
+         "theories, `error_m_n` the other mode families against their limits."),
 )
 
 

@@ -2,7 +2,9 @@
 
 ``docs/validation/`` holds the CSVs that ``python -m ancf_fem.studies.report`` wrote in one
 run and its ``provenance.json`` (commit, versions, machine, threads, workers), with the
-command and the date added. At every build this
+command and the date added (the plate tables' CSVs, ``plate_strip.csv`` and
+``plate_frequencies.csv``, are from a run of those two sections alone, whose record is
+``plates_provenance.json``). At every build this
 extension reads them and writes ``docs/_generated/validation_tables.rst`` (not committed),
 which ``validation.rst`` includes: the numbers on the page are the run's, never typed.
 """
@@ -80,6 +82,29 @@ def solids():
                   "seconds"], body)
 
 
+def plate_strip():
+    """The strip's tip by problem, thickness strain and mesh, from a run of its own (below)."""
+    body = [[r["model"], r["mesh"], r["n_dofs"], number(r["u"], 5), number(r["w"], 5),
+             number(r["error"]), number(r["order"]), number(r["error_to_limit"]),
+             number(r["order_to_limit"]), r["load_steps"], number(r["seconds"], 2)]
+            for r in rows("plate_strip.csv")]
+    return provenance(PLATES_PROVENANCE) + "\n" + table(
+        ["problem, thickness strain", "mesh", "coordinates", "u", "w", "error vs reference",
+         "order", "error vs limit", "order", "load steps", "seconds"], body)
+
+
+def plate_frequencies():
+    """The square plate's (1, 1) frequency and the other families' errors, by case and mesh."""
+    body = [[r["model"], r["mesh"], r["n_dofs"], number(r["omega"], 6), number(r["error"]),
+             number(r["order"]), number(r["error_kirchhoff"]), number(r["error_mindlin"]),
+             number(r["error_1_2"]), number(r["error_2_2"]), number(r["error_1_3"]),
+             number(r["seconds"], 2)] for r in rows("plate_frequencies.csv")]
+    return f"From the same run as the strip's (``{PLATES_PROVENANCE}``).\n\n" + table(
+        ["a/h, law", "mesh", "coordinates", "omega (1, 1) [rad/s]", "vs limit", "order",
+         "vs Kirchhoff", "vs Mindlin", "(1, 2) vs limit", "(2, 2) vs limit", "(1, 3) vs limit",
+         "seconds"], body)
+
+
 def modal():
     body = [[r["model"], r["mesh"], r["n_dofs"], number(r["f1_over_euler_bernoulli"], 5),
              number(r["error"]), r["reference"]] for r in rows("modal.csv")]
@@ -103,12 +128,30 @@ SECTIONS = (
     ("Free-beam frequencies",
      "The first bending frequency of a free-free beam, L/h = 20, against Euler-Bernoulli "
      "(:doc:`benchmarks` sec. 3) and the finest Hex2 solid.", modal),
+    ("Plate strip under an end shear and an end moment",
+     "The tip displacement (u, w) of the cantilever strip of 3443 plate elements of Sze, Liu "
+     "and Lo (:doc:`benchmarks` sec. 6, ``ancf_fem.studies.plate_strip``) under the end shear "
+     "k = 4 and rolled up by the end moment 2 pi EI / L, with the thickness strain at the "
+     "nodes (the default) and on the Gauss points: its distance / L to the inextensible "
+     "elastica and to the closed circle, and to the strip's own Richardson limit of its three "
+     "finest meshes, whose distance to the reference is the model's.", plate_strip),
+    ("Square plate frequencies",
+     "The lowest frequency of the simply supported square plate of 3443's (nu = 0.3, "
+     "``ancf_fem.studies.plate_frequencies``), plain St. Venant-Kirchhoff (``svk``: Poisson "
+     "thickness locking) and the default split law (``ecm``), relative to the plate the element "
+     "converges to (Mindlin's closed form with kappa^2 = 1, bending stiffness D, or D* for "
+     "``svk``), to Kirchhoff and to Mindlin with kappa^2 = pi^2 / 12; the next three mode "
+     "families against their limits.", plate_frequencies),
 )
 
 
-def provenance():
-    """The recorded run's provenance (its ``provenance.json``) as a sentence and a list."""
-    record = json.loads((DATA / "provenance.json").read_text())
+#: The plate tables come from a run of their sections only, recorded beside the main run.
+PLATES_PROVENANCE = "plates_provenance.json"
+
+
+def provenance(name="provenance.json"):
+    """A recorded run's provenance (its ``name`` in docs/validation/) as a sentence and a list."""
+    record = json.loads((DATA / name).read_text())
     return "\n".join([f"Recorded with ``{record['command']}`` on {record['date']}:", "",
                       *describe(record), ""])
 
