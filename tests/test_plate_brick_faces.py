@@ -49,9 +49,11 @@ def test_a_face_holds_r_and_the_in_face_gradients_of_its_nodes(make):
 def test_the_face_clamp_hangs_a_bar_exactly(make):
     """A bar hanging under gravity along x1 from its face x1 = 0 at nu = 0: u(x1) = rho g (L x1 -
     x1^2 / 2) / E, quadratic, which the cubic elements represent; clamping the face's positions
-    gives it to the geometric nonlinearity (strain 2e-5: 1e-5 relative; the bound 5e-5). The
-    node clamp also fixes r_x1 = e1 at the root, u'(0) = 0 instead of rho g L / E: 25 % off on
-    two elements (measured), and refinement would only confine the error to the root element."""
+    gives it to the geometric nonlinearity of the St. Venant-Kirchhoff law, of the relative
+    order of the strain rho g L / E = 1.96e-5 (measured -1.96e-5 for both bodies; the bound
+    5e-5). The node clamp also fixes r_x1 = e1 at the root, u'(0) = 0 instead of rho g L / E:
+    11.8 % short on two elements (measured), an error refinement only confines to the root
+    element."""
     tips = {}
     for kind in ("face", "node"):
         body = make()
