@@ -6,6 +6,7 @@ import importlib.metadata
 import importlib.util
 import io
 import json
+import math
 import re
 import sys
 import time
@@ -14,6 +15,7 @@ import pytest
 
 from ancf_fem.studies import report
 from ancf_fem.studies.harness import Row, Study
+from ancf_fem.studies.report_parts import grouped
 
 IMPLEMENTED = ("Cantilever (elastica)", "Roll-up", "ANCF against solids")
 FILES = ("cantilever.csv", "cantilever_time_to_error.csv", "cantilever.png", "roll_up.csv",
@@ -103,6 +105,25 @@ def test_quick_numbers(quick):
     # The clamped-face boundary layer at nu = 0.3, L/h = 4: measured +2.19 % (32 elements
     # against Hex2 8 x 2 x 2; +1.74 % against 16 x 4 x 4).
     assert 0.01 < float(stubby[-1]["error_vs_reference"]) < 0.03
+    # The 3843 at the coordinates of the Hex2 meshes (within 2 %), face-clamped (r, r_x2, r_x3 of
+    # the root nodes; r_x1 free): measured against Timoshenko -3.2e-6 and +2.0e-7 (slender,
+    # 22 x 1 x 1 and 55 x 2 x 2; Hex2 20 x 1 x 1 -3.1e-4, 40 x 2 x 2 -1.9e-5); against the quick
+    # references +1.6e-5, +2.0e-5 (slender: Hex2 40 x 2 x 2's own error, 1.6e-5 below 60 x 3 x 3),
+    # -2.09e-2, +5.7e-4 (stubby: Hex2 8 x 2 x 2 is 4.4e-3 below 16 x 4 x 4) and +3.4e-4 (k = 1:
+    # Hex2 20 x 1 x 1 is 3.2e-4 below 40 x 2 x 2). No brick order: in quick mode the only one
+    # measures the coarse reference, not the element.
+    bricks = [r for r in solids if r["model"] == "3843"]
+    assert [r["mesh"] for r in bricks] == ["22x1x1", "55x2x2", "4x1x1", "11x2x2", "22x1x1"]
+    for brick in bricks:
+        counts = [int(r["n_dofs"]) for r in solids
+                  if r["case"] == brick["case"] and r["model"] == "hex2"]
+        assert min(abs(int(brick["n_dofs"]) / n - 1) for n in counts) < 0.02, brick
+    slender_bricks, stubby_bricks, large_brick = bricks[:2], bricks[2:4], bricks[4]
+    assert all(abs(float(r["error_vs_timoshenko"])) < 5e-6 for r in slender_bricks), bricks
+    assert all(0 < float(r["error_vs_reference"]) < 3e-5 for r in slender_bricks), bricks
+    assert -3e-2 < float(stubby_bricks[0]["error_vs_reference"]) < -1e-2
+    assert 0 < float(stubby_bricks[1]["error_vs_reference"]) < 1e-3
+    assert 0 < float(large_brick["error_vs_reference"]) < 5e-4
     # The summary: one line per element of the cantilever, printed as a markdown table.
     assert printed.count("| Cantilever (elastica) | ElementBeamANCF3243 |") == 1
     assert "wrote" in printed.splitlines()[-1]
@@ -267,3 +288,63 @@ def test_the_roll_up_rows_carry_their_repeats(quick):
     with open(out / "roll_up.csv", newline="") as file:
         rows = list(csv.DictReader(file))
     assert all(row["repeats"] == "1" and row["spread_s"] == "nan" for row in rows)  # quick: one run
+
+
+def _hook_csv(out, slug):
+    with open(out / slug / f"{slug}.csv", newline="") as file:
+        return list(csv.DictReader(file))
+
+
+def _falls(rows, key="error"):
+    """Every |error| finite and smaller on each finer mesh of its model (the rows in mesh order)."""
+    errors = [abs(float(row[key])) for row in rows]
+    return all(map(math.isfinite, errors)) and all(b < a for a, b in zip(errors, errors[1:]))
+
+
+def test_the_plate_strip_hook_rows(quick):
+    """Both problems with both thickness strains on the short series; the tip errors fall with
+    refinement (measured end shear 3.6e-2, 2.3e-3, 9.4e-4 L at the nodes, 0.35, 0.097, 0.011 on
+    the Gauss points; roll-up 0.66, 0.12 and 0.93, 0.67), the nodal rule's the smaller."""
+    from ancf_fem.studies import plate_strip, report_plates
+    out, path, printed, _ = quick
+    rows = _hook_csv(out, "plate_strip")
+    assert {*report_plates.STRIP_ROWS_COLUMNS, "reference", "thickness_strain"} <= set(rows[0])
+    models = grouped(rows, lambda row: row["model"])
+    assert len(models) == len(plate_strip.STRIP_SERIES) * len(plate_strip.THICKNESS_STRAINS)
+    for part, meshes in plate_strip.QUICK_MESHES.items():
+        for rule in plate_strip.THICKNESS_STRAINS:
+            (own,) = [group for group in models.values() if group[0]["thickness_strain"] == rule
+                      and group[0]["reference"] == report_plates.STRIP_REFERENCES[part]]
+            assert [row["mesh"] for row in own] == [f"{n} x 1" for n in meshes]
+            assert _falls(own) and all(float(row["seconds"]) > 0 for row in own)
+    first = {(g[0]["reference"], g[0]["thickness_strain"]): float(g[0]["error"])
+             for g in models.values()}
+    assert all(first[reference, "nodes"] < first[reference, "gauss"]
+               for reference in report_plates.STRIP_REFERENCES.values())
+    section = path.read_text().split(". Plate strip (Sze, Liu and Lo)\n", 1)[1]
+    assert "| " + " | ".join(report_plates.STRIP_ROWS_COLUMNS) + " |" in section  # the named ones
+    assert "| Plate strip (Sze, Liu and Lo) | 3.1 end shear k = 4, nodes |" in printed
+
+
+def test_the_square_plate_hook_rows(quick):
+    """Every case (a/h, law) on 4 x 4 and 8 x 8: the (1, 1) error against the limit falls
+    (measured 0.557 to 0.0358 at a/h = 100, svk; 0.0247 to 4.5e-3 at a/h = 10, ecm), every
+    family is found, and plain SVK stays above Kirchhoff by the Poisson locking (1.1068 at
+    nu = 0.3, less the discretization error), the split law does not."""
+    from ancf_fem.studies import plate_frequencies, report_plates
+    out, path, printed, _ = quick
+    rows = _hook_csv(out, "plate_frequencies")
+    assert set(report_plates.FREQUENCY_ROWS_COLUMNS) <= set(rows[0])
+    models = grouped(rows, lambda row: row["model"])
+    assert list(models) == [f"a/h = {s:g}, {law}" for s, law in plate_frequencies.FREQUENCY_CASES]
+    for own in models.values():
+        assert [row["mesh"] for row in own] == [f"{n} x {n}"
+                                                for n in plate_frequencies.QUICK_MESHES]
+        for key in ("error", *(f"error_{m}_{n}" for m, n in report_plates.OTHER_FAMILIES)):
+            assert _falls(own, key), key
+    assert float(models["a/h = 100, svk"][-1]["error_kirchhoff"]) > 0.1
+    assert abs(float(models["a/h = 100, ecm"][-1]["error"])
+               - float(models["a/h = 100, ecm"][-1]["error_kirchhoff"])) < 1e-3
+    section = path.read_text().split(". Square plate frequencies\n", 1)[1]
+    assert "| " + " | ".join(report_plates.FREQUENCY_ROWS_COLUMNS) + " |" in section
+    assert "| Square plate frequencies | a/h = 10, ecm |" in printed

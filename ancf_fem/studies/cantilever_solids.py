@@ -1,8 +1,11 @@
-"""A cantilever under an end-face shear traction: ANCF 3243 beams against Lagrange solids.
+"""A cantilever under an end-face shear traction: ANCF 3243 beams and 3843 bricks against solids.
 
 The same weak forms (:mod:`ancf_fem.forms`) and the same Newton solver
-(:func:`ancf_fem.solvers.static.solve_static`) run on a 3243 beam and on
-scikit-fem hexahedral solids, so the differences are those of the models.
+(:func:`ancf_fem.solvers.static.solve_static`) run on a 3243 beam, on an ANCF
+3843 brick and on scikit-fem hexahedral solids, so the differences are those
+of the models. The bricks come at equal coordinates: each 3843 mesh has
+within 2 % of the coordinates of a Hex2 mesh of the case
+(:func:`brick_divisions`, counts in :func:`meshes`).
 
 Problem
 -------
@@ -29,6 +32,21 @@ face-averaged displacement.
   20 nodes, ``ElementVector(ElementHex2())`` 27 nodes): G from
   :meth:`~ancf_fem.SolidBody.surface_load` (:func:`ancf_fem.forms.traction`)
   with t = e_i on the face x = L. Every node on the face x = 0 is fixed.
+- 3843 brick (:class:`ancf_fem.Brick` on the parameter-space box, e0 the
+  identity :func:`~ancf_fem.model.geometry.flat_coordinates`): G from
+  :func:`end_face_rows`, (1 / A) int_{x = L} S^T e_i dA0 (a 2 x 2 Gauss rule on
+  every end-face element, exact: on the face the functions are cubic in one
+  of x2, x3 and linear in the other). Its clamp is the face clamp
+  ``brick.face(x1=0.0)`` (what ``System.clamp(brick, face)`` fixes): r,
+  r_x2 and r_x3 of the root nodes, the only nodal vectors that enter the
+  field on the face x1 = 0, so the face can neither move nor deform in its
+  plane, as the solid's clamp; r_x1, the gradient across the face, stays
+  free. The node clamp (all twelve coordinates, ``System.clamp(body,
+  node)``) would also hold F = I at the root nodes, the axial strain and
+  the transverse shear at zero where the bending strain is largest: the
+  end deflection came out low by 0.3 to 0.4 a1 / L (a1 = L / n_x), an
+  O(a1) error that hid the element (measured on these meshes before the
+  face clamp existed).
 - 3243 beam: G from :meth:`ancf_fem.Beam.face_load` (int_A S(L, x2, x3)^T e_i dA).
   The section field is linear, r(L, x2, x3) = r(L) + x2 r_x2(L) + x3 r_x3(L),
   and int_A x2 dA = int_A x3 dA = 0, so the face average is r(L) - X(L) and
@@ -84,8 +102,9 @@ import numpy as np
 from skfem import ElementHex1, ElementHex2, ElementHexS2, ElementVector, MeshHex, MeshLine1
 
 from ..model.bodies.beam import Beam
+from ..model.bodies.plate_brick import Brick, gauss_rule, product_rule
 from ..model.system.supports import clamp, free_coordinates
-from ..model.geometry import straight_beam
+from ..model.geometry import flat_coordinates, straight_beam
 from ..model.material import Material
 from ..model.sections.rectangle import RectangularSection, timoshenko_shear_factor
 from ..model.bodies.solid import SolidBody
@@ -100,6 +119,16 @@ SOLID_ELEMENTS = {"hex1": (ElementHex1, 2), "hexs2": (ElementHexS2, 4), "hex2": 
 #: The 3243 variants by name: (elasticity, transverse) of :class:`ancf_fem.Beam`.
 BEAM_VARIANTS = {"svk": ("svk", "gauss"), "ecm-gauss": ("ecm", "gauss"),
                  "ecm-nodal": ("ecm", "nodal")}
+
+#: Gauss points per direction of the 3843's elastic rule (:class:`ancf_fem.Brick`'s
+#: ``n_points``): 4 (degree 7, 64 points) instead of the body's default 7 (degree 13, exact for
+#: the full St. Venant-Kirchhoff forms, 343 points). On these undistorted boxes the end
+#: deflections of the two agree to 1e-10 under the small load and 5e-8 under k = 1 (measured on
+#: 20 x 1 x 1 and 40 x 2 x 2) at a fifth of the cost, as Hex2's 3 x 3 x 3 rule integrates its
+#: linear stiffness; 3 points under-integrate it (3e-4 off at 20 x 1 x 1).
+BRICK_POINTS = 4
+#: Gauss points per direction on each end-face element of a 3843 (:func:`end_face_rows`).
+FACE_POINTS = 2
 
 
 @dataclass(frozen=True)
@@ -238,6 +267,69 @@ def solid_model(case, element, divisions):
     return Model(element, f"{nx}x{ny}x{nz}", solid, free_coordinates(solid, fixed), face)
 
 
+def brick_divisions(case, n):
+    """(n_x, n, n): the 3843 mesh with nearly as many coordinates as Hex2 (n L/h) x n x n.
+
+    The 3843 has 12 coordinates at each of its (n_x + 1)(n + 1)^2 nodes, the
+    Hex2 3 at each of its (2 n L/h + 1)(2 n + 1)^2; n_x is the nearest match
+    with the same n bricks across the section (slender bar: 22, 55, 92 for
+    n = 1, 2, 3; stubby bar: 4, 11, 26 for n = 1, 2, 4: within 2 % of the
+    Hex2 counts, elements 0.6 .. 1 times as long as wide).
+    """
+    n = positive_int("n", n)
+    ratio = int(round(case.slenderness))
+    hex2 = 3 * (2 * ratio * n + 1) * (2 * n + 1) ** 2
+    return (max(1, round(hex2 / (12 * (n + 1) ** 2)) - 1), n, n)
+
+
+def brick_model(case, divisions, n_points=BRICK_POINTS):
+    """The 3843 cantilever (:class:`ancf_fem.Brick`) on n_x x n_y x n_z elements, clamped at x = 0.
+
+    The mesh is the parameter-space box [0, L] x [-h/2, h/2]^2 with the
+    identity reference e0 (:func:`~ancf_fem.model.geometry.flat_coordinates`);
+    the face x = 0 is clamped (``brick.face(x1=0.0)``: r, r_x2, r_x3 of its
+    nodes, module docstring). The face-averaging rows are :func:`end_face_rows`.
+    """
+    nx, ny, nz = (positive_int(f"divisions[{k}]", n) for k, n in enumerate(divisions))
+    L, h = case.length, case.height
+    mesh = MeshHex.init_tensor(np.linspace(0.0, L, nx + 1), np.linspace(-h / 2, h / 2, ny + 1),
+                               np.linspace(-h / 2, h / 2, nz + 1))
+    brick = Brick(mesh, flat_coordinates(mesh), case.material, n_points=n_points)
+    face = end_face_rows(brick, L) / case.section.area
+    return Model("3843", f"{nx}x{ny}x{nz}", brick,
+                 free_coordinates(brick, brick.face(x1=0.0).dofs), face)
+
+
+def end_face_rows(brick, x1, n_points=FACE_POINTS):
+    """(3, N): row i is int S^T e_i dA0 over the face x = ``x1`` of a :class:`~ancf_fem.Brick`.
+
+    The face of the elements whose far end is at ``x1`` (local xi1 = 1), on
+    a tensor Gauss rule of ``n_points`` per direction in (xi2, xi3), with
+    the reference area element dA0 = |X_xi2 x X_xi3| dxi2 dxi3 from the
+    brick's mapping. S^T e_i sums to e_i on the nodal positions r (the
+    value functions sum to one), so A G^T t carries the resultant t A.
+    """
+    mesh, element = brick.mesh, brick.scalar_element
+    sizes = brick.mapping.lengths  # (n_elements, 3) extents in parameter space
+    low = mesh.p[0, mesh.t[0]]  # the elements' smallest corners (an ordered mesh)
+    face = np.flatnonzero(np.isclose(low + sizes[:, 0], x1, rtol=0.0,
+                                     atol=1e-12 * np.ptp(mesh.p[0])))
+    if face.size == 0:
+        raise ValueError(f"x1: expected the end coordinate of elements of the brick, got {x1!r}")
+    line = gauss_rule(n_points)
+    points, weights = product_rule(line, line)
+    X = np.vstack([np.ones(weights.size), points])
+    DF = brick.mapping.DF(X, tind=face)  # (3, 3, face elements, points)
+    dA = np.linalg.norm(np.cross(DF[:, 1], DF[:, 2], axis=0), axis=0) * weights
+    rows = np.zeros((3, brick.n_dofs))
+    for i in range(element.n_shape_functions):
+        integral = (element.shape_function(i, X, sizes[face])[0] * dA).sum(axis=1)
+        for component in range(3):
+            np.add.at(rows[component], brick.dofs.element_dofs[3 * i + component, face],
+                      integral)
+    return rows
+
+
 def solve(case, model):
     """Solve ``model`` under the traction of ``case`` with :func:`solve_static`; a :class:`Result`."""
     start = time.perf_counter()
@@ -263,6 +355,10 @@ def meshes(case):
     Hex1 n = 1, 2, 4, 8, HexS2 n = 1, 2, 4, Hex2 n = 1, 2, 4 (16 x 4 x 4,
     8019 coordinates, the reference). The next Hex2 levels (80 x 4 x 4,
     24 x 6 x 6) cost 10 to 40 s per small-load solve on this machine class.
+    3843: one mesh at the coordinates of each Hex2 (:func:`brick_divisions`):
+    slender bar 22 x 1 x 1, 55 x 2 x 2, 92 x 3 x 3 (1104, 6048, 17856
+    coordinates against Hex2's 1107, 6075, 17787); stubby bar 4 x 1 x 1,
+    11 x 2 x 2, 26 x 4 x 4 (240, 1296, 8100 against 243, 1275, 8019).
     """
     ratio = int(round(case.slenderness))
     if ratio <= 4:
@@ -270,6 +366,7 @@ def meshes(case):
     else:
         levels = {"hex1": (1, 2, 4), "hexs2": (1, 2), "hex2": (1, 2, 3)}
     out = [(beam_model, (n, variant)) for variant in BEAM_VARIANTS for n in (2, 4, 8, 16, 32, 64)]
+    out += [(brick_model, (brick_divisions(case, n),)) for n in levels["hex2"]]
     for element, ns in levels.items():
         out += [(solid_model, (element, (ratio * n, n, n))) for n in ns]
     return out
