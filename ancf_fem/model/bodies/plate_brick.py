@@ -196,7 +196,8 @@ class IncompleteCubicBody(FullyParameterizedBody):
                         "not part of it yet); apply point_force or volume_load")
 
     def face(self, x1=None, x2=None, x3=None):
-        """The boundary face on the parameter plane x_j = c: a :class:`~ancf_fem.model.bodies.solid_selection.Face`.
+        """The boundary face on the parameter plane x_j = c, a
+        :class:`~ancf_fem.model.bodies.solid_selection.Face`.
 
         Exactly one of ``x1``, ``x2`` (and for a brick ``x3``) is given: a
         brick's face, or a plate's edge x1 or x2 = c through its thickness
