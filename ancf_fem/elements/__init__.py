@@ -7,8 +7,9 @@ from .brick_ancf_3843 import ElementBrickANCF3843
 from .cable_ancf_2222 import ElementCableANCF2222
 from .cable_ancf_3223 import ElementCableANCF3223
 from .hermite_cubic import ElementLineHermiteCubic, cable_coordinates, cable_quadrature
+from .plate_ancf_3433 import ElementPlateANCF3433
 from .plate_ancf_3443 import ElementPlateANCF3443
 
 __all__ = ["ElementBeamANCF2232", "ElementBeamANCF3243", "ElementBeamANCF3333", "ElementCableANCF2222", "ElementCableANCF3223",
            "ElementLineHermiteCubic", "cable_coordinates", "cable_quadrature",
-           "ElementPlateANCF3443", "ElementBrickANCF3843"]
+           "ElementPlateANCF3433", "ElementPlateANCF3443", "ElementBrickANCF3843"]

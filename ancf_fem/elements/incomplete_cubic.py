@@ -20,6 +20,13 @@ and first derivative of them at every node is 0. Each term is cubic in one
 coordinate and linear in the others: on a face xi_j = c_j a node's
 functions reduce to those of the face (k - 1 dimensions), those of the
 nodes off the face vanish.
+
+Every term is a product f_1(xi_1) ... f_k(xi_k) of one-dimensional factors,
+so its derivatives are products too: d/dxi_j replaces f_j by f_j', and
+d2/dxi_i dxi_j replaces f_i, f_j by f_i', f_j' (i != j) or f_j by f_j''
+(i = j). :func:`incomplete_cubic` gives values and gradients,
+:func:`incomplete_cubic_hessian` adds the Hessians (the thin plate 3433,
+whose curvatures need them); both come from the same products.
 """
 
 import numpy as np
@@ -28,20 +35,33 @@ from .ancf_element import ElementANCF
 from .hermite_cubic import hermite_cubic
 
 
-def corner_factors(t, corner):
-    """((L, L'), (H, H'), (G, G')) along t of the node at ``corner`` (0 or 1), shaped like ``t``."""
-    values, first, _ = hermite_cubic(t)
+def corner_factors(t, corner, second=False):
+    """((L, L'), (H, H'), (G, G')) along t of the node at ``corner`` (0 or 1), shaped like ``t``.
+
+    With ``second`` each factor carries its second derivative too: ((L, L',
+    L''), (H, H', H''), (G, G', G'')), L'' = 0.
+    """
+    values, first, seconds = hermite_cubic(t)
     linear = (t, np.ones_like(t)) if corner else (1 - t, -np.ones_like(t))
-    return (linear, (values[2 * corner], first[2 * corner]),
-            (values[2 * corner + 1], first[2 * corner + 1]))
+    factors = (linear, (values[2 * corner], first[2 * corner]),
+               (values[2 * corner + 1], first[2 * corner + 1]))
+    if not second:
+        return factors
+    return tuple(f + (s,) for f, s in zip(factors, (np.zeros_like(t), seconds[2 * corner],
+                                                     seconds[2 * corner + 1])))
 
 
 def _product(factors):
-    """Value and gradient (k, ...) of the product of k one-dimensional factors (f, f')."""
-    value = np.prod([f for f, _ in factors], axis=0)
-    gradient = [np.prod([df if m == j else f for m, (f, df) in enumerate(factors)], axis=0)
-                for j in range(len(factors))]
-    return value, np.array(gradient)
+    """Value, gradient (k, ...) and, for factors (f, f', f''), Hessian (k, k, ...) of the product
+    of k one-dimensional factors (f, f') or (f, f', f'')."""
+    def term(*axes):  # the product with factor m differentiated axes.count(m) times
+        return np.prod([f[axes.count(m)] for m, f in enumerate(factors)], axis=0)
+
+    k = len(factors)
+    value, gradient = term(), np.array([term(j) for j in range(k)])
+    if len(factors[0]) == 2:
+        return value, gradient
+    return value, gradient, np.array([[term(i, j) for j in range(k)] for i in range(k)])
 
 
 def multilinear(xi, corner):
@@ -60,7 +80,22 @@ def incomplete_cubic(xi, corner, direction=None):
     xi_1..xi_k (k, ...), for unit extents (the caller scales a slope function
     by its extent).
     """
-    factors = [corner_factors(t, c) for t, c in zip(xi, corner)]
+    return _incomplete_cubic(xi, corner, direction, False)
+
+
+def incomplete_cubic_hessian(xi, corner, direction=None):
+    """As :func:`incomplete_cubic`, with the second derivatives: (value, gradient, Hessian).
+
+    Returns the value (...), the derivatives d/dxi_j (k, ...) and the second
+    derivatives d2/dxi_i dxi_j (k, k, ...), symmetric, for unit extents (the
+    caller scales a slope function by its extent).
+    """
+    return _incomplete_cubic(xi, corner, direction, True)
+
+
+def _incomplete_cubic(xi, corner, direction, second):
+    """(value, gradient) or, with ``second``, (value, gradient, Hessian) of s_r or s_x_j."""
+    factors = [corner_factors(t, c, second) for t, c in zip(xi, corner)]
     linear = [f[0] for f in factors]
 
     def replaced(j, kind):  # the product with factor j of the given kind (1: H, 2: G)
@@ -68,12 +103,10 @@ def incomplete_cubic(xi, corner, direction=None):
 
     if direction is not None:
         return replaced(direction, 2)
-    value, gradient = _product(linear)
-    value, gradient = (1 - len(corner)) * value, (1 - len(corner)) * gradient
+    parts = tuple((1 - len(corner)) * part for part in _product(linear))
     for j in range(len(corner)):
-        term, dterm = replaced(j, 1)
-        value, gradient = value + term, gradient + dterm
-    return value, gradient
+        parts = tuple(part + term for part, term in zip(parts, replaced(j, 1)))
+    return parts
 
 
 class ElementIncompleteCubic(ElementANCF):
