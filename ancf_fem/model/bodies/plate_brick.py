@@ -233,22 +233,31 @@ class IncompleteCubicBody(FullyParameterizedBody):
         return Face(facets, np.sort(dofs), nodes, self._e0.reshape(-1, 4, 3)[nodes, 0].T.copy())
 
     def locate(self, point):
-        """Element index and local coordinates (k,) in [0, 1] of the parameter point ``point`` (k,).
+        """Element index and local coordinates (k,) in [0, 1] of the parameter point ``point`` (k,):
+        :func:`locate_in_box_mesh`."""
+        return locate_in_box_mesh(self.mesh, self.mapping.lengths, point)
 
-        A point within round-off (8 eps of the mesh extent) of an element is taken as in it.
-        """
-        p = self.mesh.p
-        x = vector("point", point, p.shape[0])
-        low = p[:, self.mesh.t[0]]  # the elements' smallest corners (an ordered mesh)
-        sizes = self.mapping.lengths.T
-        slack = 8 * np.finfo(float).eps * np.abs(p).max()
-        inside = np.all((low - slack <= x[:, None]) & (x[:, None] <= low + sizes + slack), axis=0)
-        if not inside.any():
-            bounds = ", ".join(f"[{a:g}, {b:g}]" for a, b in zip(p.min(axis=1), p.max(axis=1)))
-            raise ValueError(f"point: expected a parameter point in the mesh ({bounds}), got "
-                             f"{x.tolist()}")
-        t = int(np.flatnonzero(inside)[0])
-        return t, np.clip((x - low[:, t]) / sizes[:, t], 0.0, 1.0)
+
+def locate_in_box_mesh(mesh, sizes, point):
+    """Element index and local coordinates (k,) in [0, 1] of ``point`` (k,) in a mesh of boxes.
+
+    ``mesh`` a parameter mesh of axis-aligned boxes whose first vertex is
+    each element's smallest corner (:func:`~ancf_fem.mapping.ordered_mesh`),
+    ``sizes`` (n_elements, k) their extents. A point within round-off (8
+    eps of the mesh extent) of an element is taken as in it.
+    """
+    p = mesh.p
+    x = vector("point", point, p.shape[0])
+    low = p[:, mesh.t[0]]  # the elements' smallest corners
+    sizes = np.asarray(sizes).T
+    slack = 8 * np.finfo(float).eps * np.abs(p).max()
+    inside = np.all((low - slack <= x[:, None]) & (x[:, None] <= low + sizes + slack), axis=0)
+    if not inside.any():
+        bounds = ", ".join(f"[{a:g}, {b:g}]" for a, b in zip(p.min(axis=1), p.max(axis=1)))
+        raise ValueError(f"point: expected a parameter point in the mesh ({bounds}), got "
+                         f"{x.tolist()}")
+    t = int(np.flatnonzero(inside)[0])
+    return t, np.clip((x - low[:, t]) / sizes[:, t], 0.0, 1.0)
 
 
 #: The laws of a plate: the locking-relieved split (default) and plain St. Venant-Kirchhoff.
