@@ -12,6 +12,8 @@ of the previous state as ``previous``, the Kelvin-Voigt damping forms
 The same forms assemble on an ANCF beam basis and on a scikit-fem Lagrange
 solid basis such as ``ElementVector(ElementHex2())``. The cable forms
 (:mod:`.cable`) take r' and r'' of the centreline instead of F.
+The thin-plate forms (:mod:`.thin_plate`) take r_a and r_ab of the mid-surface;
+the Kirchhoff-Love point functions they are built on are in that module.
 """
 
 from .cable import (axial_damping_force, axial_internal_force, axial_strain_energy, axial_tangent,
@@ -25,6 +27,7 @@ from .loads import distributed_force, gravity, point_force, traction
 from .materials import (LinearElasticLaw, NeoHookean, enhanced_continuum,
                         planar_enhanced_continuum, plate_enhanced_continuum, st_venant_kirchhoff)
 from .strain import green_lagrange
+from .thin_plate import thin_plate_energy, thin_plate_force, thin_plate_tangent
 
 __all__ = [
     "LinearElasticLaw", "NeoHookean", "axial_damping_force", "axial_internal_force",
@@ -34,5 +37,6 @@ __all__ = [
     "distributed_force", "enhanced_continuum", "gravity", "green_lagrange", "internal_force",
     "mass", "mechanical_strain", "planar_enhanced_continuum", "plate_enhanced_continuum",
     "point_force", "st_venant_kirchhoff",
+    "thin_plate_energy", "thin_plate_force", "thin_plate_tangent",
     "strain_energy", "tangent", "traction"
 ]
