@@ -1,0 +1,49 @@
+"""Shell benchmarks of the thin plate 3433 and the plate 3443 over mesh series.
+
+Parts (``--part``, default all):
+
+* ``roof``: the Scordelis-Lo roof (:mod:`ancf_fem.studies.scordelis_lo`), quarter model on
+  n x n meshes, the free edge's midside deflection against MacNeal and Harder's 0.3024 and
+  against the element's own Richardson limit; a summary line per element (the limit, its
+  order, its distance to 0.3024).
+
+Prints one JSON object per row (each with ``part``); ``--quick`` runs the meshes up to 8 x 8.
+
+    python benchmarks/bench_shells.py [--quick] [--part roof]
+"""
+
+import argparse
+import json
+
+from ancf_fem.studies import scordelis_lo
+
+PARTS = ("roof",)
+MESHES = (2, 4, 8, 16, 32)
+QUICK_MESHES = (2, 4, 8)
+
+
+def run(part, quick=False):
+    """The JSON rows (dicts) of one part."""
+    if part not in PARTS:
+        raise ValueError(f"part: expected one of {PARTS}, got {part!r}")
+    meshes = QUICK_MESHES if quick else MESHES
+    rows = []
+    for element in scordelis_lo.ELEMENTS:
+        series, summary = scordelis_lo.roof_series(meshes, element)
+        rows += [{"part": part, **row} for row in series + [summary]]
+    return rows
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="the meshes up to 8 x 8")
+    parser.add_argument("--part", action="append", choices=PARTS,
+                        help="a part to run (repeatable; default all)")
+    args = parser.parse_args(argv)
+    for part in args.part or PARTS:
+        for row in run(part, args.quick):
+            print(json.dumps(row), flush=True)
+
+
+if __name__ == "__main__":
+    main()
