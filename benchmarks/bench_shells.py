@@ -2,23 +2,26 @@
 
 Parts (``--part``, default all):
 
-* ``roof``: the Scordelis-Lo roof (:mod:`ancf_fem.studies.scordelis_lo`), quarter model on
-  n x n meshes, the free edge's midside deflection against MacNeal and Harder's 0.3024 and
-  against the element's own Richardson limit; a summary line per element (the limit, its
-  order, its distance to 0.3024).
+* ``roof``: the Scordelis-Lo roof (:mod:`ancf_fem.studies.cylinder_shells`), quarter model on
+  n x n meshes, the free edge's midside deflection against MacNeal and Harder's 0.3024;
+* ``pinched``: the pinched cylinder, octant model, the radial deflection under the load
+  against 1.8248e-5;
 
-Prints one JSON object per row (each with ``part``); ``--quick`` runs the meshes up to 8 x 8.
+each against the reference and the element's own Richardson limit, with a summary line per
+element (the limit, its order, its distance to the reference).
 
-    python benchmarks/bench_shells.py [--quick] [--part roof]
+Prints one JSON object per row (each with ``part``); ``--quick`` runs the meshes up to 8 x 8,
+without the extrapolated limits (coarse meshes are not in the asymptotic range).
+
+    python benchmarks/bench_shells.py [--quick] [--part roof|pinched ...]
 """
 
 import argparse
 import json
 
-from ancf_fem.studies import scordelis_lo
+from ancf_fem.studies import cylinder_shells
 
-PARTS = ("roof",)
-MESHES = (2, 4, 8, 16, 32)
+PARTS = ("roof", "pinched")
 QUICK_MESHES = (2, 4, 8)
 
 
@@ -26,10 +29,11 @@ def run(part, quick=False):
     """The JSON rows (dicts) of one part."""
     if part not in PARTS:
         raise ValueError(f"part: expected one of {PARTS}, got {part!r}")
-    meshes = QUICK_MESHES if quick else MESHES
+    meshes = QUICK_MESHES if quick else cylinder_shells.MESHES
+    solve = cylinder_shells.solve_roof if part == "roof" else cylinder_shells.solve_pinched
     rows = []
-    for element in scordelis_lo.ELEMENTS:
-        series, summary = scordelis_lo.roof_series(meshes, element)
+    for element in cylinder_shells.ELEMENTS:
+        series, summary = cylinder_shells.series(solve, meshes, element, extrapolate=not quick)
         rows += [{"part": part, **row} for row in series + [summary]]
     return rows
 
