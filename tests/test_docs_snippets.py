@@ -10,7 +10,7 @@ import pytest
 DOCS = Path(__file__).parents[1] / "docs"
 MARKDOWN = r"```python\n(.*?)```"
 PAGES = {"howto/initial_velocities.md": MARKDOWN, "howto/solids.md": MARKDOWN,
-         "howto/static.md": MARKDOWN, "howto/systems.md": MARKDOWN,
+         "howto/static.md": MARKDOWN, "howto/systems.md": MARKDOWN, "howto/shells.md": MARKDOWN,
          "getting_started.rst": r"\.\. code-block:: python\n\n(.*?)\n\n(?=\S)"}
 
 
@@ -54,3 +54,8 @@ def test_the_systems_page_computes_what_it_says(capsys):
     estimate = np.abs(slider_crank.quasi_static_deflection(np.linspace(0, 2 * np.pi, 721))).max()
     peak = np.abs(crank_block["deflection"][crank_block["result"].t >= crank_block["T"]]).max()
     assert peak == pytest.approx(estimate, rel=0.05)
+
+
+def test_the_shells_page_builds_the_roof_it_says():
+    (namespace,) = run_blocks("howto/shells.md")
+    assert namespace["roof"].n_dofs == 729
