@@ -75,5 +75,5 @@ def test_bad_input_is_named():
         edge_load(body, (0, 0, 1), x2=3.0)
     with pytest.raises(TypeError, match="x1, x2: expected exactly one edge coordinate"):
         edge_load(body, (0, 0, 1))
-    with pytest.raises(TypeError, match="plate: expected a Plate, got str"):
+    with pytest.raises(TypeError, match="plate: expected a Plate or ThinPlate, got str"):
         pressure("plate", 1.0)

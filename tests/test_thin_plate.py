@@ -137,3 +137,36 @@ def test_refusals_and_errors():
     t, xi = plate.locate((0.75, 0.3))
     assert t in range(2) and np.allclose(plate.mesh.p[:, plate.mesh.t[0, t]] + xi * (0.5, 0.6),
                                          (0.75, 0.3))
+
+
+def test_surface_loads_act_on_the_thin_plate():
+    """The edge functions of the 3433 are the 3443's (cubic Hermite along the edge), so a dead
+    edge load has the same entries on r and r_x1, r_x2 (to round-off); a follower pressure on a
+    flat plate has the resultant p A; the edge moment needs r_x3 and refuses the thin plate."""
+    from ancf_fem import Plate
+    from ancf_fem.model.loads.surface_loads import edge_load, edge_moment, pressure
+    mesh = MeshQuad.init_tensor(np.linspace(0.0, 1.0, 3), np.linspace(0.0, 0.6, 3))
+    thin = ThinPlate(mesh, thin_plate_coordinates(flat_coordinates(mesh)), 0.05, MATERIAL)
+    thick = Plate(mesh, flat_coordinates(mesh), 0.05, MATERIAL)
+    q = np.array([0.3, -0.2, 4.0])
+    np.testing.assert_allclose(edge_load(thin, q, x1=1.0).reshape(-1, 3, 3),
+                               edge_load(thick, q, x1=1.0).reshape(-1, 4, 3)[:, :3],
+                               rtol=0, atol=1e-15)
+    Q, K = pressure(thin, 2.5)(thin.e0)
+    np.testing.assert_allclose(Q.reshape(-1, 3, 3)[:, 0].sum(axis=0), (0.0, 0.0, 2.5 * 0.6),
+                               rtol=0, atol=1e-14)
+    with pytest.raises(TypeError, match="plate: expected a Plate, got ThinPlate .this load acts "
+                                        "on r_x3, which a thin plate has not."):
+        edge_moment(thin, (0.0, 1.0, 0.0), x1=1.0)
+
+
+def test_the_sze_strip_under_end_shear():
+    """Problem 3.1 (k = 4, ancf_fem.studies.plate_strip) with the thin plate: measured errors / L
+    against the elastica 7.12e-3, 6.72e-4 on 4, 8 elements (the 3443, thickness strain at the
+    nodes: 3.59e-2, 2.33e-3), then 3.7e-5 on 16, and a limit 5.5e-5 L from the elastica at
+    order 3.6 (the series to 64). Bounds: the measured values with 10 % margins."""
+    from ancf_fem.studies.plate_strip import tip_shear_series
+    rows, _ = tip_shear_series((4, 8), element="3433")
+    assert [row["element"] for row in rows] == ["plate 3433"] * 2
+    assert rows[0]["error"] < 7.9e-3 and rows[1]["error"] < 7.4e-4
+    assert rows[1]["n_dofs"] == 9 * 2 * 9

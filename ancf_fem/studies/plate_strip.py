@@ -65,6 +65,7 @@ from skfem import MeshQuad
 
 from ..elastica import elastica_tip_load
 from ..model.bodies.plate_brick import Plate
+from ..model.bodies.thin_plate import ThinPlate, thin_plate_coordinates
 from ..model.geometry import flat_coordinates
 from ..model.loads.surface_loads import edge_load
 from ..model.material import Material
@@ -92,6 +93,8 @@ ROLL_UP_MESHES = (4, 8, 16, 32, 64, 128, 256, 512)
 QUICK_MESHES = {"shear": (4, 8, 16), "roll-up": (4, 8)}
 #: The Plate's rules of the thickness strain that the series compare (module docstring).
 THICKNESS_STRAINS = ("nodes", "gauss")
+#: The elements a strip is built of (:func:`strip`).
+STRIP_ELEMENTS = ("3443", "3433")
 
 
 def edge_nodes(plate, axis, value):
@@ -104,18 +107,24 @@ def edge_nodes(plate, axis, value):
     return on[np.argsort(p[1 - axis, on])]
 
 
-def strip(n_elements, length, n_width=1, **options):
-    """(system, plate): the strip of ``n_elements`` x ``n_width`` 3443's, clamped at x1 = 0.
+def strip(n_elements, length, n_width=1, element="3443", **options):
+    """(system, plate): the strip of ``n_elements`` x ``n_width`` elements, clamped at x1 = 0.
 
+    ``element`` "3443" (a :class:`~ancf_fem.model.bodies.plate_brick.Plate`)
+    or "3433" (a :class:`~ancf_fem.model.bodies.thin_plate.ThinPlate`).
     Every coordinate of the root nodes is fixed (``System.clamp``: r and the
-    three gradients, r_x3 included, module docstring). ``options`` are the
-    Plate's (``elasticity``, ``thickness_strain``); at nu = 0 the split
+    gradients, the 3443's r_x3 included, module docstring). ``options`` are
+    the Plate's (``elasticity``, ``thickness_strain``); at nu = 0 the split
     ``"ecm"`` is plain ``"svk"`` (on the same rule: ``thickness_strain="gauss"``).
     """
+    if element not in STRIP_ELEMENTS:
+        raise ValueError(f"element: expected one of {STRIP_ELEMENTS}, got {element!r}")
     mesh = MeshQuad.init_tensor(np.linspace(0.0, positive("length", length),
                                             positive_int("n_elements", n_elements) + 1),
                                 np.linspace(0.0, WIDTH, positive_int("n_width", n_width) + 1))
-    plate = Plate(mesh, flat_coordinates(mesh), THICKNESS, STRIP_MATERIAL, **options)
+    e0 = flat_coordinates(mesh)
+    plate = (Plate(mesh, e0, THICKNESS, STRIP_MATERIAL, **options) if element == "3443" else
+             ThinPlate(mesh, thin_plate_coordinates(e0), THICKNESS, STRIP_MATERIAL, **options))
     system = System()
     system.add(plate)
     for node in edge_nodes(plate, 0, 0.0):
@@ -162,8 +171,9 @@ def end_moments(plate, x1, moment):
 
 def solve_strip(n_elements, length, *, force=None, moment=None, **options):
     """Solve the strip of ``n_elements`` x 1 under the end ``force`` (:func:`end_force`) or
-    ``moment`` (:func:`end_moments`), both (3,) at x1 = ``length``, ``options`` the Plate's;
-    a dict: ``mesh``, ``elasticity``, ``thickness_strain`` (the plate's), ``n_dofs`` (all
+    ``moment`` (:func:`end_moments`), both (3,) at x1 = ``length``, ``options`` those of
+    :func:`strip`; a dict: ``mesh``, ``element`` (the scalar element's name), ``elasticity``
+    and ``thickness_strain`` (the 3443's; None for the 3433), ``n_dofs`` (all
     coordinates), ``n_free`` (after the clamp), ``tip`` (3,), the displacement of the
     mid-surface point (L, b/2), ``load_steps``, ``rejected_steps``, ``newton_iterations``
     and the seconds to build (``t_build_s``, with the reduction) and to
@@ -180,8 +190,10 @@ def solve_strip(n_elements, length, *, force=None, moment=None, **options):
     result = solve_static(system, state_load=state_load)
     solved = time.perf_counter()
     tip = result.body(plate).position((length, WIDTH / 2)) - (length, WIDTH / 2, 0.0)
-    return {"mesh": [int(n_elements), 1], "elasticity": plate.elasticity,
-            "thickness_strain": plate.thickness_strain, "n_dofs": int(plate.n_dofs),
+    return {"mesh": [int(n_elements), 1], "element": plate.scalar_element.name,
+            "elasticity": getattr(plate, "elasticity", None),
+            "thickness_strain": getattr(plate, "thickness_strain", None),
+            "n_dofs": int(plate.n_dofs),
             "n_free": int(n_free), "tip": [float(x) for x in tip],
             "load_steps": len(result.load_levels), "rejected_steps": int(result.rejected_steps),
             "newton_iterations": int(result.total_iterations), "t_build_s": built - start,

@@ -389,6 +389,22 @@ class Plate(IncompleteCubicBody):
                 f"|r_x3 - n| = {deviation[k]:.3g} > {GRADIENT_TOLERANCE:g} at node {k}")
         super()._check_reference_geometry(tolerance)
 
+    def element_extents(self, elements=None):
+        """The sides (t, 2) of the parameter elements ``elements`` (all for None)."""
+        return self.mapping.element_lengths(elements)
+
+    def mid_surface_functions(self, X, elements):
+        """N (t, n, q) and the derivatives dN (t, 3, n, q) with respect to (x1, x2, x3) of the
+        scalar functions at the mid-surface points X (2, q) of ``elements``: d/dx_k = d/dxi_k /
+        a_k in the plane; the third local coordinate is x3 itself."""
+        local = np.vstack([X, np.zeros((1, X.shape[1]))])
+        extents = self.element_extents(elements)
+        element = self.scalar_element
+        values, derivatives = zip(*(element.shape_function(i, local, extents)
+                                    for i in range(element.n_shape_functions)))
+        scale = np.vstack([extents.T, np.ones((1, len(extents)))])[:, :, None, None]
+        return np.stack(values, axis=1), np.moveaxis(np.stack(derivatives, axis=2) / scale, 0, 1)
+
     def _rule(self, n, n_thickness):
         """In-plane Gauss n x n on [0, 1]^2 times Gauss through the thickness (physical x3)."""
         line = gauss_rule(n)

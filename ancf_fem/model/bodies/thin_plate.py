@@ -111,10 +111,23 @@ class ThinPlate(ANCFBody):
         raise TypeError(f"line_load: a {type(self).__name__} has no centreline; apply point_force, "
                         "volume_load or an edge load")
 
+    def element_extents(self, elements=None):
+        """The sides (t, 2) of the parameter elements ``elements`` (all for None)."""
+        return self.scalar_element.element_sizes(self.mapping, elements)
+
+    def mid_surface_functions(self, X, elements):
+        """N (t, n, q) and the derivatives dN (t, 2, n, q) with respect to (x1, x2) of the scalar
+        functions at the local points X (2, q) of ``elements`` (the loads of
+        :mod:`ancf_fem.model.loads.surface_loads`)."""
+        extents = self.element_extents(elements)
+        element = self.scalar_element
+        values, gradients, _ = zip(*(element.parameter_basis(i, X, extents)
+                                     for i in range(element.n_shape_functions)))
+        return np.stack(values, axis=1), np.moveaxis(np.stack(gradients, axis=2), 0, 1)
+
     def locate(self, point):
         """Element index and local coordinates (2,) in [0, 1] of the parameter point ``point``."""
-        return locate_in_box_mesh(self.mesh, self.scalar_element.element_sizes(self.mapping),
-                                  point)
+        return locate_in_box_mesh(self.mesh, self.element_extents(), point)
 
     def _local_point(self, xi):
         return np.reshape(xi, (2, 1))

@@ -34,35 +34,34 @@ import scipy.sparse as sp
 
 from ...validation import positive_int, real, vector3
 from ..bodies.plate_brick import Plate, gauss_rule, product_rule
+from ..bodies.thin_plate import ThinPlate
 from .moments import gradient_moment, moment_kind
 
 #: Gauss points per direction of the mid-surface rules (module docstring).
 SURFACE_POINTS = 5
 
 
-def _plate(plate):
-    if not isinstance(plate, Plate):
-        raise TypeError(f"plate: expected a Plate, got {type(plate).__name__}")
+def _plate(plate, director=False):
+    """``plate`` if it is a Plate or, unless ``director`` (a load that needs r_x3), a ThinPlate."""
+    kinds = (Plate,) if director else (Plate, ThinPlate)
+    if not isinstance(plate, kinds):
+        names = " or ".join(kind.__name__ for kind in kinds)
+        raise TypeError(f"plate: expected a {names}, got {type(plate).__name__}"
+                        + (" (this load acts on r_x3, which a thin plate has not)"
+                           if isinstance(plate, ThinPlate) else ""))
     return plate
 
 
 def _mid_surface(plate, rule, elements=None):
-    """Values N (t, n, q), derivatives dN (t, 3, n, q) of the scalar functions with respect to
-    (x1, x2, x3) on the mid-surface points of ``rule`` ((2, q) local points, weights (q,)), the
-    parameter weights a b w (t, q), and the elements' DOFs (n_local, t)."""
+    """Values N (t, n, q), derivatives dN (t, k, n, q) of the scalar functions with respect to
+    (x1, x2) and, for a Plate, x3 (k = 3) on the mid-surface points of ``rule`` ((2, q) local
+    points, weights (q,)), the parameter weights a b w (t, q), and the elements' DOFs
+    (n_local, t): the body's ``mid_surface_functions``."""
     elements = np.arange(plate.mesh.t.shape[1]) if elements is None else elements
     X, W = rule
-    local = np.vstack([X, np.zeros((1, X.shape[1]))])
-    extents = plate.mapping.element_lengths(elements)  # (t, 2)
-    element = plate.scalar_element
-    values, derivatives = zip(*(element.shape_function(i, local, extents)
-                                for i in range(element.n_shape_functions)))
-    N = np.stack(values, axis=1)  # (t, n, q)
-    # d/dx_k = d/dxi_k / a_k in the plane; the third local coordinate is x3 itself: (3, t, n, q)
-    dN = np.stack(derivatives, axis=2) / np.vstack([extents.T, np.ones((1, len(elements)))])[
-        :, :, None, None]
-    weights = np.prod(extents, axis=1)[:, None] * W[None]
-    return N, np.moveaxis(dN, 0, 1), weights, plate.dofs.element_dofs[:, elements]
+    N, dN = plate.mid_surface_functions(X, elements)
+    weights = np.prod(plate.element_extents(elements), axis=1)[:, None] * W[None]
+    return N, dN, weights, plate.dofs.element_dofs[:, elements]
 
 
 def _tangents(e, dofs, dN):
@@ -121,7 +120,7 @@ def _edge(plate, x1, x2, n_points):
     if (x1 is None) == (x2 is None):
         raise TypeError(f"x1, x2: expected exactly one edge coordinate, got x1={x1!r}, x2={x2!r}")
     axis, value = (0, real("x1", x1)) if x1 is not None else (1, real("x2", x2))
-    name, low, extents = ("x1", "x2")[axis], plate.mesh.p[:, plate.mesh.t[0]], plate.mapping.lengths
+    name, low, extents = ("x1", "x2")[axis], plate.mesh.p[:, plate.mesh.t[0]], plate.element_extents()
     starts, ends = np.isclose(low[axis], value), np.isclose(low[axis] + extents[:, axis], value)
     if starts.any() == ends.any():
         raise ValueError(f"{name}: expected the coordinate of a boundary edge of the mesh, got "
@@ -200,7 +199,7 @@ def edge_moment(plate, m, x1=None, x2=None, kind="dead", n_points=SURFACE_POINTS
     tangent on a 32-element edge, against 0.4 s for the internal force and
     tangent of the 32 x 32 plate).
     """
-    plate, m, kind = _plate(plate), vector3("m", m), moment_kind(kind)
+    plate, m, kind = _plate(plate, director=True), vector3("m", m), moment_kind(kind)
     _, dN, ds, dofs = _edge(plate, x1, x2, n_points)
     n, size, n_elements = plate.n_dofs, dofs.shape[0], dofs.shape[1]
     rows, cols = np.repeat(dofs.T, size, axis=1).ravel(), np.tile(dofs.T, size).ravel()
