@@ -6,6 +6,9 @@ Parts (``--part``, default all):
   n x n meshes, the free edge's midside deflection against MacNeal and Harder's 0.3024;
 * ``pinched``: the pinched cylinder, octant model, the radial deflection under the load
   against 1.8248e-5;
+* ``strip``: the Sze strip under end shear (:mod:`ancf_fem.studies.plate_strip`, problem 3.1)
+  with the 3433 (the 3443's rows are ``bench_plates.py``'s), n x 1 meshes to 64, against the
+  elastica;
 
 each against the reference and the element's own Richardson limit, with a summary line per
 element (the limit, its order, its distance to the reference).
@@ -13,22 +16,27 @@ element (the limit, its order, its distance to the reference).
 Prints one JSON object per row (each with ``part``); ``--quick`` runs the meshes up to 8 x 8,
 without the extrapolated limits (coarse meshes are not in the asymptotic range).
 
-    python benchmarks/bench_shells.py [--quick] [--part roof|pinched ...]
+    python benchmarks/bench_shells.py [--quick] [--part roof|pinched|strip ...]
 """
 
 import argparse
 import json
 
-from ancf_fem.studies import cylinder_shells
+from ancf_fem.studies import cylinder_shells, plate_strip
 
-PARTS = ("roof", "pinched")
+PARTS = ("roof", "pinched", "strip")
 QUICK_MESHES = (2, 4, 8)
+STRIP_MESHES = (4, 8, 16, 32, 64)
 
 
 def run(part, quick=False):
     """The JSON rows (dicts) of one part."""
     if part not in PARTS:
         raise ValueError(f"part: expected one of {PARTS}, got {part!r}")
+    if part == "strip":
+        rows, summary = plate_strip.tip_shear_series(
+            plate_strip.QUICK_MESHES["shear"] if quick else STRIP_MESHES, element="3433")
+        return [{"part": part, **row} for row in rows + [summary]]
     meshes = QUICK_MESHES if quick else cylinder_shells.MESHES
     solve = cylinder_shells.solve_roof if part == "roof" else cylinder_shells.solve_pinched
     rows = []
