@@ -5,7 +5,7 @@ disk (:data:`ancf_fem.kernels.CACHE_DIR`), so the first process after an
 install or a change of :mod:`ancf_fem.kernels` pays the compilation, and
 every later one only loads the cache. :func:`warm_up` makes that first call
 on tiny bodies of every family (3D and planar beams, a solid, planar and 3D
-cables), through every kernel: force, tangent, energy, discrete gradient,
+cables, a thin plate), through every kernel: force, tangent, energy, discrete gradient,
 damping, the patterns, and the compiled time loop. Every kernel has one signature whatever the element,
 law or dimension, so one call each compiles all. Run it once after
 installing, or before timing anything.
@@ -15,13 +15,14 @@ import json
 import time
 
 import numpy as np
-from skfem import ElementHex1, ElementVector, MeshHex, MeshLine1
+from skfem import ElementHex1, ElementVector, MeshHex, MeshLine1, MeshQuad
 
 from .elements import cable_coordinates
 from .model.bodies.beam import Beam
 from .model.bodies.cable import Cable
 from .model.loads.damping import KelvinVoigt
-from .model.geometry import straight_beam, straight_planar_beam
+from .model.bodies.thin_plate import ThinPlate, thin_plate_coordinates
+from .model.geometry import flat_coordinates, straight_beam, straight_planar_beam
 from .model.material import Material
 from .model.bodies.planar_beam import PlanarBeam
 from .model.sections.rectangle import RectangularSection
@@ -67,8 +68,20 @@ def warm_up():
             damping = KelvinVoigt(body, 1e-3)
             damping.force(e, e - body.e0)
             damping.forces(e, e - body.e0)
+    _thin_plate()
     _compiled_loop()
     return time.perf_counter() - start
+
+
+def _thin_plate():
+    """Force, tangent and energy of a one-element thin plate (it has no temperature, no discrete
+    gradient and no damping)."""
+    mesh = MeshQuad()
+    plate = ThinPlate(mesh, thin_plate_coordinates(flat_coordinates(mesh)), 0.01,
+                      Material(E=1e9, nu=0.3, rho=1e3))
+    e = plate.e0 * 1.001
+    plate.internal_force_and_tangent(e)
+    plate.strain_energy(e)
 
 
 def _compiled_loop():

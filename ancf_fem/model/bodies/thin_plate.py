@@ -11,9 +11,9 @@ The mesh's parameters need not be arc lengths: the forms measure the
 strains in an orthonormal frame of the reference tangent plane, and the
 mass per parameter area is rho h |R_x1 x R_x2|.
 
-Force and tangent come from :class:`~ancf_fem.model.assembly.thin_plate.ThinPlateAssembler`
-(numpy, through the surface jet; no compiled kernel yet), which reproduces
-the stock assembly of the forms (:meth:`ThinPlate.assemble_forms`). The energy is not a quadratic
+Force, tangent and energy come from :class:`~ancf_fem.model.assembly.thin_plate.ThinPlateAssembler`
+(the compiled kernels of :mod:`ancf_fem.kernels.thin_plate`), which
+reproduces the stock assembly of the forms (:meth:`ThinPlate.assemble_forms`). The energy is not a quadratic
 function of a quadratic strain (the unit normal), so the plate has no exact
 discrete gradient: the energy-conserving scheme refuses it.
 """
