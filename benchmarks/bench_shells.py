@@ -6,6 +6,9 @@ Parts (``--part``, default all):
   n x n meshes, the free edge's midside deflection against MacNeal and Harder's 0.3024;
 * ``pinched``: the pinched cylinder, octant model, the radial deflection under the load
   against 1.8248e-5;
+* ``hemisphere``: the pinched hemisphere with an 18-degree hole
+  (:mod:`ancf_fem.studies.hemisphere_shell`), quadrant model, the radial deflection under a
+  load against MacNeal and Harder's 0.094;
 * ``strip``: the Sze strip under end shear (:mod:`ancf_fem.studies.plate_strip`, problem 3.1)
   with the 3433 (the 3443's rows are ``bench_plates.py``'s), n x 1 meshes to 64, against the
   elastica;
@@ -16,15 +19,15 @@ element (the limit, its order, its distance to the reference).
 Prints one JSON object per row (each with ``part``); ``--quick`` runs the meshes up to 8 x 8,
 without the extrapolated limits (coarse meshes are not in the asymptotic range).
 
-    python benchmarks/bench_shells.py [--quick] [--part roof|pinched|strip ...]
+    python benchmarks/bench_shells.py [--quick] [--part roof|pinched|hemisphere|strip ...]
 """
 
 import argparse
 import json
 
-from ancf_fem.studies import cylinder_shells, plate_strip
+from ancf_fem.studies import cylinder_shells, hemisphere_shell, plate_strip
 
-PARTS = ("roof", "pinched", "strip")
+PARTS = ("roof", "pinched", "hemisphere", "strip")
 QUICK_MESHES = (2, 4, 8)
 STRIP_MESHES = (4, 8, 16, 32, 64)
 
@@ -38,7 +41,8 @@ def run(part, quick=False):
             plate_strip.QUICK_MESHES["shear"] if quick else STRIP_MESHES, element="3433")
         return [{"part": part, **row} for row in rows + [summary]]
     meshes = QUICK_MESHES if quick else cylinder_shells.MESHES
-    solve = cylinder_shells.solve_roof if part == "roof" else cylinder_shells.solve_pinched
+    solve = {"roof": cylinder_shells.solve_roof, "pinched": cylinder_shells.solve_pinched,
+             "hemisphere": hemisphere_shell.solve_hemisphere}[part]
     rows = []
     for element in cylinder_shells.ELEMENTS:
         series, summary = cylinder_shells.series(solve, meshes, element, extrapolate=not quick)
