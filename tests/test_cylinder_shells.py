@@ -73,4 +73,4 @@ def test_the_benchmark_script_prints_the_rows_and_a_summary_per_element(capsys):
     summaries = [row for row in rows if "summary" in row]
     assert all(row["limit"] is None and row["no_limit"] == "not asked" for row in summaries)
     with pytest.raises(ValueError, match="part: expected one of"):
-        bench_shells.run("hemisphere")
+        bench_shells.run("buckling")
