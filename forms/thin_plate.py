@@ -272,24 +272,25 @@ def _covariant_stiffness(reference_jet, E, nu):
     return np.swapaxes(M, -1, -2) @ plane_stress_voigt(E, nu) @ M
 
 
-def energy_gradient(jet, reference_jet, h, E, nu):
-    """dW/dy (..., 15) = h deps^T A eps + (h^3 / 12) dkappa^T A kappa, y the jet."""
+def _resultants(jet, reference_jet, h, E, nu):
+    """(kinematics, A, deps, dkappa, h A eps, (h^3 / 12) A kappa) at the points."""
     kin = _Kinematics(jet, reference_jet)
     A = _covariant_stiffness(reference_jet, E, nu)
     deps, dkappa = kin.first()
-    n_eps = h * np.einsum('...ij,...j->...i', A, kin.eps)
-    n_kappa = h**3 / 12 * np.einsum('...ij,...j->...i', A, kin.kappa)
+    return (kin, A, deps, dkappa, h * np.einsum('...ij,...j->...i', A, kin.eps),
+            h**3 / 12 * np.einsum('...ij,...j->...i', A, kin.kappa))
+
+
+def energy_gradient(jet, reference_jet, h, E, nu):
+    """dW/dy (..., 15) = h deps^T A eps + (h^3 / 12) dkappa^T A kappa, y the jet."""
+    _, _, deps, dkappa, n_eps, n_kappa = _resultants(jet, reference_jet, h, E, nu)
     return (np.einsum('...ij,...i->...j', deps, n_eps)
             + np.einsum('...ij,...i->...j', dkappa, n_kappa))
 
 
 def energy_hessian(jet, reference_jet, h, E, nu):
     """d2W/dy2 (..., 15, 15), exact (module docstring); symmetric."""
-    kin = _Kinematics(jet, reference_jet)
-    A = _covariant_stiffness(reference_jet, E, nu)
-    deps, dkappa = kin.first()
-    n_eps = h * np.einsum('...ij,...j->...i', A, kin.eps)
-    n_kappa = h**3 / 12 * np.einsum('...ij,...j->...i', A, kin.kappa)
+    kin, A, deps, dkappa, n_eps, n_kappa = _resultants(jet, reference_jet, h, E, nu)
     return (h * np.swapaxes(deps, -1, -2) @ A @ deps
             + h**3 / 12 * np.swapaxes(dkappa, -1, -2) @ A @ dkappa + kin.second(n_eps, n_kappa))
 
