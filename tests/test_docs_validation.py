@@ -1,7 +1,9 @@
-"""The validation page's plate tables (docs/_ext/validation_tables.py) and the recorded CSVs they
-read (docs/validation/plate_strip.csv, plate_frequencies.csv and plates_provenance.json).
+"""The validation page's plate and shell tables (docs/_ext/validation_tables.py) and the recorded
+CSVs they read (docs/validation/plate_strip.csv, plate_frequencies.csv and plates_provenance.json;
+shells.csv and shells_provenance.json).
 
-The CSVs are a full-mode run of the report's two plate sections (``report_plates``): these tests
+The CSVs are a full-mode run of the report's two plate sections (``report_plates``) and one of
+its shell section (``report_shells``): these tests
 check that they hold every series the sections run, that the recorded numbers converge as the
 module docstrings say, and that the page's tables show every row.
 """
@@ -13,7 +15,8 @@ from pathlib import Path
 
 import pytest
 
-from ancf_fem.studies import plate_frequencies, plate_strip, report_plates
+from ancf_fem.studies import (cylinder_shells, plate_frequencies, plate_strip, report_plates,
+                              report_shells)
 
 sys.path.insert(0, str(Path(__file__).parents[1] / "docs" / "_ext"))
 import validation_tables  # noqa: E402
@@ -101,3 +104,38 @@ def test_the_page_shows_every_row_and_the_run_that_recorded_them():
         assert text.count("   * - ") == len(validation_tables.rows(name)) + 1  # and the header
         assert validation_tables.PLATES_PROVENANCE in text or record["command"] in text
     assert "Square plate frequencies" in titles
+
+
+def test_the_shell_table_shows_every_row_and_its_run():
+    """The shell table has a line per CSV row and names its own run, whose record has the
+    report's provenance keys, the command and the date."""
+    record = json.loads((validation_tables.DATA / validation_tables.SHELLS_PROVENANCE).read_text())
+    assert {"command", "date", "commit", "versions", "workers", "blas_threads"} <= set(record)
+    assert "report_shells" in record["command"]
+    assert validation_tables.shells in [build for _, _, build in validation_tables.SECTIONS]
+    text = validation_tables.shells()
+    assert text.count("   * - ") == len(validation_tables.rows("shells.csv")) + 1  # and the header
+    assert record["command"] in text
+
+
+def test_the_shell_csv_holds_every_full_series():
+    """Every scene with both elements on the meshes of the full series; against the element's own
+    Richardson limit every series falls on every mesh (recorded to 5.8e-5 for the 3433's
+    hemisphere, 2.4e-2 for the 3443's pinched cylinder at 32 x 32), and the limit is within
+    1.2 % of the reference (recorded -0.6 % to +1.1 %: roof -0.60 and -0.47 %, pinched cylinder
+    +0.75 and +1.1 %, hemisphere -0.52 and -0.05 %, the 3433 and the 3443), as is the finest
+    mesh (at most 1.4 %, the 3443's pinched cylinder)."""
+    rows = validation_tables.rows("shells.csv")
+    assert set(report_shells.SHELL_ROWS_COLUMNS) <= set(rows[0])
+    series = _series(rows)
+    assert list(series) == [f"{scene}, {element}" for scene, _ in report_shells.SCENES
+                            for element in cylinder_shells.ELEMENTS]
+    for model, own in series.items():
+        assert [row["mesh"] for row in own] == [f"{n} x {n}" for n in report_shells.FULL_MESHES]
+        to_limit = [abs(error) for error in _values(own, "error_to_limit")]
+        assert all(map(math.isfinite, to_limit + _values(own, "error")))
+        assert all(b < a for a, b in zip(to_limit, to_limit[1:])), (model, to_limit)
+        finest = own[-1]
+        limit = float(finest["deflection"]) / (1 + float(finest["error_to_limit"]))
+        assert abs(limit / float(finest["reference"]) - 1) < 0.012, model
+        assert abs(float(finest["error"])) < 0.015, model

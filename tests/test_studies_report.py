@@ -348,3 +348,27 @@ def test_the_square_plate_hook_rows(quick):
     section = path.read_text().split(". Square plate frequencies\n", 1)[1]
     assert "| " + " | ".join(report_plates.FREQUENCY_ROWS_COLUMNS) + " |" in section
     assert "| Square plate frequencies | a/h = 10, ecm |" in printed
+
+
+def test_the_shell_hook_rows(quick):
+    """Every scene with both elements on 2, 4 and 8: no limit in quick mode; on 8 x 8 the 3433
+    is the closer to the reference in every scene (measured roof -4.1e-3, pinched cylinder
+    -5.2e-2, hemisphere -5.4e-2; the 3443 -1.7e-2, -0.35, -0.54), whose errors fall."""
+    from ancf_fem.studies import cylinder_shells, report_shells
+    out, path, printed, _ = quick
+    rows = _hook_csv(out, "shells")
+    assert set(report_shells.SHELL_ROWS_COLUMNS) <= set(rows[0])
+    models = grouped(rows, lambda row: row["model"])
+    assert list(models) == [f"{scene}, {element}" for scene, _ in report_shells.SCENES
+                            for element in cylinder_shells.ELEMENTS]
+    for own in models.values():
+        assert [row["mesh"] for row in own] == [f"{n} x {n}" for n in report_shells.QUICK_MESHES]
+        assert all(row["error_to_limit"] == "" and float(row["seconds"]) > 0 for row in own)
+    for scene, _ in report_shells.SCENES:
+        thin, thick = models[f"{scene}, 3433"], models[f"{scene}, 3443"]
+        assert _falls(thick)
+        assert abs(float(thin[-1]["error"])) < min(0.06, abs(float(thick[-1]["error"])))
+    assert {float(row["reference"]) for row in rows} == {0.3024, 1.8248e-5, 0.094}
+    section = path.read_text().split(". Shells (roof, pinched cylinder, hemisphere)\n", 1)[1]
+    assert "| " + " | ".join(report_shells.SHELL_ROWS_COLUMNS) + " |" in section
+    assert "| Shells (roof, pinched cylinder, hemisphere) | Scordelis-Lo roof, 3433 |" in printed

@@ -1,8 +1,8 @@
 """The report's hooks: the sections other studies provide (the contract: ancf_fem.studies.report).
 
 A :class:`Hook` names a module and its function; :data:`HOOKS` are the
-modal comparison, the pendulum and spin-up, the peers, and the plate strip
-and the square plate's frequencies.
+modal comparison, the pendulum and spin-up, the peers, the plate strip
+and the square plate's frequencies, and the shells.
 """
 
 from __future__ import annotations
@@ -137,6 +137,14 @@ HOOKS = (
          "plate the element converges to (Mindlin's closed form with kappa^2 = 1), "
          "`error_kirchhoff` and `error_mindlin` (kappa^2 = pi^2 / 12) against the plate "
          "theories, `error_m_n` the other mode families against their limits."),
+    Hook("Shells (roof, pinched cylinder, hemisphere)", "ancf_fem.studies.report_shells",
+         "shell_rows", "shells",
+         "The linear deflections of the Scordelis-Lo roof, the pinched cylinder and the pinched "
+         "hemisphere with an 18-degree hole (quarter, octant and quadrant models) of thin plate "
+         "3433 and plate 3443 elements on n x n meshes: `error` is the deflection / reference - "
+         "1 against MacNeal and Harder's 0.3024, the thin-shell 1.8248e-5 and MacNeal and "
+         "Harder's rounded 0.094, `error_to_limit` (full mode) against the element's own "
+         "Richardson limit of its three finest meshes."),
 )
 
 

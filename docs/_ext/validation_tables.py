@@ -4,7 +4,8 @@
 run and its ``provenance.json`` (commit, versions, machine, threads, workers), with the
 command and the date added (the plate tables' CSVs, ``plate_strip.csv`` and
 ``plate_frequencies.csv``, are from a run of those two sections alone, whose record is
-``plates_provenance.json``). At every build this
+``plates_provenance.json``; the shell table's ``shells.csv`` likewise, with
+``shells_provenance.json``). At every build this
 extension reads them and writes ``docs/_generated/validation_tables.rst`` (not committed),
 which ``validation.rst`` includes: the numbers on the page are the run's, never typed.
 """
@@ -105,6 +106,16 @@ def plate_frequencies():
          "seconds"], body)
 
 
+def shells():
+    """The shells' deflections by scene, element and mesh, from a run of their own (below)."""
+    body = [[r["model"], r["mesh"], r["n_dofs"], number(r["deflection"], 5), number(r["error"]),
+             number(r["order"]), number(r["error_to_limit"]), number(r["order_to_limit"]),
+             number(r["seconds"], 2)] for r in rows("shells.csv")]
+    return provenance(SHELLS_PROVENANCE) + "\n" + table(
+        ["scene, element", "mesh", "coordinates", "deflection", "error vs reference", "order",
+         "error vs limit", "order", "seconds"], body)
+
+
 def modal():
     body = [[r["model"], r["mesh"], r["n_dofs"], number(r["f1_over_euler_bernoulli"], 5),
              number(r["error"]), r["reference"]] for r in rows("modal.csv")]
@@ -142,11 +153,22 @@ SECTIONS = (
      "converges to (Mindlin's closed form with kappa^2 = 1, bending stiffness D, or D* for "
      "``svk``), to Kirchhoff and to Mindlin with kappa^2 = pi^2 / 12; the next three mode "
      "families against their limits.", plate_frequencies),
+    ("Shells: Scordelis-Lo roof, pinched cylinder, pinched hemisphere",
+     "The linear deflection of the Scordelis-Lo roof's free-edge midpoint (quarter model), of "
+     "the pinched cylinder under its load (octant) and of the pinched hemisphere with an "
+     "18-degree hole under its load (quadrant) of thin plate 3433 and plate 3443 elements on "
+     "n x n meshes (``ancf_fem.studies.cylinder_shells``, "
+     "``ancf_fem.studies.hemisphere_shell``): deflection / reference - 1 against MacNeal and "
+     "Harder's 0.3024, the thin-shell 1.8248e-5 and MacNeal and Harder's rounded 0.094, and "
+     "against the element's own Richardson limit of its three finest meshes, blank where "
+     "those three do not converge as C h^p.", shells),
 )
 
 
 #: The plate tables come from a run of their sections only, recorded beside the main run.
 PLATES_PROVENANCE = "plates_provenance.json"
+#: The shell table comes from a run of its section only, recorded beside the main run.
+SHELLS_PROVENANCE = "shells_provenance.json"
 
 
 def provenance(name="provenance.json"):
