@@ -1,5 +1,8 @@
 """Shared fixtures: small straight and curved beams."""
 
+import os
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -94,3 +97,13 @@ def central_differences(function, x, h=1e-6):
         step[j] = h
         columns.append((function(x + step) - function(x - step)) / (2 * h))
     return np.array(columns).T
+
+
+def run_without_jit(script, timeout):
+    """Run the Python ``script`` in a subprocess with NUMBA_DISABLE_JIT=1 (the kernels as plain
+    Python over numpy arrays); fail with its stderr unless it exits with 0. Returns its stdout."""
+    environment = {**os.environ, "NUMBA_DISABLE_JIT": "1"}
+    result = subprocess.run([sys.executable, "-c", script], env=environment, capture_output=True,
+                            text=True, timeout=timeout)
+    assert result.returncode == 0, result.stderr
+    return result.stdout

@@ -4,9 +4,6 @@ Reference: scikit-fem's stock assembly of the forms of ancf_fem.forms.cable (``C
 and the Kelvin-Voigt forms ``axial_damping_force`` / ``bending_damping_force`` on the two rules).
 """
 
-import os
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -19,7 +16,7 @@ from ancf_fem.forms.cable import axial_damping_force, bending_damping_force
 from ancf_fem.kernels import cable as kernels
 from ancf_fem.model.bodies.cable import Cable
 
-from conftest import central_differences, rotation
+from conftest import central_differences, rotation, run_without_jit
 from test_cable_elements import MEASURES, arc_cable, rigidly_moved, straight_cable
 
 MATERIAL = Material(E=2.07e11, nu=0.3, rho=7850.0, thermal_expansion=1.2e-5)
@@ -219,8 +216,4 @@ def test_kernels_run_as_plain_python():
         "        f_d = body.assembler.damping_forces(e, e - body.e0, ALPHA)[0]\n"
         "        assert relative(f_d, damping_forms(body, e, e - body.e0)) < 1e-12\n"
         "print('ok')\n").format(tests=str(Path(__file__).parent))
-    environment = {**os.environ, "NUMBA_DISABLE_JIT": "1"}
-    result = subprocess.run([sys.executable, "-c", script], env=environment, capture_output=True,
-                            text=True, timeout=120)
-    assert result.returncode == 0, result.stderr
-    assert result.stdout.strip() == "ok"
+    assert run_without_jit(script, timeout=120).strip() == "ok"

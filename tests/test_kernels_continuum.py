@@ -44,9 +44,6 @@ damping force, K_d and C 6e-15, 1.5e-14 and 4.6e-15.
 import functools
 import itertools
 import json
-import os
-import subprocess
-import sys
 import warnings
 from pathlib import Path
 from typing import NamedTuple
@@ -60,7 +57,7 @@ from ancf_fem.errors import PoissonLockingWarning
 from ancf_fem.model.assembly.reference import elastic_form_energy
 from ancf_fem.model.loads.damping import KelvinVoigt, assemble_damping_forms
 
-from conftest import ELEMENTS, curved, deformed, rotation, straight
+from conftest import ELEMENTS, curved, deformed, rotation, run_without_jit, straight
 import test_element_2232 as planar
 
 #: steel that expands when heated (the same material with thermal "off" and "on")
@@ -397,10 +394,7 @@ def test_plain_python_kernels_match_compiled(tmp_path):
     IEEE semantics without fastmath), so they can differ at most in the last bits of a few sums
     (measured: bitwise equal)."""
     code = PLAIN_PYTHON.format(tests=str(Path(__file__).parent), out=str(tmp_path))
-    env = {**os.environ, "NUMBA_DISABLE_JIT": "1"}
-    done = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
-                          timeout=600)
-    assert done.returncode == 0, done.stderr
+    run_without_jit(code, timeout=600)
     assert json.loads((tmp_path / "kernel.json").read_text()) == {"kernel": "function"}
     for name, (body, e) in plain_python_bodies().items():
         f, K = body.internal_force_and_tangent(e)

@@ -7,9 +7,6 @@ plate, and the forms' numpy point functions (energy_density, energy_gradient, en
 random jets.
 """
 
-import os
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -25,7 +22,7 @@ from ancf_fem.model.geometry import flat_coordinates
 from ancf_fem.model.material import Material
 from ancf_fem.model.surfaces import cylinder
 
-from conftest import rotation
+from conftest import rotation, run_without_jit
 from test_forms_thin_plate import random_reference, random_state
 
 MATERIAL = Material(E=1.0e7, nu=0.3, rho=2.0)
@@ -174,8 +171,4 @@ def test_kernels_run_as_plain_python():
         "U, U_forms = body.strain_energy(e), body.form_assembler.strain_energy(e)\n"
         "assert abs(U - U_forms) < 1e-12 * U_forms\n"
         "print('ok')\n").format(tests=str(Path(__file__).parent))
-    environment = {**os.environ, "NUMBA_DISABLE_JIT": "1"}
-    result = subprocess.run([sys.executable, "-c", script], env=environment, capture_output=True,
-                            text=True, timeout=300)
-    assert result.returncode == 0, result.stderr
-    assert result.stdout.strip() == "ok"
+    assert run_without_jit(script, timeout=300).strip() == "ok"
