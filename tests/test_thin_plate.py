@@ -46,17 +46,19 @@ def test_the_jet_assembler_reproduces_the_forms(curved):
 
 @pytest.mark.parametrize("curved", [False, True], ids=["flat", "cylinder"])
 def test_rigid_motions_are_stress_free_and_the_only_zero_modes(curved):
-    """e0 moved rigidly (every nodal vector rotated, positions also translated) has no strain;
-    the tangent at e0 has exactly six zero eigenvalues (below 1e-10 of the largest; round-off
-    is 1e-16 of it, the smallest elastic one 1e-5 here) and none negative."""
+    """e0 moved rigidly (every nodal vector rotated, positions also translated) has no strain:
+    force and energy are round-off on the scale E h (measured |f| 1.5e-16 E h, U 1.3e-31 E h
+    per unit area; bounds 1e-14 and 1e-28); the tangent at e0 has exactly six zero eigenvalues
+    (below 1e-10 of the largest; round-off is 1e-16 of it, the smallest elastic one 1e-5 here)
+    and none negative."""
     plate = thin_plate(curved)
     R = rotation(0.7, (1.0, -2.0, 0.5))
     vectors = plate.e0.reshape(-1, 3, 3) @ R.T
     vectors[:, 0] += (0.3, -1.2, 2.0)
     e = vectors.ravel()
-    scale = np.abs(plate.internal_force(plate.e0 + 1e-3)).max() + 1.0
-    assert np.abs(plate.internal_force(e)).max() <= 1e-10 * scale
-    assert plate.strain_energy(e) <= 1e-20
+    scale = MATERIAL.E * plate.thickness
+    assert np.abs(plate.internal_force(e)).max() <= 1e-14 * scale
+    assert abs(plate.strain_energy(e)) <= 1e-28 * scale
     eigenvalues = np.linalg.eigvalsh(plate.internal_force_and_tangent(plate.e0)[1].toarray())
     assert np.sum(np.abs(eigenvalues) < 1e-10 * eigenvalues.max()) == 6
     assert eigenvalues.min() > -1e-12 * eigenvalues.max()
