@@ -9,7 +9,9 @@ from .cable_ancf_3223 import ElementCableANCF3223
 from .hermite_cubic import ElementLineHermiteCubic, cable_coordinates, cable_quadrature
 from .plate_ancf_3433 import ElementPlateANCF3433
 from .plate_ancf_3443 import ElementPlateANCF3443
+from .shell_ancf_3423 import ElementShellANCF3423
 
 __all__ = ["ElementBeamANCF2232", "ElementBeamANCF3243", "ElementBeamANCF3333", "ElementCableANCF2222", "ElementCableANCF3223",
            "ElementLineHermiteCubic", "cable_coordinates", "cable_quadrature",
-           "ElementPlateANCF3433", "ElementPlateANCF3443", "ElementBrickANCF3843"]
+           "ElementPlateANCF3433", "ElementPlateANCF3443", "ElementShellANCF3423",
+           "ElementBrickANCF3843"]

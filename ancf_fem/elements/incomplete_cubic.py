@@ -31,7 +31,7 @@ whose curvatures need them); both come from the same products.
 
 import numpy as np
 
-from .ancf_element import ElementANCF
+from .ancf_element import ElementCornerANCF
 from .hermite_cubic import hermite_cubic
 
 
@@ -109,7 +109,7 @@ def _incomplete_cubic(xi, corner, direction, second):
     return parts
 
 
-class ElementIncompleteCubic(ElementANCF):
+class ElementIncompleteCubic(ElementCornerANCF):
     """Base of the fully parameterized plate 3443 (k = 2) and brick 3843 (k = 3).
 
     Nodes at the corners of the unit k-cube, each with the nodal vectors
@@ -130,34 +130,8 @@ class ElementIncompleteCubic(ElementANCF):
     #: Names of the nodal vectors, in DOF order.
     nodal_vectors = ("r", "r_x1", "r_x2", "r_x3")
 
-    def shape_function(self, i, X, sizes):
-        """Value of s_{i+1} and its derivatives with respect to the three local coordinates.
-
-        ``X`` local points (3, n_points) or (3, n_elements, n_points); points
-        of k rows (scikit-fem's reference points) have zero physical
-        coordinates. ``sizes`` (n_elements, k) the element extents in
-        parameter space, or (n_elements, 3) of which the first k are read
-        (the kernels' padded extents). Returns the value (n_elements,
-        n_points) and the derivatives (3, n_elements, n_points).
-        """
-        if not 0 <= i < self.n_shape_functions:
-            raise IndexError(f"i: expected a shape function index in [0, "
-                             f"{self.n_shape_functions}) of the {self.name}, got {i}")
+    def _node_function(self, corner, kind, X, sizes):
         k = self.dim
-        X = np.asarray(X, dtype=float)
-        if X.shape[0] == k < 3:
-            X = np.concatenate([X, np.zeros((3 - k,) + X.shape[1:])])
-        sizes = np.asarray(sizes, dtype=float)
-        if sizes.ndim != 2 or sizes.shape[1] not in (k, 3):
-            raise ValueError(f"sizes: expected the element extents of shape (n_elements, "
-                             f"{k}{'' if k == 3 else ' or 3'}) of the {self.name}, got shape "
-                             f"{sizes.shape}")
-        if X.shape[0] != 3 or X.ndim not in (2, 3):
-            raise ValueError(f"X: expected local points of shape (3, n_points) or (3, "
-                             f"n_elements, n_points) of the {self.name}, got shape {X.shape}")
-        X = np.broadcast_to(X if X.ndim == 3 else X[:, None], (3, len(sizes), X.shape[-1]))
-        node, kind = divmod(i, 4)
-        corner = self.nodes[node]
         dvalue = np.zeros(X.shape)
         if kind > k:
             linear, dvalue[:k] = multilinear(X[:k], corner)
