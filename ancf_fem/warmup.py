@@ -5,7 +5,7 @@ disk (:data:`ancf_fem.kernels.CACHE_DIR`), so the first process after an
 install or a change of :mod:`ancf_fem.kernels` pays the compilation, and
 every later one only loads the cache. :func:`warm_up` makes that first call
 on tiny bodies of every family (3D and planar beams, a solid, planar and 3D
-cables, a thin plate), through every kernel: force, tangent, energy, discrete gradient,
+cables, a thin plate, a shell), through every kernel: force, tangent, energy, discrete gradient,
 damping, the patterns, and the compiled time loop. Every kernel has one signature whatever the element,
 law or dimension, so one call each compiles all. Run it once after
 installing, or before timing anything.
@@ -21,6 +21,7 @@ from .elements import cable_coordinates
 from .model.bodies.beam import Beam
 from .model.bodies.cable import Cable
 from .model.loads.damping import KelvinVoigt
+from .model.bodies.shell import Shell, shell_coordinates
 from .model.bodies.thin_plate import ThinPlate, thin_plate_coordinates
 from .model.geometry import flat_coordinates, straight_beam, straight_planar_beam
 from .model.material import Material
@@ -69,6 +70,7 @@ def warm_up():
             damping.force(e, e - body.e0)
             damping.forces(e, e - body.e0)
     _thin_plate()
+    _shell()
     _compiled_loop()
     return time.perf_counter() - start
 
@@ -82,6 +84,19 @@ def _thin_plate():
     e = plate.e0 * 1.001
     plate.internal_force_and_tangent(e)
     plate.strain_energy(e)
+
+
+def _shell():
+    """Force, tangent, energy and discrete gradient of a one-element shell (no temperature, no
+    damping)."""
+    mesh = MeshQuad()
+    shell = Shell(mesh, shell_coordinates(flat_coordinates(mesh)), 0.01,
+                  Material(E=1e9, nu=0.3, rho=1e3))
+    e = shell.e0 * 1.001
+    shell.internal_force(e)
+    shell.internal_force_and_tangent(e)
+    shell.strain_energy(e)
+    shell.discrete_gradient_force_and_tangent(shell.e0, e)
 
 
 def _compiled_loop():

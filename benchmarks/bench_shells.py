@@ -1,4 +1,4 @@
-"""Shell benchmarks of the thin plate 3433 and the plate 3443 over mesh series.
+"""Shell benchmarks of the thin plate 3433, the plate 3443 and the shell 3423 over mesh series.
 
 Parts (``--part``, default all):
 

@@ -30,7 +30,7 @@ def test_the_supports_fix_what_the_docstring_says():
             dofs = shells.support_dofs(body, scene["supports"])
             assert {body.dof_label(dof) for dof in dofs} == expected
             assert body.n_dofs - system.reduce().n_coordinates == len(expected)
-    with pytest.raises(ValueError, match=r"element: expected one of \('3433', '3443'\)"):
+    with pytest.raises(ValueError, match=r"element: expected one of \('3433', '3443', '3423'\)"):
         shells.panel(shells.ROOF, 2, "3843")
 
 
@@ -59,6 +59,21 @@ def test_the_pinched_cylinder_converges_towards_the_thin_shell_value():
     assert -0.83 < thick[0]["error"] < -0.80 and -0.36 < thick[1]["error"] < -0.33
 
 
+def test_the_shell_3423_does_not_lock_and_its_plain_strains_do():
+    """Measured deflection / reference - 1 of the 3423 with its assumed strains: roof -0.0568,
+    -0.0274 on 4 x 4, 8 x 8 (then -0.0114, -0.0064 on 16, 32), pinched cylinder -0.253, -0.0714
+    on 8, 16 (then -0.0116 on 32); with the plain continuum strains roof -0.877 and pinched
+    -0.931 on 8 x 8 (-0.462 and -0.680 still on 32 x 32: transverse shear and
+    curvature-thickness locking). Bounds: the measured values with margins of about 5 % of
+    each."""
+    roof, _ = shells.series(shells.solve_roof, (4, 8), "3423")
+    assert -0.060 < roof[0]["error"] < -0.054 and -0.029 < roof[1]["error"] < -0.026
+    pinched, _ = shells.series(shells.solve_pinched, (8, 16), "3423")
+    assert -0.27 < pinched[0]["error"] < -0.24 and -0.075 < pinched[1]["error"] < -0.068
+    assert shells.solve_roof(8, "3423", strains="plain")["error"] < -0.83
+    assert shells.solve_pinched(8, "3423", strains="plain")["error"] < -0.88
+
+
 def test_the_benchmark_script_prints_the_rows_and_a_summary_per_element(capsys):
     """The quick pinched series (2, 4, 8 elements) is not yet asymptotic (an extrapolation fits
     an order of 0.1 through the 3433's, measured): its summary says it did not extrapolate."""
@@ -69,7 +84,7 @@ def test_the_benchmark_script_prints_the_rows_and_a_summary_per_element(capsys):
     import bench_shells
     bench_shells.main(["--quick", "--part", "pinched"])
     rows = [json.loads(line) for line in capsys.readouterr().out.splitlines()]
-    assert [row.get("summary") for row in rows] == ([None] * 3 + ["limit"]) * 2
+    assert [row.get("summary") for row in rows] == ([None] * 3 + ["limit"]) * len(shells.ELEMENTS)
     summaries = [row for row in rows if "summary" in row]
     assert all(row["limit"] is None and row["no_limit"] == "not asked" for row in summaries)
     with pytest.raises(ValueError, match="part: expected one of"):

@@ -28,7 +28,7 @@ def test_the_supports_fix_what_the_docstring_says():
         fixed = set(support_dofs(body, hemisphere.SUPPORTS)) | {body.node_size * int(pin[0]) + 2}
         assert {body.dof_label(dof) for dof in fixed} == expected
         assert body.n_dofs - system.reduce().n_coordinates == len(expected)
-    with pytest.raises(ValueError, match=r"element: expected one of \('3433', '3443'\)"):
+    with pytest.raises(ValueError, match=r"element: expected one of \('3433', '3443', '3423'\)"):
         hemisphere.quadrant(2, "3843")
     with pytest.raises(ValueError, match="pin: expected a mesh node"):
         hemisphere.quadrant(2, "3433", pin=(1.0, 1.0))
@@ -37,16 +37,20 @@ def test_the_supports_fix_what_the_docstring_says():
 def test_the_radial_deflections_on_small_meshes():
     """Measured radial deflection under the outward load (series on 4, 8, 16, 32 elements):
     3433 0.031310, 0.088903 (then 0.093350, 0.093502, Richardson limit 0.093508), 3443 0.0040193,
-    0.043298 (then 0.086325, 0.092803: locked on coarse meshes). Bounds: the measured values to
+    0.043298 (then 0.086325, 0.092803: locked on coarse meshes), 3423 0.097162, 0.093631 (then
+    0.093084, 0.093324; with plain strains 0.00025 on 8 x 8: locked). Bounds: the measured values to
     0.1 % (they repeat to 1e-6, the linear solve's nonlinear remainder; 0.1 % still catches
     any change of the element or its quadrature that matters at the benchmark's precision)."""
-    measured = {"3433": (0.031310, 0.088903), "3443": (0.0040193, 0.043298)}
+    measured = {"3433": (0.031310, 0.088903), "3443": (0.0040193, 0.043298),
+                "3423": (0.097162, 0.093631)}
     for element, values in measured.items():
         rows, summary = series(hemisphere.solve_hemisphere, (4, 8), element)
         assert summary["limit"] is None  # two meshes: no extrapolation
         for row, value in zip(rows, values):
             assert row["deflection"] == pytest.approx(value, rel=1e-3), row
             assert row["error"] == pytest.approx(value / 0.094 - 1, rel=1e-3)
+    locked = hemisphere.solve_hemisphere(8, "3423", strains="plain")["deflection"]
+    assert 0 < locked < 1e-3
 
 
 def test_the_two_load_points_deflect_equally_and_oppositely_and_the_pin_does_nothing():

@@ -1,9 +1,10 @@
-"""Dynamics and joints of the plate 3443 and the brick 3843 (issue 21, deliverable 8).
+"""Dynamics and joints of the plate 3443 and the brick 3843 (issue 21, deliverable 8), and the
+integrators on the shell 3423 (issue 22, item 4).
 
 Three claims, each against a number that a wrong implementation would miss by orders of
 magnitude:
 
-1. Every integrator runs both elements and meets its order: a cantilever of two elements set
+1. Every integrator runs the three elements and meets its order: a cantilever of two elements set
    moving along its first mode, against an explicit DOP853 reference. The tip error falls by
    2^p when the step halves, p = 2 for generalized-alpha, HHT, the trapezoidal Newmark rule
    and the energy-conserving scheme, p = 1 for Newmark with gamma > 1/2; the energy error
@@ -36,8 +37,9 @@ import scipy.sparse as sp
 from scipy.sparse.linalg import spsolve
 from skfem import MeshHex, MeshLine1, MeshQuad
 
-from ancf_fem import (Beam, Brick, Material, Plate, RectangularSection, RigidBody, System,
-                      flat_coordinates, nodal_coordinates, rigid_motion_velocities, straight_beam)
+from ancf_fem import (Beam, Brick, Material, Plate, RectangularSection, RigidBody, Shell, System,
+                      flat_coordinates, nodal_coordinates, rigid_motion_velocities,
+                      shell_coordinates, straight_beam)
 from ancf_fem.solvers import EnergyConserving, Scheme, integrate, integrate_explicit, modal_analysis
 
 SOFT = Material(E=1e7, nu=0.3, rho=1000.0)
@@ -64,16 +66,18 @@ def energy_bound(result):
 def cantilever(kind):
     """(reduced system, body, tip point, span, step) of a two-element cantilever clamped at x1 = 0.
 
-    The plate 1 x 0.4 x 0.1 (omega_1 = 11.8 rad/s) and the brick 1 x 0.3 x 0.2 (23.7 rad/s);
-    the span is a fifth (plate) and a quarter (brick) of the first period. The brick uses 4
+    The plate and the shell 1 x 0.4 x 0.1 (omega_1 = 11.8 and 10.5 rad/s) and the brick
+    1 x 0.3 x 0.2 (23.7 rad/s); the span is a fifth (plate, shell) and a quarter (brick) of the
+    first period. The brick uses 4
     Gauss points per direction (degree 7: exact for the linearized stiffness, degree 4 per
     direction; its tip displacement differs from that of the default 7 points by 4e-7
     relative, measured, at a third of the cost).
     """
-    if kind == "plate":
+    if kind in ("plate", "shell"):
         mesh = MeshQuad.init_tensor(np.linspace(0.0, 1.0, 3), np.linspace(0.0, 0.4, 2))
-        body, tip = Plate(mesh, flat_coordinates(mesh), 0.1, SOFT), (1.0, 0.4)
-        span, h = 0.1, 0.01
+        body = (Plate(mesh, flat_coordinates(mesh), 0.1, SOFT) if kind == "plate" else
+                Shell(mesh, shell_coordinates(flat_coordinates(mesh)), 0.1, SOFT))
+        tip, span, h = (1.0, 0.4), 0.1, 0.01
     else:
         mesh = MeshHex.init_tensor(np.linspace(0.0, 1.0, 3), np.linspace(0.0, 0.3, 2),
                                    np.linspace(0.0, 0.2, 2))
@@ -108,14 +112,16 @@ SCHEMES = {
 }
 
 
-@pytest.mark.parametrize("kind", ["plate", "brick"])
+@pytest.mark.parametrize("kind", ["plate", "brick", "shell"])
 def test_every_integrator_meets_its_order_and_its_energy_behaviour(kind):
     """Tip errors against DOP853 at rtol 1e-8 (its energy error 3e-11 (plate) and 2e-12
     (brick) relative, its tip error far below the implicit ones of 1e-6 m and more) and the
     energy errors, at h and h/2. Measured orders of the tip error: plate 1.88-1.97 (second
-    order), 1.05 (gamma 0.6); brick 1.96-2.00, 1.02; of the energy error 1.89-2.01 and 0.99.
-    The tolerance 0.15 on the order covers the measured spread and is far from the other
-    order. The energy-conserving runs change H by 1.5e-14 to 4e-14 relative (bound 1e-7)."""
+    order), 1.05 (gamma 0.6); brick 1.96-2.00, 1.02; shell 1.90-1.97, 1.06; of the energy
+    error 1.89-2.01 and 0.99 (shell 1.93-2.01, 0.99). The tolerance 0.15 on the order covers
+    the measured spread and is far from the other order. The energy-conserving runs change H
+    by 1.5e-14 to 4e-14 relative (bound 1e-7; the shell's discrete gradient is exact too, its
+    strain being quadratic: 2.6e-14)."""
     reduced, body, tip, span, h = cantilever(kind)
     q0 = reduced.q0
     v0 = first_mode_velocity(reduced, body, tip, 0.3)

@@ -49,6 +49,7 @@ import numpy as np
 from skfem import MeshQuad
 
 from ..model.bodies.plate_brick import Plate
+from ..model.bodies.shell import Shell, shell_coordinates
 from ..model.bodies.thin_plate import ThinPlate, thin_plate_coordinates
 from ..model.material import Material
 from ..model.surfaces import cylinder
@@ -59,7 +60,7 @@ from .harness import Reference, observed_orders
 from .plate_strip import edge_nodes
 
 #: The elements of the series.
-ELEMENTS = ("3433", "3443")
+ELEMENTS = ("3433", "3443", "3423")
 LOAD_SCALE = 1e-4
 MESHES = (2, 4, 8, 16, 32)
 
@@ -80,22 +81,34 @@ PINCHED = {"radius": 300.0, "length": 600.0, "angle": np.pi / 2, "thickness": 3.
 PINCH = 1.0
 
 
-def panel(scene, n_elements, element="3433"):
-    """(system, body): the panel of ``scene`` (:data:`ROOF`, :data:`PINCHED`) on n x n elements."""
+def panel(scene, n_elements, element="3433", **options):
+    """(system, body): the panel of ``scene`` (:data:`ROOF`, :data:`PINCHED`) on n x n elements
+    (``options`` those of the element's body: :func:`surface_body`)."""
     n = positive_int("n_elements", n_elements)
-    if element not in ELEMENTS:
-        raise ValueError(f"element: expected one of {ELEMENTS}, got {element!r}")
     R = scene["radius"]
     mesh = MeshQuad.init_tensor(np.linspace(0.0, scene["length"] / 2, n + 1),
                                 np.linspace(0.0, R * scene["angle"], n + 1))
-    e0 = cylinder(mesh, R)
-    h, material = scene["thickness"], scene["material"]
-    body = (ThinPlate(mesh, thin_plate_coordinates(e0), h, material) if element == "3433"
-            else Plate(mesh, e0, h, material))
+    body = surface_body(element, mesh, cylinder(mesh, R), scene["thickness"], scene["material"],
+                        **options)
     system = System()
     system.add(body)
     system.fix(body, support_dofs(body, scene["supports"]))
     return system, body
+
+
+def surface_body(element, mesh, e0, thickness, material, **options):
+    """The body of ``element`` on ``mesh``: "3433" a ThinPlate, "3443" a Plate, "3423" a Shell.
+
+    ``e0`` the 3443's coordinates of the surface (:mod:`ancf_fem.model.surfaces`), taken down
+    to the element's nodal vectors; ``options`` the body's (the Shell's ``strains``).
+    """
+    if element not in ELEMENTS:
+        raise ValueError(f"element: expected one of {ELEMENTS}, got {element!r}")
+    if element == "3433":
+        return ThinPlate(mesh, thin_plate_coordinates(e0), thickness, material, **options)
+    if element == "3423":
+        return Shell(mesh, shell_coordinates(e0), thickness, material, **options)
+    return Plate(mesh, e0, thickness, material, **options)
 
 
 def support_dofs(body, supports):
@@ -115,10 +128,10 @@ def support_dofs(body, supports):
     return np.unique(np.concatenate(fixed))
 
 
-def _deflection(scene, n_elements, element, load, point):
+def _deflection(scene, n_elements, element, options, load, point):
     """The linear deflection along +z of the panel's ``point`` under ``load(body)``: a row."""
     start = time.perf_counter()
-    system, body = panel(scene, n_elements, element)
+    system, body = panel(scene, n_elements, element, **options)
     system.add_load(LOAD_SCALE * load(body), body)
     result = solve_static(system)
     deflection = (result.body(body).position(point)[2]
@@ -129,24 +142,25 @@ def _deflection(scene, n_elements, element, load, point):
             "seconds": time.perf_counter() - start}
 
 
-def solve_roof(n_elements, element="3433"):
+def solve_roof(n_elements, element="3433", **options):
     """The roof's free-edge midpoint deflection (+z, the roof's down): a dict with ``element``,
-    ``mesh``, ``n_dofs``, ``deflection``, ``error`` (deflection / 0.3024 - 1), ``seconds``."""
+    ``mesh``, ``n_dofs``, ``deflection``, ``error`` (deflection / 0.3024 - 1), ``seconds``
+    (``options`` the body's: :func:`surface_body`)."""
     h = ROOF["thickness"]
-    return _deflection(ROOF, n_elements, element,
+    return _deflection(ROOF, n_elements, element, options,
                        lambda body: body.volume_load((0.0, 0.0, ROOF_WEIGHT / h)),
                        (ROOF["length"] / 2, ROOF["radius"] * ROOF["angle"]))
 
 
-def solve_pinched(n_elements, element="3433"):
+def solve_pinched(n_elements, element="3433", **options):
     """The pinched cylinder's radial deflection under the load (+z, towards the axis): a dict as
     :func:`solve_roof`'s, the error against 1.8248e-5."""
     point = (PINCHED["length"] / 2, 0.0)
-    return _deflection(PINCHED, n_elements, element,
+    return _deflection(PINCHED, n_elements, element, options,
                        lambda body: body.point_force(point, (0.0, 0.0, PINCH / 4)), point)
 
 
-def series(solve, meshes=MESHES, element="3433", extrapolate=True):
+def series(solve, meshes=MESHES, element="3433", extrapolate=True, **options):
     """Rows of ``solve`` (:func:`solve_roof`, :func:`solve_pinched`) over ``meshes`` and a summary.
 
     Each row gets the observed ``order`` of |error| and, with three meshes
@@ -159,9 +173,10 @@ def series(solve, meshes=MESHES, element="3433", extrapolate=True):
     ``no_limit`` the reason (not asked, fewer than three meshes, or the
     three finest not converging as C h^p: the extrapolation's message; a
     fit through coarse, pre-asymptotic meshes can also succeed with a
-    meaningless order, so quick runs do not ask). Returns (rows, summary).
+    meaningless order, so quick runs do not ask). ``options`` go to the body
+    (:func:`surface_body`). Returns (rows, summary).
     """
-    rows = [solve(n, element) for n in meshes]
+    rows = [solve(n, element, **options) for n in meshes]
     h = 1.0 / np.array(meshes, dtype=float)
     for row, order in zip(rows, observed_orders([abs(row["error"]) for row in rows], h)):
         row["order"] = float(order)

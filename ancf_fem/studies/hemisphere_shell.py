@@ -59,14 +59,12 @@ import time
 import numpy as np
 from skfem import MeshQuad
 
-from ..model.bodies.plate_brick import Plate
-from ..model.bodies.thin_plate import ThinPlate, thin_plate_coordinates
 from ..model.material import Material
 from ..model.surfaces import sphere
 from ..model.system.system import System
 from ..solvers.static import solve_static
 from ..validation import positive_int
-from .cylinder_shells import ELEMENTS, LOAD_SCALE, support_dofs
+from .cylinder_shells import LOAD_SCALE, support_dofs, surface_body
 
 RADIUS = 10.0
 THICKNESS = 0.04
@@ -89,16 +87,13 @@ OUTWARD_POINT, OUTWARD = (0.0, 0.0), np.array([1.0, 0.0, 0.0])
 INWARD_POINT, INWARD_RADIAL = (RADIUS * np.pi / 2, 0.0), np.array([0.0, 1.0, 0.0])
 
 
-def quadrant(n_elements, element="3433", pin=PIN):
-    """(system, body): the quadrant on n x n elements, its symmetry planes and the z pin at ``pin``."""
+def quadrant(n_elements, element="3433", pin=PIN, **options):
+    """(system, body): the quadrant on n x n elements, its symmetry planes and the z pin at ``pin``
+    (``options`` the body's: :func:`~ancf_fem.studies.cylinder_shells.surface_body`)."""
     n = positive_int("n_elements", n_elements)
-    if element not in ELEMENTS:
-        raise ValueError(f"element: expected one of {ELEMENTS}, got {element!r}")
     mesh = MeshQuad.init_tensor(np.linspace(0.0, RADIUS * np.pi / 2, n + 1),
                                 np.linspace(0.0, RADIUS * (np.pi / 2 - HOLE), n + 1))
-    e0 = sphere(mesh, RADIUS)
-    body = (ThinPlate(mesh, thin_plate_coordinates(e0), THICKNESS, MATERIAL)
-            if element == "3433" else Plate(mesh, e0, THICKNESS, MATERIAL))
+    body = surface_body(element, mesh, sphere(mesh, RADIUS), THICKNESS, MATERIAL, **options)
     p = body.mesh.p
     at = np.flatnonzero(np.hypot(p[0] - pin[0], p[1] - pin[1]) <= 1e-9 * RADIUS)
     if at.size != 1:
@@ -109,10 +104,10 @@ def quadrant(n_elements, element="3433", pin=PIN):
     return system, body
 
 
-def _solve(n_elements, element, pin):
+def _solve(n_elements, element, pin, options):
     """(body, (outward, inward)): the body and the outward radial displacements (linear) at the
     outward and the inward load point."""
-    system, body = quadrant(n_elements, element, pin)
+    system, body = quadrant(n_elements, element, pin, **options)
     system.add_load(LOAD_SCALE * (body.point_force(OUTWARD_POINT, FORCE * OUTWARD)
                                   - body.point_force(INWARD_POINT, FORCE * INWARD_RADIAL)), body)
     result = solve_static(system).body(body)
@@ -122,18 +117,18 @@ def _solve(n_elements, element, pin):
                                              (INWARD_POINT, INWARD_RADIAL)))
 
 
-def radial_deflections(n_elements, element="3433", pin=PIN):
+def radial_deflections(n_elements, element="3433", pin=PIN, **options):
     """(outward, inward): the outward radial displacements (linear) at the outward load point
     (+x at (0, 0)) and at the inward one (-y at (R pi / 2, 0)); by symmetry inward = -outward."""
-    return _solve(n_elements, element, pin)[1]
+    return _solve(n_elements, element, pin, options)[1]
 
 
-def solve_hemisphere(n_elements, element="3433"):
+def solve_hemisphere(n_elements, element="3433", **options):
     """The radial deflection under the outward load: a dict with ``element``, ``mesh``,
     ``n_dofs``, ``deflection``, ``reference``, ``error`` (deflection / 0.094 - 1), ``seconds``
     (as :func:`~ancf_fem.studies.cylinder_shells.solve_roof`'s; for ``series``)."""
     start = time.perf_counter()
-    body, (deflection, _) = _solve(n_elements, element, PIN)
+    body, (deflection, _) = _solve(n_elements, element, PIN, options)
     return {"element": element, "mesh": [int(n_elements)] * 2, "n_dofs": int(body.n_dofs),
             "deflection": deflection, "reference": REFERENCE,
             "error": deflection / REFERENCE - 1, "seconds": time.perf_counter() - start}

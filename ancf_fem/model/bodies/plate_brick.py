@@ -95,9 +95,13 @@ class IncompleteCubicBody(FullyParameterizedBody):
                                          positive_int("n_thickness", n_thickness))
         self._check_reference_geometry(positive("geometry_tolerance", geometry_tolerance))
         self.temperature_change = 0.0
-        self.assembler = ContinuumAssembler(
+        self.assembler = self._assembler()
+
+    def _assembler(self):
+        """The compiled continuum kernels of :attr:`rules`."""
+        return ContinuumAssembler(
             self.dofs.element_dofs, self.dofs.N, self.mapping.nodal, self.mapping.lengths,
-            [(law, rule, element) for law, rule in self.rules])
+            [(law, rule, self.scalar_element) for law, rule in self.rules])
 
     def _elastic_terms(self, n_points, n_thickness):
         """[(plain St. Venant-Kirchhoff, the full rule)]."""
@@ -227,10 +231,11 @@ class IncompleteCubicBody(FullyParameterizedBody):
         planes[j] = value
         facets = select_facets(self.mesh, *planes, names=("x1", "x2", "x3"))
         nodes = np.unique(self.mesh.facets[:, facets])
-        vectors = [0] + [1 + d for d in range(3) if d != j]  # r and the in-face gradients
+        vectors = [k for k, name in enumerate(self.nodal_vectors) if name != f"r_x{j + 1}"]
         dofs = (self.node_size * nodes[:, None, None] + self.dim * np.array(vectors)[:, None]
-                + np.arange(self.dim)).ravel()
-        return Face(facets, np.sort(dofs), nodes, self._e0.reshape(-1, 4, 3)[nodes, 0].T.copy())
+                + np.arange(self.dim)).ravel()  # r and the in-face gradients
+        positions = self._e0.reshape(-1, len(self.nodal_vectors), 3)[nodes, 0].T.copy()
+        return Face(facets, np.sort(dofs), nodes, positions)
 
     def locate(self, point):
         """Element index and local coordinates (k,) in [0, 1] of the parameter point ``point`` (k,):

@@ -1,0 +1,149 @@
+"""The shell 3423 as a body (ancf_fem.model.bodies.shell): the compiled kernel against the numpy
+definition, rigid motions and zero-energy modes, the simply supported plate without shear locking
+(and the plain strains' locking), the face, and the errors."""
+
+import numpy as np
+import pytest
+from skfem import MeshQuad
+
+from ancf_fem import Material, Shell, System, flat_coordinates, shell_coordinates
+from ancf_fem.model.surfaces import cylinder
+from ancf_fem.solvers.modal import modal_analysis
+from ancf_fem.studies.plate_frequencies import PLATE_MATERIAL, mindlin_reference
+from ancf_fem.studies.plate_strip import edge_nodes
+
+MATERIAL = Material(E=1.0e7, nu=0.3, rho=2.0)
+
+
+def shell(curved=False, n=(2, 1), **options):
+    mesh = MeshQuad.init_tensor(np.linspace(0.0, 1.0, n[0] + 1), np.linspace(0.0, 0.6, n[1] + 1))
+    e0 = cylinder(mesh, 0.8) if curved else flat_coordinates(mesh)
+    return Shell(mesh, shell_coordinates(e0), 0.05, MATERIAL, **options)
+
+
+def rotation(angle, axis):
+    axis = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
+    K = np.cross(np.eye(3), axis)
+    return np.eye(3) + np.sin(angle) * K + (1 - np.cos(angle)) * K @ K
+
+
+@pytest.mark.parametrize("elasticity", ["ecm", "svk"])
+@pytest.mark.parametrize("curved", [False, True], ids=["flat", "cylinder"])
+def test_the_kernel_reproduces_the_definition(curved, elasticity):
+    """Energy, force and tangent of the compiled kernel against forms.assumed_strain on a random
+    state of 5e-2 perturbations: the same sums in another order, so round-off (1e-12)."""
+    body = shell(curved, elasticity=elasticity)
+    e = body.e0 + 5e-2 * np.random.default_rng(2).standard_normal(body.n_dofs)
+    f, K = body.internal_force_and_tangent(e)
+    energy, f_ref, K_ref = body.assembler.reference_forces(e)
+    assert np.abs(f - f_ref).max() <= 1e-12 * np.abs(f_ref).max()
+    assert abs(K - K_ref).max() <= 1e-12 * abs(K_ref).max()
+    assert np.array_equal(body.internal_force(e), f)
+    assert body.strain_energy(e) == pytest.approx(energy, rel=1e-12)
+    np.testing.assert_array_equal(body.assemble_forms(e)[0], f_ref)
+
+
+@pytest.mark.parametrize("strains", ["assumed", "plain"])
+@pytest.mark.parametrize("curved", [False, True], ids=["flat", "cylinder"])
+def test_rigid_motions_are_stress_free_and_the_only_zero_modes(curved, strains):
+    """e0 moved rigidly has no strain: force and energy are round-off on the scale E h (bounds
+    1e-13 and 1e-26, the measured 1e-16 and 1e-30 with margins for the sums); the tangent at e0
+    has exactly six zero eigenvalues (below 1e-10 of the largest; round-off is 1e-16 of it) and
+    none negative: the 2 x 2 rule of the assumed strains opens no zero-energy mode."""
+    body = shell(curved, n=(2, 2), strains=strains)
+    R = rotation(0.7, (1.0, -2.0, 0.5))
+    vectors = body.e0.reshape(-1, 2, 3) @ R.T
+    vectors[:, 0] += (0.3, -1.2, 2.0)
+    e = vectors.ravel()
+    scale = MATERIAL.E * body.thickness
+    assert np.abs(body.internal_force(e)).max() <= 1e-13 * scale
+    assert abs(body.strain_energy(e)) <= 1e-26 * scale
+    eigenvalues = np.linalg.eigvalsh(body.internal_force_and_tangent(body.e0)[1].toarray())
+    assert np.sum(np.abs(eigenvalues) < 1e-10 * eigenvalues.max()) == 6
+    assert eigenvalues.min() > -1e-12 * eigenvalues.max()
+
+
+def simply_supported_frequency(n, slenderness, **options):
+    """The lowest frequency of the simply supported unit square (hard support: on x1 = const the
+    y, z of r and the y of r_x3, on x2 = const the x, z of r and the x of r_x3)."""
+    mesh = MeshQuad.init_tensor(*(np.linspace(0.0, 1.0, n + 1),) * 2)
+    body = Shell(mesh, shell_coordinates(flat_coordinates(mesh)), 1.0 / slenderness,
+                 PLATE_MATERIAL, **options)
+    fixed = []
+    for axis, held in ((0, ((0, (1, 2)), (1, (1,)))), (1, ((0, (0, 2)), (1, (0,))))):
+        for value in (0.0, 1.0):
+            for node in edge_nodes(body, axis, value):
+                fixed += [body.node_size * int(node) + 3 * vector + np.array(components)
+                          for vector, components in held]
+    system = System()
+    system.add(body)
+    system.fix(body, np.unique(np.concatenate(fixed)))
+    reduced = system.reduce()
+    return modal_analysis(reduced, reduced.q0, 1).angular_frequencies[0]
+
+
+def test_no_shear_locking_of_the_simply_supported_plate():
+    """omega_11 against Mindlin on 4 and 8 elements per side. Measured relative errors at a/h =
+    100: 7.21e-2, 1.71e-2 (order 2.08; 3.99e-3 at 16, order 2.10: the bilinear element
+    converges from above at O(l^2)); at a/h = 1000 the same to 5e-4 (7.25e-2, 1.74e-2): the
+    assumed shear strains carry no l / h. The plain strains lock: 52 times too stiff at a/h =
+    1000 on 8 x 8 (4.4 at a/h = 100). Bounds: the measured values with 10 % margins."""
+    errors = {}
+    for slenderness in (100.0, 1000.0):
+        mindlin = mindlin_reference(1, 1, 1.0, 1.0 / slenderness, PLATE_MATERIAL)
+        errors[slenderness] = [simply_supported_frequency(n, slenderness) / mindlin - 1
+                               for n in (4, 8)]
+    thin, thinner = np.array(errors[100.0]), np.array(errors[1000.0])
+    assert 0 < thin[1] < 0.019 and 0 < thin[0] < 0.08
+    assert 1.9 < np.log2(thin[0] / thin[1]) < 2.3
+    assert np.all(np.abs(thinner - thin) < 5e-4)
+    plain = simply_supported_frequency(8, 1000.0, strains="plain")
+    assert plain / mindlin_reference(1, 1, 1.0, 1e-3, PLATE_MATERIAL) > 40
+
+
+def test_the_discrete_gradient_is_exact():
+    """U(e) - U(e_n) = f(e_n, e) . (e - e_n) to round-off (1e-12 of U), and at e_n = e the force."""
+    body = shell(True)
+    rng = np.random.default_rng(5)
+    previous = body.e0 + 1e-2 * rng.standard_normal(body.n_dofs)
+    e = previous + 1e-2 * rng.standard_normal(body.n_dofs)
+    f, _ = body.discrete_gradient_force_and_tangent(previous, e)
+    jump = body.strain_energy(e) - body.strain_energy(previous)
+    assert abs(jump - f @ (e - previous)) <= 1e-12 * body.strain_energy(e)
+    np.testing.assert_allclose(body.discrete_gradient_force_and_tangent(e, e)[0],
+                               body.internal_force(e), rtol=0,
+                               atol=1e-13 * np.abs(body.internal_force(e)).max())
+
+
+def test_the_face_holds_r_and_the_director():
+    """An edge x1 = 0 through the thickness: r and r_x3 of its nodes (both lie in the face)."""
+    body = shell(n=(2, 2))
+    face = body.face(x1=0.0)
+    nodes = edge_nodes(body, 0, 0.0)
+    assert np.array_equal(np.sort(face.nodes), np.sort(nodes))
+    assert np.array_equal(face.dofs, np.sort((6 * nodes[:, None] + np.arange(6)).ravel()))
+    np.testing.assert_array_equal(face.positions, body.e0.reshape(-1, 2, 3)[face.nodes, 0].T)
+
+
+def test_errors_name_the_argument():
+    mesh = MeshQuad()
+    e0 = shell_coordinates(flat_coordinates(mesh))
+    with pytest.raises(ValueError, match="thickness: expected"):
+        Shell(mesh, e0, 0.0, MATERIAL)
+    with pytest.raises(ValueError, match="elasticity: expected one of"):
+        Shell(mesh, e0, 0.01, MATERIAL, elasticity="linear")
+    with pytest.raises(ValueError, match="strains: expected one of"):
+        Shell(mesh, e0, 0.01, MATERIAL, strains="mitc")
+    long = e0.reshape(-1, 2, 3).copy()
+    long[2, 1] *= 1.01
+    with pytest.raises(ValueError, match="expected a unit director r_x3 at every node, got "
+                                         r"\|r_x3\| = 1.01 at node 2"):
+        Shell(mesh, long.ravel(), 0.01, MATERIAL)
+    with pytest.raises(ValueError, match=r"e0: expected a vector of shape \(24,\)"):
+        Shell(mesh, e0[:-1], 0.01, MATERIAL)
+    with pytest.raises(ValueError, match="e0: expected the 3443 coordinates, 12 per node"):
+        shell_coordinates(np.zeros(13))
+    with pytest.raises(ValueError, match="director_tolerance: expected"):
+        Shell(mesh, e0, 0.01, MATERIAL, director_tolerance=-1.0)
+    with pytest.raises(ValueError, match=r"e: expected a vector of shape \(24,\)"):
+        Shell(mesh, e0, 0.01, MATERIAL).assembler.internal_force(e0[:-1])
