@@ -10,8 +10,8 @@ Parts (``--part``, default all):
   (:mod:`ancf_fem.studies.hemisphere_shell`), quadrant model, the radial deflection under a
   load against MacNeal and Harder's 0.094;
 * ``strip``: the Sze strip under end shear (:mod:`ancf_fem.studies.plate_strip`, problem 3.1)
-  with the 3433 (the 3443's rows are ``bench_plates.py``'s), n x 1 meshes to 64, against the
-  elastica;
+  with the 3433 and the 3423 (the 3443's rows are ``bench_plates.py``'s), n x 1 meshes to 64,
+  against the elastica;
 
 each against the reference and the element's own Richardson limit, with a summary line per
 element (the limit, its order, its distance to the reference).
@@ -26,25 +26,30 @@ import argparse
 import json
 
 from ancf_fem.studies import cylinder_shells, hemisphere_shell, plate_strip
+from ancf_fem.studies.surface_bodies import ELEMENTS
 
 PARTS = ("roof", "pinched", "hemisphere", "strip")
 QUICK_MESHES = (2, 4, 8)
 STRIP_MESHES = (4, 8, 16, 32, 64)
+#: The strip's elements here (the 3443's rows are ``bench_plates.py``'s).
+STRIP_ELEMENTS = ("3433", "3423")
 
 
 def run(part, quick=False):
     """The JSON rows (dicts) of one part."""
     if part not in PARTS:
         raise ValueError(f"part: expected one of {PARTS}, got {part!r}")
+    rows = []
     if part == "strip":
-        rows, summary = plate_strip.tip_shear_series(
-            plate_strip.QUICK_MESHES["shear"] if quick else STRIP_MESHES, element="3433")
-        return [{"part": part, **row} for row in rows + [summary]]
+        for element in STRIP_ELEMENTS:
+            series, summary = plate_strip.tip_shear_series(
+                plate_strip.QUICK_MESHES["shear"] if quick else STRIP_MESHES, element=element)
+            rows += [{"part": part, **row} for row in series + [summary]]
+        return rows
     meshes = QUICK_MESHES if quick else cylinder_shells.MESHES
     solve = {"roof": cylinder_shells.solve_roof, "pinched": cylinder_shells.solve_pinched,
              "hemisphere": hemisphere_shell.solve_hemisphere}[part]
-    rows = []
-    for element in cylinder_shells.ELEMENTS:
+    for element in ELEMENTS:
         series, summary = cylinder_shells.series(solve, meshes, element, extrapolate=not quick)
         rows += [{"part": part, **row} for row in series + [summary]]
     return rows

@@ -38,14 +38,26 @@ v = (i, j) in the Voigt order 11, 22, 33, 23, 13, 12 and dN_i(s) (n,) the
 local derivatives of the n functions at s. The strain in the orthonormal
 frame Q of the reference (:func:`~ancf_fem.kernels.geometry.frame`, 3 the
 normal of the element) is E = M^T eps M, M = DF^-1 Q, in Voigt form E = A
-eps with engineering shears (:func:`strain_transformation`). A linear law
-D (Voigt) stores W = E.D E / 2 per reference volume; the energy sum_q dx_q
-W(E_q) (dx the reference volume of point q) is a quartic polynomial of the
-coordinates, and since E is quadratic the discrete gradient of Simo and
-Tarnow, Z. angew. Math. Phys. 43 (1992) 757-792, is exact
-(:func:`discrete_gradient`). With :func:`pointwise_tying` (every component
-at its own point) the strain is the plain continuum strain of
+eps with engineering shears (:func:`strain_transformation`). With :func:`pointwise_tying`
+(every component at its own point) it is the plain continuum strain of
 :mod:`ancf_fem.forms.elasticity` (tested).
+
+A bilinear element also locks in in-plane bending (its in-plane shear
+strain cannot vanish when its edges bend). Enhanced assumed strains relieve
+it: E + G alpha, with the four membrane modes of :func:`membrane_enhancement`
+and parameters alpha of the element that make the energy stationary,
+
+    U(x) = min over alpha of sum_q dx_q (E_q + G_q alpha).D_q (E_q + G_q alpha) / 2,
+    alpha = -H^-1 sum_q dx_q G_q^T D_q E_q,   H = sum_q dx_q G_q^T D_q G_q,
+
+linear laws D_q (Voigt) at the points and dx_q their reference volumes.
+With D and G independent of the state, alpha is linear in the strains, so U
+is a quadratic form of the strains of the element's points (condensed once,
+not iterated), the force is sum_q dx B^T D (E + G alpha) and the tangent
+gets -C^T H^-1 C, C = sum_q dx G^T D B. Without enhancement (m = 0) U is
+sum_q dx E.D E / 2. In both cases U is a quadratic form of strains that are
+quadratic in the coordinates, so the discrete gradient of Simo and Tarnow,
+Z. angew. Math. Phys. 43 (1992) 757-792, is exact (:func:`discrete_gradient`).
 """
 
 from dataclasses import dataclass
@@ -142,18 +154,69 @@ def strain_transformation(M):
 
 @dataclass
 class QuadraticStrainTerm:
-    """One linear law on one rule of a strain quadratic in the nodal vectors (module docstring).
+    """Linear laws on the points of a strain quadratic in the nodal vectors (module docstring).
 
-    ``D`` (6, 6) the law (Voigt, engineering shears), ``P`` (q, 6, n, n) the
-    covariant tables (:func:`covariant_tables`), ``A`` (t, q, 6, 6) the
-    transformations to the elements' frames (:func:`strain_transformation`),
-    ``dx`` (t, q) the reference volumes of the points.
+    ``D`` (q, 6, 6) the law at each point (Voigt, engineering shears: the
+    points of several rules, each with its law, make one term), ``P`` (q, 6,
+    n, n) the covariant tables (:func:`covariant_tables`), ``A`` (t, q, 6, 6)
+    the transformations to the elements' frames (:func:`strain_transformation`),
+    ``dx`` (t, q) the reference volumes of the points, ``G`` (t, q, 6, m) the
+    enhanced strains of m parameters per element (:func:`membrane_enhancement`;
+    m = 0: none), condensed element by element (:func:`condensation_inverse`).
     """
 
     D: np.ndarray
     P: np.ndarray
     A: np.ndarray
     dx: np.ndarray
+    G: np.ndarray
+
+
+def merged(terms):
+    """One :class:`QuadraticStrainTerm` of the points of ``terms`` (same elements and functions).
+
+    The enhanced strains of the result are the first term's continued by
+    zeros on the other points unless each term brings its own; condensation
+    then acts on all points together (the energy of the element is one).
+    """
+    m = max(term.G.shape[-1] for term in terms)
+    G = [np.concatenate([term.G, np.zeros(term.G.shape[:3] + (m - term.G.shape[-1],))], -1)
+         for term in terms]
+    return QuadraticStrainTerm(np.concatenate([term.D for term in terms]),
+                               np.concatenate([term.P for term in terms]),
+                               np.concatenate([term.A for term in terms], axis=1),
+                               np.concatenate([term.dx for term in terms], axis=1),
+                               np.concatenate(G, axis=1))
+
+
+def membrane_enhancement(X, DF, DF_centre, Q_centre):
+    """G (t, q, 6, 4): the four enhanced membrane strains at the points X (3, q) of each element.
+
+    The enhanced covariant strains in the centred coordinates s = 2 xi1 - 1,
+    r = 2 xi2 - 1 are eps_11 = s alpha_1, eps_22 = r alpha_2, 2 eps_12 = s
+    alpha_3 + r alpha_4 (the incompatible in-plane modes of Wilson, Taylor et
+    al. as enhanced strains: Simo and Rifai, Int. J. Numer. Methods Eng. 29
+    (1990) 1595-1638; Andelfinger and Ramm, Int. J. Numer. Methods Eng. 36
+    (1993) 1311-1337), mapped to the element's frame with the centre's
+    transformation and scaled by det DF_centre / det DF, so that their
+    integral over the element vanishes (the patch test: a constant strain
+    state has alpha = 0). ``DF`` (t, q, 3, 3) at the points, ``DF_centre``,
+    ``Q_centre`` (t, 3, 3) at the element's centre (xi = 1/2, x3 = 0).
+    """
+    X = _points(X)
+    s, r = 2.0 * X[0] - 1.0, 2.0 * X[1] - 1.0
+    modes = np.zeros((X.shape[1], 6, 4))  # covariant Voigt (11, 22, 33, 23, 13, 12), tensor shear
+    modes[:, 0, 0], modes[:, 1, 1] = s, r
+    modes[:, 5, 2], modes[:, 5, 3] = 0.5 * s, 0.5 * r
+    A_centre = strain_transformation(np.linalg.solve(DF_centre, Q_centre))  # (t, 6, 6)
+    ratio = np.linalg.det(DF_centre)[:, None] / np.linalg.det(DF)  # (t, q)
+    return np.einsum("tq,twv,qvm->tqwm", ratio, A_centre, modes)
+
+
+def condensation_inverse(term):
+    """H^-1 (t, m, m), H = sum_q dx G^T D G: the enhanced strains' stiffness per element."""
+    H = np.einsum("tq,tqvm,qvw,tqwk->tmk", term.dx, term.G, term.D, term.G)
+    return np.linalg.inv(H) if H.shape[-1] else H
 
 
 def reference_strain(term, x0):
@@ -170,20 +233,33 @@ def _strain(term, x, x0):
 
 
 def strain(term, x, x0):
-    """E (t, q, 6): the strain in the elements' frames at the nodal vectors x (t, n, 3)."""
+    """E (t, q, 6): the compatible strain in the elements' frames at the nodal vectors x (t, n, 3)."""
     return _strain(term, x, x0)[0]
 
 
+def _stress(term, E):
+    """(S (t, q, 6), r (t, m), alpha (t, m)): S = D (E + G alpha) at the condensed alpha =
+    -H^-1 r, r = sum_q dx G^T D E."""
+    DE = np.einsum("qvw,tqw->tqv", term.D, E)
+    r = np.einsum("tq,tqvm,tqv->tm", term.dx, term.G, DE)
+    alpha = -np.einsum("tmk,tk->tm", condensation_inverse(term), r)
+    S = DE + np.einsum("qvw,tqwm,tm->tqv", term.D, term.G, alpha)
+    return S, r, alpha
+
+
 def strain_energy(term, x, x0):
-    """sum_t sum_q dx E.D E / 2 of the nodal vectors x (t, n, 3) against x0 (t, n, 3)."""
+    """The condensed energy: sum_t min over alpha of sum_q dx (E + G alpha).D (E + G alpha) / 2,
+    = sum dx E.D E / 2 + r.alpha / 2 at alpha = -H^-1 r."""
     E = strain(term, x, x0)
-    return float(0.5 * np.einsum("tq,tqv,vw,tqw->", term.dx, E, term.D, E))
+    _, r, alpha = _stress(term, E)
+    return float(0.5 * np.einsum("tq,tqv,qvw,tqw->", term.dx, E, term.D, E)
+                 + 0.5 * np.sum(r * alpha))
 
 
 def element_forces(term, x, x0):
     """f (t, n, 3): the gradient of :func:`strain_energy` with respect to each element's x."""
     E, B = _strain(term, x, x0)
-    return np.einsum("tq,tqv,tqvka->tka", term.dx, E @ term.D, B)
+    return np.einsum("tq,tqv,tqvka->tka", term.dx, _stress(term, E)[0], B)
 
 
 def _geometric(term, S, dx):
@@ -193,44 +269,51 @@ def _geometric(term, S, dx):
     return np.einsum("tkl,ab->tkalb", H, np.eye(3)).reshape(H.shape[0], 3 * H.shape[1], -1)
 
 
+def _material(term, B_left, B_right):
+    """sum_q dx B_l^T D B_r - C_l^T H^-1 C_r (t, 3n, 3n), C = sum_q dx G^T D B (the condensation)."""
+    t, q = term.dx.shape
+    B_left, B_right = B_left.reshape(t, q, 6, -1), B_right.reshape(t, q, 6, -1)
+    plain = np.einsum("tq,tqvi,qvw,tqwj->tij", term.dx, B_left, term.D, B_right)
+    C_left, C_right = (np.einsum("tq,tqvm,qvw,tqwj->tmj", term.dx, term.G, term.D, B)
+                       for B in (B_left, B_right))
+    return plain - np.einsum("tmi,tmk,tkj->tij", C_left, condensation_inverse(term), C_right)
+
+
 def element_tangents(term, x, x0):
     """K (t, 3n, 3n), local order 3 k + a: the Hessian of :func:`strain_energy` per element."""
     E, B = _strain(term, x, x0)
-    t, q = term.dx.shape
-    B = B.reshape(t, q, 6, -1)
-    material = np.einsum("tq,tqvi,vw,tqwj->tij", term.dx, B, term.D, B)
-    return material + _geometric(term, E @ term.D, term.dx)
+    return _material(term, B, B) + _geometric(term, _stress(term, E)[0], term.dx)
 
 
 def discrete_gradient(term, x_previous, x, x0):
-    """(f (t, n, 3), K = df/dx (t, 3n, 3n)): the discrete gradient of the energy.
+    """(f (t, n, 3), K = df/dx (t, 3n, 3n)): the discrete gradient of the condensed energy.
 
-    f = sum_q dx B(x_m)^T D (E(x_n) + E(x)) / 2, x_m = (x_n + x) / 2; E
-    quadratic makes E(x) - E(x_n) = B(x_m) (x - x_n) exactly, so U(x) -
-    U(x_n) = f . (x - x_n). K is not symmetric.
+    f = sum_q dx B(x_m)^T S_a, x_m = (x_n + x) / 2, S_a the condensed stress
+    of the mean strain (E(x_n) + E(x)) / 2; the condensed energy is a
+    quadratic form of the strains of the element's points, which are
+    quadratic in x, so E(x) - E(x_n) = B(x_m) (x - x_n) makes U(x) - U(x_n) =
+    f . (x - x_n) exact. K is not symmetric.
     """
-    E_previous = strain(term, x_previous, x0)
     E, B = _strain(term, x, x0)
     _, B_mid = _strain(term, 0.5 * (x_previous + x), x0)
-    S = 0.5 * (E_previous + E) @ term.D
+    S = _stress(term, 0.5 * (strain(term, x_previous, x0) + E))[0]
     f = np.einsum("tq,tqv,tqvka->tka", term.dx, S, B_mid)
-    t, q = term.dx.shape
-    material = 0.5 * np.einsum("tq,tqvi,vw,tqwj->tij", term.dx, B_mid.reshape(t, q, 6, -1),
-                               term.D, B.reshape(t, q, 6, -1))
-    return f, material + _geometric(term, S, 0.5 * term.dx)
+    return f, 0.5 * _material(term, B_mid, B) + _geometric(term, S, 0.5 * term.dx)
 
 
 def quadratic_strain_term(D, element, rule, DF, Q, tying=shell_tying):
-    """The :class:`QuadraticStrainTerm` of the law ``D`` on ``rule`` (X (3, q), W (q,)).
+    """The :class:`QuadraticStrainTerm` of the law ``D`` (6, 6) on ``rule`` (X (3, q), W (q,)).
 
     ``element`` the scalar element, ``DF`` (t, q, 3, 3) the reference
     Jacobians dX_a/dX_i at the rule's points, ``Q`` (t, q, 3, 3) the frames
     in which the law acts (columns), ``tying`` the assumed strain
-    (:func:`shell_tying`, or :func:`pointwise_tying` for the plain strain).
+    (:func:`shell_tying`, or :func:`pointwise_tying` for the plain strain);
+    no enhanced strains.
     """
     X, W = rule
     DF, Q = np.asarray(DF, dtype=float), np.asarray(Q, dtype=float)
     P = covariant_tables(element, *tying(X))
     A = strain_transformation(np.linalg.solve(DF, Q))
-    return QuadraticStrainTerm(np.asarray(D, dtype=float), P, A,
-                               np.abs(np.linalg.det(DF)) * np.asarray(W, dtype=float))
+    return QuadraticStrainTerm(np.broadcast_to(np.asarray(D, dtype=float), (P.shape[0], 6, 6)),
+                               P, A, np.abs(np.linalg.det(DF)) * np.asarray(W, dtype=float),
+                               np.zeros(A.shape[:3] + (0,)))

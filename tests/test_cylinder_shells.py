@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 from ancf_fem.studies import cylinder_shells as shells
+from ancf_fem.studies.surface_bodies import ELEMENTS
 
 
 def test_the_supports_fix_what_the_docstring_says():
@@ -18,7 +19,7 @@ def test_the_supports_fix_what_the_docstring_says():
              "equator": (1, "high", ("r.z", "r_x1.z", "r_x2.x", "r_x2.y", "r_x3.z"))}
     for scene, names in ((shells.ROOF, ("diaphragm", "middle", "crown")),
                          (shells.PINCHED, ("diaphragm", "middle", "crown", "equator"))):
-        for element in shells.ELEMENTS:
+        for element in ELEMENTS:
             system, body = shells.panel(scene, 2, element)
             expected = set()
             for name in names:
@@ -60,18 +61,19 @@ def test_the_pinched_cylinder_converges_towards_the_thin_shell_value():
 
 
 def test_the_shell_3423_does_not_lock_and_its_plain_strains_do():
-    """Measured deflection / reference - 1 of the 3423 with its assumed strains: roof -0.0568,
-    -0.0274 on 4 x 4, 8 x 8 (then -0.0114, -0.0064 on 16, 32), pinched cylinder -0.253, -0.0714
-    on 8, 16 (then -0.0116 on 32); with the plain continuum strains roof -0.877 and pinched
-    -0.931 on 8 x 8 (-0.462 and -0.680 still on 32 x 32: transverse shear and
-    curvature-thickness locking). Bounds: the measured values with margins of about 5 % of
-    each."""
+    """Measured deflection / reference - 1 of the 3423 with its assumed and enhanced strains:
+    roof +0.0473, +0.0052 on 4 x 4, 8 x 8 (then -0.0027, -0.0042 on 16, 32), pinched cylinder
+    -0.243, -0.0679 on 8, 16 (then -0.0107 on 32); with the plain continuum strains and no
+    enhancement roof -0.877 and pinched -0.931 on 8 x 8 (-0.462 and -0.680 still on 32 x 32:
+    transverse shear and curvature-thickness locking). Bounds: the measured values with margins
+    of about 5 % of each (0.2 % of the deflection on the roof's 8 x 8)."""
     roof, _ = shells.series(shells.solve_roof, (4, 8), "3423")
-    assert -0.060 < roof[0]["error"] < -0.054 and -0.029 < roof[1]["error"] < -0.026
+    assert 0.045 < roof[0]["error"] < 0.050 and 0.003 < roof[1]["error"] < 0.0072
     pinched, _ = shells.series(shells.solve_pinched, (8, 16), "3423")
-    assert -0.27 < pinched[0]["error"] < -0.24 and -0.075 < pinched[1]["error"] < -0.068
-    assert shells.solve_roof(8, "3423", strains="plain")["error"] < -0.83
-    assert shells.solve_pinched(8, "3423", strains="plain")["error"] < -0.88
+    assert -0.255 < pinched[0]["error"] < -0.23 and -0.072 < pinched[1]["error"] < -0.064
+    locked = {"strains": "plain", "enhanced": False}
+    assert shells.solve_roof(8, "3423", **locked)["error"] < -0.83
+    assert shells.solve_pinched(8, "3423", **locked)["error"] < -0.88
 
 
 def test_the_benchmark_script_prints_the_rows_and_a_summary_per_element(capsys):
@@ -84,7 +86,7 @@ def test_the_benchmark_script_prints_the_rows_and_a_summary_per_element(capsys):
     import bench_shells
     bench_shells.main(["--quick", "--part", "pinched"])
     rows = [json.loads(line) for line in capsys.readouterr().out.splitlines()]
-    assert [row.get("summary") for row in rows] == ([None] * 3 + ["limit"]) * len(shells.ELEMENTS)
+    assert [row.get("summary") for row in rows] == ([None] * 3 + ["limit"]) * len(ELEMENTS)
     summaries = [row for row in rows if "summary" in row]
     assert all(row["limit"] is None and row["no_limit"] == "not asked" for row in summaries)
     with pytest.raises(ValueError, match="part: expected one of"):

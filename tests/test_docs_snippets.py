@@ -59,3 +59,4 @@ def test_the_systems_page_computes_what_it_says(capsys):
 def test_the_shells_page_builds_the_roof_it_says():
     (namespace,) = run_blocks("howto/shells.md")
     assert namespace["roof"].n_dofs == 729
+    assert namespace["shell"].n_dofs == 486

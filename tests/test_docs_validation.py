@@ -15,8 +15,8 @@ from pathlib import Path
 
 import pytest
 
-from ancf_fem.studies import (cylinder_shells, plate_frequencies, plate_strip, report_plates,
-                              report_shells)
+from ancf_fem.studies import (plate_frequencies, plate_strip, report_plates, report_shells,
+                              surface_bodies)
 
 sys.path.insert(0, str(Path(__file__).parents[1] / "docs" / "_ext"))
 import validation_tables  # noqa: E402
@@ -38,7 +38,9 @@ def _values(rows, key):
 
 
 def test_the_strip_csv_holds_every_full_series():
-    """Both problems with both thickness strains on the meshes of the full series. Against the
+    """Both problems with both thickness strains of the 3443 on the meshes of the full series, and
+    with the 3433 and the 3423 (each on its own meshes, falling to its own limit, its finest
+    within the 3443's bounds of the references). Against the
     strip's own Richardson limit every series falls on every mesh (recorded: the end shear on the
     Gauss points 0.35 to 8.8e-7 L, at the nodes 3.6e-2 to 7.7e-7 L), at orders 1.99 to 2.41 at
     512 elements; against the reference the finest error is the model difference, the same for
@@ -47,7 +49,7 @@ def test_the_strip_csv_holds_every_full_series():
     rows = validation_tables.rows("plate_strip.csv")
     assert {*report_plates.STRIP_ROWS_COLUMNS, "reference", "thickness_strain"} <= set(rows[0])
     series = _series(rows)
-    assert len(series) == len(plate_strip.STRIP_SERIES) * len(plate_strip.THICKNESS_STRAINS)
+    assert len(series) == len(plate_strip.STRIP_SERIES) * len(report_plates.STRIP_MODELS)
     finest = {}
     for part, meshes in STRIP_MESHES.items():
         reference = report_plates.STRIP_REFERENCES[part]
@@ -63,6 +65,16 @@ def test_the_strip_csv_holds_every_full_series():
     for part, bound in (("shear", 1.5e-4), ("roll-up", 2e-3)):
         assert finest[part, "nodes"] < bound and finest[part, "gauss"] < bound
         assert finest[part, "nodes"] == pytest.approx(finest[part, "gauss"], rel=0.1)
+    for part in STRIP_MESHES:  # the 3433 and the 3423: every series falls to its own limit
+        reference = report_plates.STRIP_REFERENCES[part]
+        for element in ("3433", "3423"):
+            (own,) = [group for group in series.values() if group[0]["reference"] == reference
+                      and group[0]["element"] == element]
+            assert [row["mesh"] for row in own] == [
+                f"{n} x 1" for n in plate_strip.series_meshes(part, element)]
+            to_limit = _values(own, "error_to_limit")
+            assert all(b < a for a, b in zip(to_limit, to_limit[1:])), (part, element, to_limit)
+            assert float(own[-1]["error"]) < (1.5e-4 if part == "shear" else 2e-3)
 
 
 def test_the_frequency_csv_holds_every_case_and_converges():
@@ -129,7 +141,7 @@ def test_the_shell_csv_holds_every_full_series():
     assert set(report_shells.SHELL_ROWS_COLUMNS) <= set(rows[0])
     series = _series(rows)
     assert list(series) == [f"{scene}, {element}" for scene, _ in report_shells.SCENES
-                            for element in cylinder_shells.ELEMENTS]
+                            for element in surface_bodies.ELEMENTS]
     for model, own in series.items():
         assert [row["mesh"] for row in own] == [f"{n} x {n}" for n in report_shells.FULL_MESHES]
         to_limit = [abs(error) for error in _values(own, "error_to_limit")]

@@ -221,7 +221,7 @@ def test_follower_turns_with_the_edge_and_the_dead_moment_does_not(axis, same):
 
 def test_bad_input_is_named():
     body = plate()
-    with pytest.raises(TypeError, match="^plate: expected a Plate, got str"):
+    with pytest.raises(TypeError, match="^plate: expected a Plate or ThinPlate, got str"):
         edge_moment("plate", M, x1=1.5)
     with pytest.raises(TypeError, match=r"^x1, x2: expected exactly one edge coordinate, got "
                                         r"x1=1.5, x2=0.0"):

@@ -7,6 +7,8 @@ gradient is exact; with pointwise tying the energy, force and tangent are those 
 continuum kernel, whose stock forms are its definition (tests/test_kernels_continuum.py).
 """
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 from skfem import ElementVector, MeshQuad
@@ -45,12 +47,23 @@ def rule(n_points=2, n_thickness=3):
     return product_rule(line, line, gauss_rule(n_thickness, -H / 2, H / 2))
 
 
-def term(mapping, X_W, tying=ans.shell_tying, D=None):
+def term(mapping, X_W, tying=ans.shell_tying, D=None, enhanced=False):
     X, _ = X_W
     DF = np.moveaxis(mapping.DF(X), (0, 1), (2, 3))
     Q = np.moveaxis(mapping.frame(X), (0, 1), (2, 3))
-    return ans.quadratic_strain_term(isotropic_voigt(YOUNG, NU) if D is None else D, ELEMENT,
-                                     X_W, DF, Q, tying)
+    shell = ans.quadratic_strain_term(isotropic_voigt(YOUNG, NU) if D is None else D, ELEMENT,
+                                      X_W, DF, Q, tying)
+    if not enhanced:
+        return shell
+    centre = np.array([[0.5], [0.5], [0.0]])
+    G = ans.membrane_enhancement(X, DF, mapping.DF(centre)[:, :, :, 0].transpose(2, 0, 1),
+                                 mapping.frame(centre)[:, :, :, 0].transpose(2, 0, 1))
+    return replace(shell, G=G)
+
+
+def first(term):
+    """The term of the first element alone."""
+    return replace(term, A=term.A[:1], dx=term.dx[:1], G=term.G[:1])
 
 
 def nodal(e, dofs):
@@ -109,48 +122,65 @@ def test_rigid_motions_are_strain_free(state):
     np.testing.assert_allclose(ans.strain(term(mapping, rule()), moved, x0), 0.0, atol=1e-14)
 
 
+@pytest.mark.parametrize("enhanced", [False, True], ids=["compatible", "enhanced"])
 @pytest.mark.parametrize("tying", [ans.shell_tying, ans.pointwise_tying])
-def test_force_and_tangent_are_the_derivatives_of_the_energy(state, tying):
+def test_force_and_tangent_are_the_derivatives_of_the_energy(state, tying, enhanced):
     """Central differences of step 1e-6 on O(1) coordinates: truncation ~1e-12 |U'''| and
     round-off ~1e-10 |U|, so 1e-7 relative to the largest entry."""
     mapping, _, _, x0, x, _ = state
-    shell = term(mapping, rule(), tying)
-    one = slice(0, 1)
-
-    def energy(flat):
-        return ans.strain_energy(ans.QuadraticStrainTerm(shell.D, shell.P, shell.A[one],
-                                                         shell.dx[one]), flat.reshape(1, 8, 3),
-                                 x0[one])
-
-    def force(flat):
-        return ans.element_forces(ans.QuadraticStrainTerm(shell.D, shell.P, shell.A[one],
-                                                          shell.dx[one]),
-                                  flat.reshape(1, 8, 3), x0[one]).ravel()
-
+    shell = term(mapping, rule(), tying, enhanced=enhanced)
+    one = first(shell)
     f = ans.element_forces(shell, x, x0)[0].ravel()
     K = ans.element_tangents(shell, x, x0)[0]
-    fd_force = central_differences(energy, x[0].ravel())
-    fd_tangent = central_differences(force, x[0].ravel())
+    fd_force = central_differences(
+        lambda flat: ans.strain_energy(one, flat.reshape(1, 8, 3), x0[:1]), x[0].ravel())
+    fd_tangent = central_differences(
+        lambda flat: ans.element_forces(one, flat.reshape(1, 8, 3), x0[:1]).ravel(), x[0].ravel())
     np.testing.assert_allclose(f, fd_force, rtol=0, atol=1e-7 * np.abs(f).max())
     np.testing.assert_allclose(K, fd_tangent, rtol=0, atol=1e-7 * np.abs(K).max())
     np.testing.assert_allclose(K, K.T, rtol=0, atol=1e-13 * np.abs(K).max())
 
 
-def test_discrete_gradient_is_exact(state):
+@pytest.mark.parametrize("enhanced", [False, True], ids=["compatible", "enhanced"])
+def test_discrete_gradient_is_exact(state, enhanced):
     """U(x) - U(x_n) = f(x_n, x) . (x - x_n) to round-off; its tangent against differences."""
     mapping, _, _, x0, x, _ = state
-    shell = term(mapping, rule())
+    shell = term(mapping, rule(), enhanced=enhanced)
     rng = np.random.default_rng(11)
     previous = x + 0.1 * rng.normal(size=x.shape)
     f, K = ans.discrete_gradient(shell, previous, x, x0)
     jump = ans.strain_energy(shell, x, x0) - ans.strain_energy(shell, previous, x0)
     assert abs(jump - np.sum(f * (x - previous))) <= 1e-13 * ans.strain_energy(shell, x, x0)
-    one = slice(0, 1)
-    first = ans.QuadraticStrainTerm(shell.D, shell.P, shell.A[one], shell.dx[one])
     fd = central_differences(
-        lambda flat: ans.discrete_gradient(first, previous[one], flat.reshape(1, 8, 3),
-                                           x0[one])[0].ravel(), x[0].ravel())
+        lambda flat: ans.discrete_gradient(first(shell), previous[:1], flat.reshape(1, 8, 3),
+                                           x0[:1])[0].ravel(), x[0].ravel())
     np.testing.assert_allclose(K[0], fd, rtol=0, atol=1e-7 * np.abs(K[0]).max())
+
+
+def test_the_condensed_energy_is_the_minimum_over_the_enhanced_parameters(state):
+    """U = min over alpha of the uncondensed energy: equal at alpha* = -H^-1 r (to round-off),
+    larger at alpha* plus any perturbation, and below the compatible energy (alpha = 0); the
+    enhanced strains integrate to zero over each element (sum dx G = 0 on the symmetric Gauss
+    rule: the patch test)."""
+    mapping, _, _, x0, x, _ = state
+    shell = term(mapping, rule(), enhanced=True)
+    E = ans.strain(shell, x, x0)
+    r = np.einsum("tq,tqvm,qvw,tqw->tm", shell.dx, shell.G, shell.D, E)
+    alpha = -np.einsum("tmk,tk->tm", ans.condensation_inverse(shell), r)
+
+    def uncondensed(a):
+        total = E + np.einsum("tqvm,tm->tqv", shell.G, a)
+        return 0.5 * np.einsum("tq,tqv,qvw,tqw->", shell.dx, total, shell.D, total)
+
+    U = ans.strain_energy(shell, x, x0)
+    assert U == pytest.approx(uncondensed(alpha), rel=1e-13)
+    assert U < uncondensed(np.zeros_like(alpha)) == pytest.approx(
+        ans.strain_energy(term(mapping, rule()), x, x0), rel=1e-13)
+    rng = np.random.default_rng(4)
+    for _ in range(5):
+        assert uncondensed(alpha + 1e-3 * rng.normal(size=alpha.shape)) > U
+    scale = np.einsum("tq,tqvm->tvm", shell.dx, np.abs(shell.G)).max()
+    assert np.abs(np.einsum("tq,tqvm->tvm", shell.dx, shell.G)).max() <= 1e-14 * scale
 
 
 def test_pointwise_tying_is_the_plain_continuum_strain(state):

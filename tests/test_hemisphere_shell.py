@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 
 from ancf_fem.studies import hemisphere_shell as hemisphere
-from ancf_fem.studies.cylinder_shells import ELEMENTS, series, support_dofs
+from ancf_fem.studies.cylinder_shells import series, support_dofs
+from ancf_fem.studies.surface_bodies import ELEMENTS
 
 
 def test_the_supports_fix_what_the_docstring_says():
@@ -37,19 +38,21 @@ def test_the_supports_fix_what_the_docstring_says():
 def test_the_radial_deflections_on_small_meshes():
     """Measured radial deflection under the outward load (series on 4, 8, 16, 32 elements):
     3433 0.031310, 0.088903 (then 0.093350, 0.093502, Richardson limit 0.093508), 3443 0.0040193,
-    0.043298 (then 0.086325, 0.092803: locked on coarse meshes), 3423 0.097162, 0.093631 (then
-    0.093084, 0.093324; with plain strains 0.00025 on 8 x 8: locked). Bounds: the measured values to
-    0.1 % (they repeat to 1e-6, the linear solve's nonlinear remainder; 0.1 % still catches
-    any change of the element or its quadrature that matters at the benchmark's precision)."""
+    0.043298 (then 0.086325, 0.092803: locked on coarse meshes), 3423 0.097178, 0.093837 (then
+    0.093328, 0.093443; with plain strains and no enhancement 0.00025 on 8 x 8: locked). Bounds:
+    the measured values to 0.1 % (they repeat to 1e-6, the linear solve's nonlinear remainder;
+    0.1 % still catches any change of the element or its quadrature that matters at the
+    benchmark's precision)."""
     measured = {"3433": (0.031310, 0.088903), "3443": (0.0040193, 0.043298),
-                "3423": (0.097162, 0.093631)}
+                "3423": (0.097178, 0.093837)}
     for element, values in measured.items():
         rows, summary = series(hemisphere.solve_hemisphere, (4, 8), element)
         assert summary["limit"] is None  # two meshes: no extrapolation
         for row, value in zip(rows, values):
             assert row["deflection"] == pytest.approx(value, rel=1e-3), row
             assert row["error"] == pytest.approx(value / 0.094 - 1, rel=1e-3)
-    locked = hemisphere.solve_hemisphere(8, "3423", strains="plain")["deflection"]
+    locked = hemisphere.solve_hemisphere(8, "3423", strains="plain",
+                                         enhanced=False)["deflection"]
     assert 0 < locked < 1e-3
 
 

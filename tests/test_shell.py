@@ -7,7 +7,9 @@ import pytest
 from skfem import MeshQuad
 
 from ancf_fem import Material, Shell, System, flat_coordinates, shell_coordinates
+from ancf_fem.model.loads.surface_loads import edge_load
 from ancf_fem.model.surfaces import cylinder
+from ancf_fem.solvers.static import solve_static
 from ancf_fem.solvers.modal import modal_analysis
 from ancf_fem.studies.plate_frequencies import PLATE_MATERIAL, mindlin_reference
 from ancf_fem.studies.plate_strip import edge_nodes
@@ -84,21 +86,49 @@ def simply_supported_frequency(n, slenderness, **options):
 
 def test_no_shear_locking_of_the_simply_supported_plate():
     """omega_11 against Mindlin on 4 and 8 elements per side. Measured relative errors at a/h =
-    100: 7.21e-2, 1.71e-2 (order 2.08; 3.99e-3 at 16, order 2.10: the bilinear element
+    100: 7.25e-2, 1.75e-2 (order 2.05; 4.36e-3 at 16, order 2.00: the bilinear element
     converges from above at O(l^2)); at a/h = 1000 the same to 5e-4 (7.25e-2, 1.74e-2): the
-    assumed shear strains carry no l / h. The plain strains lock: 52 times too stiff at a/h =
-    1000 on 8 x 8 (4.4 at a/h = 100). Bounds: the measured values with 10 % margins."""
+    assumed shear strains carry no l / h. The plain strains lock: 53 times too stiff at a/h =
+    1000 on 8 x 8. Bounds: the measured values with 10 % margins."""
     errors = {}
     for slenderness in (100.0, 1000.0):
         mindlin = mindlin_reference(1, 1, 1.0, 1.0 / slenderness, PLATE_MATERIAL)
         errors[slenderness] = [simply_supported_frequency(n, slenderness) / mindlin - 1
                                for n in (4, 8)]
     thin, thinner = np.array(errors[100.0]), np.array(errors[1000.0])
-    assert 0 < thin[1] < 0.019 and 0 < thin[0] < 0.08
-    assert 1.9 < np.log2(thin[0] / thin[1]) < 2.3
+    assert 0 < thin[1] < 0.0193 and 0 < thin[0] < 0.08
+    assert 1.85 < np.log2(thin[0] / thin[1]) < 2.25
     assert np.all(np.abs(thinner - thin) < 5e-4)
     plain = simply_supported_frequency(8, 1000.0, strains="plain")
     assert plain / mindlin_reference(1, 1, 1.0, 1e-3, PLATE_MATERIAL) > 40
+
+
+def in_plane_tip_deflection(n_elements, **options):
+    """The in-plane tip deflection of a cantilever strip 10 x 1 x 0.1 (nu = 0) of n x 1 shells,
+    face-clamped at x1 = 0, under an end shear P along y, over Timoshenko's P L^3 / 3 EI +
+    P L / (k G A) (k = 5/6; the plane-stress continuum's own answer is within 0.2 % of it)."""
+    material = Material(E=1.0e7, nu=0.0, rho=1.0)
+    length, width, h, P = 10.0, 1.0, 0.1, 1e-3
+    mesh = MeshQuad.init_tensor(np.linspace(0.0, length, n_elements + 1), np.linspace(0.0, width, 2))
+    body = Shell(mesh, shell_coordinates(flat_coordinates(mesh)), h, material, **options)
+    system = System()
+    system.add(body)
+    system.clamp(body, body.face(x1=0.0))
+    system.add_load(edge_load(body, (0.0, P / width, 0.0), x1=length), body)
+    tip = solve_static(system).body(body).position((length, width / 2))[1] - width / 2
+    EI, GA = material.E * h * width**3 / 12, material.E / 2 * width * h
+    return tip / (P * length**3 / (3 * EI) + P * length / (5 / 6 * GA))
+
+
+def test_the_enhanced_strains_relieve_in_plane_bending_locking():
+    """Measured: with the enhanced membrane strains 0.9835, 0.9951 of the beam on 4 and 8
+    elements (0.9988 on 32); without them the bilinear membrane shears parasitically in in-plane
+    bending, 0.242 and 0.561 (0.953 still on 32). Bounds: the measured values with margins of
+    0.3 % (enhanced) and 5 % (not)."""
+    enhanced = [in_plane_tip_deflection(n) for n in (4, 8)]
+    assert 0.980 < enhanced[0] < enhanced[1] < 0.998
+    compatible = [in_plane_tip_deflection(n, enhanced=False) for n in (4, 8)]
+    assert 0.23 < compatible[0] < 0.26 and 0.53 < compatible[1] < 0.59
 
 
 def test_the_discrete_gradient_is_exact():
@@ -143,6 +173,8 @@ def test_errors_name_the_argument():
         Shell(mesh, e0[:-1], 0.01, MATERIAL)
     with pytest.raises(ValueError, match="e0: expected the 3443 coordinates, 12 per node"):
         shell_coordinates(np.zeros(13))
+    with pytest.raises(TypeError, match="enhanced: expected True or False, got str"):
+        Shell(mesh, e0, 0.01, MATERIAL, enhanced="yes")
     with pytest.raises(ValueError, match="director_tolerance: expected"):
         Shell(mesh, e0, 0.01, MATERIAL, director_tolerance=-1.0)
     with pytest.raises(ValueError, match=r"e: expected a vector of shape \(24,\)"):

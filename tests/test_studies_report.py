@@ -302,7 +302,8 @@ def _falls(rows, key="error"):
 
 
 def test_the_plate_strip_hook_rows(quick):
-    """Both problems with both thickness strains on the short series; the tip errors fall with
+    """Both problems with both thickness strains of the 3443, and with the 3433 and the 3423, on
+    the short series; the tip errors fall with
     refinement (measured end shear 3.6e-2, 2.3e-3, 9.4e-4 L at the nodes, 0.35, 0.097, 0.011 on
     the Gauss points; roll-up 0.66, 0.12 and 0.93, 0.67), the nodal rule's the smaller."""
     from ancf_fem.studies import plate_strip, report_plates
@@ -310,7 +311,14 @@ def test_the_plate_strip_hook_rows(quick):
     rows = _hook_csv(out, "plate_strip")
     assert {*report_plates.STRIP_ROWS_COLUMNS, "reference", "thickness_strain"} <= set(rows[0])
     models = grouped(rows, lambda row: row["model"])
-    assert len(models) == len(plate_strip.STRIP_SERIES) * len(plate_strip.THICKNESS_STRAINS)
+    assert len(models) == len(plate_strip.STRIP_SERIES) * len(report_plates.STRIP_MODELS)
+    for group in models.values():
+        element = group[0]["element"]
+        part = next(part for part, name in report_plates.STRIP_REFERENCES.items()
+                    if name == group[0]["reference"])
+        assert [row["mesh"] for row in group] == [
+            f"{n} x 1" for n in plate_strip.series_meshes(part, element, quick=True)]
+        assert _falls(group), group[0]["model"]
     for part, meshes in plate_strip.QUICK_MESHES.items():
         for rule in plate_strip.THICKNESS_STRAINS:
             (own,) = [group for group in models.values() if group[0]["thickness_strain"] == rule
@@ -351,16 +359,16 @@ def test_the_square_plate_hook_rows(quick):
 
 
 def test_the_shell_hook_rows(quick):
-    """Every scene with both elements on 2, 4 and 8: no limit in quick mode; on 8 x 8 the 3433
+    """Every scene with every element on 2, 4 and 8: no limit in quick mode; on 8 x 8 the 3433
     is the closer to the reference in every scene (measured roof -4.1e-3, pinched cylinder
     -5.2e-2, hemisphere -5.4e-2; the 3443 -1.7e-2, -0.35, -0.54), whose errors fall."""
-    from ancf_fem.studies import cylinder_shells, report_shells
+    from ancf_fem.studies import report_shells, surface_bodies
     out, path, printed, _ = quick
     rows = _hook_csv(out, "shells")
     assert set(report_shells.SHELL_ROWS_COLUMNS) <= set(rows[0])
     models = grouped(rows, lambda row: row["model"])
     assert list(models) == [f"{scene}, {element}" for scene, _ in report_shells.SCENES
-                            for element in cylinder_shells.ELEMENTS]
+                            for element in surface_bodies.ELEMENTS]
     for own in models.values():
         assert [row["mesh"] for row in own] == [f"{n} x {n}" for n in report_shells.QUICK_MESHES]
         assert all(row["error_to_limit"] == "" and float(row["seconds"]) > 0 for row in own)

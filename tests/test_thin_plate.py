@@ -144,9 +144,9 @@ def test_refusals_and_errors():
 def test_surface_loads_act_on_the_thin_plate():
     """The edge functions of the 3433 are the 3443's (cubic Hermite along the edge), so a dead
     edge load has the same entries on r and r_x1, r_x2 (to round-off); a follower pressure on a
-    flat plate has the resultant p A; the edge moment needs r_x3 and refuses the thin plate."""
+    flat plate has the resultant p A (the edge moment: tests/test_thin_plate_moment.py)."""
     from ancf_fem import Plate
-    from ancf_fem.model.loads.surface_loads import edge_load, edge_moment, pressure
+    from ancf_fem.model.loads.surface_loads import edge_load, pressure
     mesh = MeshQuad.init_tensor(np.linspace(0.0, 1.0, 3), np.linspace(0.0, 0.6, 3))
     thin = ThinPlate(mesh, thin_plate_coordinates(flat_coordinates(mesh)), 0.05, MATERIAL)
     thick = Plate(mesh, flat_coordinates(mesh), 0.05, MATERIAL)
@@ -157,9 +157,6 @@ def test_surface_loads_act_on_the_thin_plate():
     Q, K = pressure(thin, 2.5)(thin.e0)
     np.testing.assert_allclose(Q.reshape(-1, 3, 3)[:, 0].sum(axis=0), (0.0, 0.0, 2.5 * 0.6),
                                rtol=0, atol=1e-14)
-    with pytest.raises(TypeError, match="plate: expected a Plate, got ThinPlate .this load acts "
-                                        "on r_x3, which a thin plate has not."):
-        edge_moment(thin, (0.0, 1.0, 0.0), x1=1.0)
 
 
 def test_the_sze_strip_under_end_shear():

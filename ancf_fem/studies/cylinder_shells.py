@@ -48,9 +48,6 @@ import time
 import numpy as np
 from skfem import MeshQuad
 
-from ..model.bodies.plate_brick import Plate
-from ..model.bodies.shell import Shell, shell_coordinates
-from ..model.bodies.thin_plate import ThinPlate, thin_plate_coordinates
 from ..model.material import Material
 from ..model.surfaces import cylinder
 from ..model.system.system import System
@@ -58,9 +55,8 @@ from ..solvers.static import solve_static
 from ..validation import positive_int
 from .harness import Reference, observed_orders
 from .plate_strip import edge_nodes
+from .surface_bodies import surface_body
 
-#: The elements of the series.
-ELEMENTS = ("3433", "3443", "3423")
 LOAD_SCALE = 1e-4
 MESHES = (2, 4, 8, 16, 32)
 
@@ -83,7 +79,8 @@ PINCH = 1.0
 
 def panel(scene, n_elements, element="3433", **options):
     """(system, body): the panel of ``scene`` (:data:`ROOF`, :data:`PINCHED`) on n x n elements
-    (``options`` those of the element's body: :func:`surface_body`)."""
+    (``options`` those of the element's body:
+    :func:`~ancf_fem.studies.surface_bodies.surface_body`)."""
     n = positive_int("n_elements", n_elements)
     R = scene["radius"]
     mesh = MeshQuad.init_tensor(np.linspace(0.0, scene["length"] / 2, n + 1),
@@ -94,21 +91,6 @@ def panel(scene, n_elements, element="3433", **options):
     system.add(body)
     system.fix(body, support_dofs(body, scene["supports"]))
     return system, body
-
-
-def surface_body(element, mesh, e0, thickness, material, **options):
-    """The body of ``element`` on ``mesh``: "3433" a ThinPlate, "3443" a Plate, "3423" a Shell.
-
-    ``e0`` the 3443's coordinates of the surface (:mod:`ancf_fem.model.surfaces`), taken down
-    to the element's nodal vectors; ``options`` the body's (the Shell's ``strains``).
-    """
-    if element not in ELEMENTS:
-        raise ValueError(f"element: expected one of {ELEMENTS}, got {element!r}")
-    if element == "3433":
-        return ThinPlate(mesh, thin_plate_coordinates(e0), thickness, material, **options)
-    if element == "3423":
-        return Shell(mesh, shell_coordinates(e0), thickness, material, **options)
-    return Plate(mesh, e0, thickness, material, **options)
 
 
 def support_dofs(body, supports):
@@ -145,7 +127,7 @@ def _deflection(scene, n_elements, element, options, load, point):
 def solve_roof(n_elements, element="3433", **options):
     """The roof's free-edge midpoint deflection (+z, the roof's down): a dict with ``element``,
     ``mesh``, ``n_dofs``, ``deflection``, ``error`` (deflection / 0.3024 - 1), ``seconds``
-    (``options`` the body's: :func:`surface_body`)."""
+    (``options`` the body's: :func:`~ancf_fem.studies.surface_bodies.surface_body`)."""
     h = ROOF["thickness"]
     return _deflection(ROOF, n_elements, element, options,
                        lambda body: body.volume_load((0.0, 0.0, ROOF_WEIGHT / h)),
@@ -174,7 +156,7 @@ def series(solve, meshes=MESHES, element="3433", extrapolate=True, **options):
     three finest not converging as C h^p: the extrapolation's message; a
     fit through coarse, pre-asymptotic meshes can also succeed with a
     meaningless order, so quick runs do not ask). ``options`` go to the body
-    (:func:`surface_body`). Returns (rows, summary).
+    (:func:`~ancf_fem.studies.surface_bodies.surface_body`). Returns (rows, summary).
     """
     rows = [solve(n, element, **options) for n in meshes]
     h = 1.0 / np.array(meshes, dtype=float)

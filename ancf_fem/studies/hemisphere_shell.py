@@ -64,7 +64,8 @@ from ..model.surfaces import sphere
 from ..model.system.system import System
 from ..solvers.static import solve_static
 from ..validation import positive_int
-from .cylinder_shells import LOAD_SCALE, support_dofs, surface_body
+from .cylinder_shells import LOAD_SCALE, support_dofs
+from .surface_bodies import surface_body
 
 RADIUS = 10.0
 THICKNESS = 0.04
@@ -89,7 +90,7 @@ INWARD_POINT, INWARD_RADIAL = (RADIUS * np.pi / 2, 0.0), np.array([0.0, 1.0, 0.0
 
 def quadrant(n_elements, element="3433", pin=PIN, **options):
     """(system, body): the quadrant on n x n elements, its symmetry planes and the z pin at ``pin``
-    (``options`` the body's: :func:`~ancf_fem.studies.cylinder_shells.surface_body`)."""
+    (``options`` the body's: :func:`~ancf_fem.studies.surface_bodies.surface_body`)."""
     n = positive_int("n_elements", n_elements)
     mesh = MeshQuad.init_tensor(np.linspace(0.0, RADIUS * np.pi / 2, n + 1),
                                 np.linspace(0.0, RADIUS * (np.pi / 2 - HOLE), n + 1))

@@ -1,4 +1,4 @@
-"""The cantilever strip of Sze, Liu and Lo: the 3443 plate in large rotations, mesh series.
+"""The cantilever strip of Sze, Liu and Lo: the 3443 and 3433 in large rotations, mesh series.
 
 The :class:`~ancf_fem.model.bodies.plate_brick.Plate` strip of K. Y. Sze,
 X. H. Liu and S. H. Lo, Popular benchmark problems for geometric nonlinear
@@ -11,13 +11,16 @@ E = 1.2e6, nu = 0, so EI = E b h^3 / 12 = 100; meshes of n x 1 elements
 suffices). Clamp: every nodal vector of the nodes at x1 = 0 fixed
 (:func:`strip`): r, r_x1, r_x2 and r_x3, so the normal fibre at the root
 neither turns nor stretches (no transverse shear and no thickness strain
-E33 there) and the root edge keeps its length. :func:`tip_shear_series`
+E33 there) and the root edge keeps its length. The thin plate 3433
+(``element="3433"``) has r, r_x1, r_x2 per node, all three fixed: the root
+keeps its slope (n = r_x1 x r_x2 / |.|) and its membrane metric. :func:`tip_shear_series`
 loads the end x1 = L by P = 4 (k = P L^2 / EI = 4) as a dead line load
 along the edge (:func:`end_force`) against the inextensible elastica
 (-u = 3.2894, w = 6.6996); :func:`roll_up_series` loads it by the end
 moment M = 2 pi EI / L, which rolls an Euler-Bernoulli strip into a full
 circle, the tip back at the root (:func:`end_moments`: the spin-tensor
-moments of Shabana (2023), eq. 19 at the end nodes). Both solve from the
+moments of Shabana (2023), eq. 19 at the end nodes, with J_def of eq. 14
+on the 3433). Both solve from the
 flat state by :func:`~ancf_fem.solvers.static.solve_static` with its
 adaptive load steps; :data:`STRIP_SERIES` names them (and
 :data:`QUICK_MESHES` their short series), and each runs with both rules of
@@ -64,8 +67,6 @@ import numpy as np
 from skfem import MeshQuad
 
 from ..elastica import elastica_tip_load
-from ..model.bodies.plate_brick import Plate
-from ..model.bodies.thin_plate import ThinPlate, thin_plate_coordinates
 from ..model.geometry import flat_coordinates
 from ..model.loads.surface_loads import edge_load
 from ..model.material import Material
@@ -73,11 +74,12 @@ from ..model.system.system import System
 from ..solvers.static import solve_static
 from ..validation import number_in, positive, positive_int, vector3
 from .harness import Reference, observed_orders
+from .surface_bodies import surface_body
 
-__all__ = ["EI", "QUICK_MESHES", "ROLL_UP", "ROLL_UP_MESHES", "SHEAR", "SHEAR_MESHES",
+__all__ = ["COARSEST", "EI", "QUICK_MESHES", "ROLL_UP", "ROLL_UP_MESHES", "SHEAR", "SHEAR_MESHES",
            "STRIP_MATERIAL", "STRIP_SERIES", "THICKNESS", "THICKNESS_STRAINS", "WIDTH",
-           "edge_nodes", "end_force", "end_moments", "roll_up_series", "solve_strip", "strip",
-           "tip_shear_series"]
+           "edge_nodes", "end_force", "end_moments", "roll_up_series", "series_meshes",
+           "solve_strip", "strip", "tip_shear_series"]
 
 #: The strip of Sze, Liu and Lo (2004): width, thickness, material (rho is not used by statics).
 WIDTH, THICKNESS = 1.0, 0.1
@@ -91,10 +93,10 @@ ROLL_UP_MESHES = (4, 8, 16, 32, 64, 128, 256, 512)
 #: The short series of each problem (the benchmark's and the report's quick mode; the roll-up's
 #: adaptive load steps make its meshes the dearer, 8 steps of 1 to 3 Newton iterations at 8).
 QUICK_MESHES = {"shear": (4, 8, 16), "roll-up": (4, 8)}
+#: The coarsest mesh of an element's series where it is coarser than 4 (:func:`series_meshes`).
+COARSEST = {("roll-up", "3423"): 8}
 #: The Plate's rules of the thickness strain that the series compare (module docstring).
 THICKNESS_STRAINS = ("nodes", "gauss")
-#: The elements a strip is built of (:func:`strip`).
-STRIP_ELEMENTS = ("3443", "3433")
 
 
 def edge_nodes(plate, axis, value):
@@ -110,21 +112,20 @@ def edge_nodes(plate, axis, value):
 def strip(n_elements, length, n_width=1, element="3443", **options):
     """(system, plate): the strip of ``n_elements`` x ``n_width`` elements, clamped at x1 = 0.
 
-    ``element`` "3443" (a :class:`~ancf_fem.model.bodies.plate_brick.Plate`)
-    or "3433" (a :class:`~ancf_fem.model.bodies.thin_plate.ThinPlate`).
-    Every coordinate of the root nodes is fixed (``System.clamp``: r and the
-    gradients, the 3443's r_x3 included, module docstring). ``options`` are
-    the Plate's (``elasticity``, ``thickness_strain``); at nu = 0 the split
-    ``"ecm"`` is plain ``"svk"`` (on the same rule: ``thickness_strain="gauss"``).
+    ``element`` "3443" (a :class:`~ancf_fem.model.bodies.plate_brick.Plate`),
+    "3433" (a :class:`~ancf_fem.model.bodies.thin_plate.ThinPlate`) or "3423"
+    (a :class:`~ancf_fem.model.bodies.shell.Shell`). Every coordinate of the
+    root nodes is fixed (``System.clamp``: r and the gradients, the 3443's
+    and 3423's r_x3 included, module docstring). ``options`` are the body's
+    (:func:`~ancf_fem.studies.surface_bodies.surface_body`: a Plate's
+    ``elasticity``, ``thickness_strain``); at nu = 0 the split ``"ecm"`` is
+    plain ``"svk"`` (on the same rule: ``thickness_strain="gauss"``).
     """
-    if element not in STRIP_ELEMENTS:
-        raise ValueError(f"element: expected one of {STRIP_ELEMENTS}, got {element!r}")
     mesh = MeshQuad.init_tensor(np.linspace(0.0, positive("length", length),
                                             positive_int("n_elements", n_elements) + 1),
                                 np.linspace(0.0, WIDTH, positive_int("n_width", n_width) + 1))
-    e0 = flat_coordinates(mesh)
-    plate = (Plate(mesh, e0, THICKNESS, STRIP_MATERIAL, **options) if element == "3443" else
-             ThinPlate(mesh, thin_plate_coordinates(e0), THICKNESS, STRIP_MATERIAL, **options))
+    plate = surface_body(element, mesh, flat_coordinates(mesh), THICKNESS, STRIP_MATERIAL,
+                         **options)
     system = System()
     system.add(plate)
     for node in edge_nodes(plate, 0, 0.0):
@@ -155,12 +156,17 @@ def end_moments(plate, x1, moment):
     Node k of the edge carries M w_k, w_k its share of a uniform line moment
     M / b (the integral of its linear hat function along the edge, b_e / 2
     per segment end, over b), as the generalized moment G^T M_k of its nodal
-    J = [r_x1 r_x2 r_x3] (Shabana (2023), eq. 19; ``plate.moment``, i.e.
-    :func:`~ancf_fem.model.loads.moments.nodal_moment`). With nu = 0 and the
-    load uniform across the width the strip bends cylindrically, every edge
-    node turns alike, and the lumped moments do the line moment's work. For
-    bending in the plane normal to M a dead moment stays normal to that plane
-    (a follower too), so M = 2 pi EI / L rolls the strip up.
+    gradient matrix (Shabana (2023), eq. 19): J = [r_x1 r_x2 r_x3] on the
+    3443 (``plate.moment``, i.e. :func:`~ancf_fem.model.loads.moments.nodal_moment`),
+    J_def = [r_x1 r_x2 n] (eq. 14) on the 3433
+    (``plate.moment``, i.e. :func:`~ancf_fem.model.loads.surface_loads.node_moment`),
+    J = [r_x1 r_x2 r_x3] of the 3423's element at the node, whose r_x1, r_x2
+    come from the positions of its nodes. With nu = 0
+    and the load uniform across the width the strip bends cylindrically,
+    every edge node turns alike, and the lumped moments do the line
+    moment's work. For bending in the plane normal to M a dead moment stays
+    normal to that plane (a follower too), so M = 2 pi EI / L rolls the
+    strip up.
     """
     moment = vector3("moment", moment)
     nodes = edge_nodes(plate, 0, x1)
@@ -256,7 +262,8 @@ def roll_up_series(meshes=ROLL_UP_MESHES, fraction=1.0, **options):
     strip becomes an arc of angle phi = 2 pi ``fraction`` with the tip at
     (u, w) = (L sin(phi) / phi - L, L (1 - cos(phi)) / phi), for
     ``fraction`` = 1 back at the root. Rows and summary as
-    :func:`tip_shear_series`.
+    :func:`tip_shear_series`; ``options`` those of :func:`strip`
+    (``element="3433"`` for the thin plate).
     """
     length = ROLL_UP["length"]
     phi = 2 * np.pi * number_in("fraction", fraction, 0.0)
@@ -265,6 +272,20 @@ def roll_up_series(meshes=ROLL_UP_MESHES, fraction=1.0, **options):
                          reference, options,
                          moment=(0.0, -fraction * 2 * np.pi * EI / length, 0.0))
 
+
+
+def series_meshes(part, element="3443", quick=False):
+    """The meshes of ``part`` ("shear" or "roll-up") for ``element``: :data:`QUICK_MESHES` or the
+    full series, from :data:`COARSEST` on where it says so. The shell 3423's bilinear elements
+    cannot turn by 90 degrees each: on 4 elements its roll-up stalls at 64 % of the moment
+    (measured), from 8 on it converges."""
+    if part not in QUICK_MESHES:
+        raise ValueError(f"part: expected one of {tuple(QUICK_MESHES)}, got {part!r}")
+    meshes = QUICK_MESHES[part] if quick else {"shear": SHEAR_MESHES,
+                                              "roll-up": ROLL_UP_MESHES}[part]
+    coarsest = COARSEST.get((part, element), 0)
+    kept = tuple(n for n in meshes if n >= coarsest)
+    return kept if len(kept) >= 2 else (coarsest, 2 * coarsest)
 
 
 #: The two problems by their names in the benchmark and the report.

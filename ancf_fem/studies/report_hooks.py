@@ -124,10 +124,11 @@ HOOKS = (
          "reach an error, and the difference of the two models."),
     Hook("Plate strip (Sze, Liu and Lo)", "ancf_fem.studies.report_plates", "strip_rows",
          "plate_strip",
-         "The cantilever strip of 3443 plate elements (h = 0.1, L = 10 and 12, nu = 0; "
-         "docs/benchmarks.rst sec. 6) under the end shear k = 4 and rolled up by the end "
-         "moment 2 pi EI / L, with the thickness strain at the nodes (the default) and on the "
-         "Gauss points: `error` is the tip's distance / L to the inextensible elastica and to "
+         "The cantilever strip (h = 0.1, L = 10 and 12, nu = 0; docs/benchmarks.rst sec. 6) "
+         "under the end shear k = 4 and rolled up by the end moment 2 pi EI / L: 3443 plate "
+         "elements with the thickness strain at the nodes (the default) and on the Gauss "
+         "points, thin plate 3433 and shell 3423 elements: `error` is the tip's distance / L "
+         "to the inextensible elastica and to "
          "the closed circle, `error_to_limit` (full mode) to the strip's own Richardson limit."),
     Hook("Square plate frequencies", "ancf_fem.studies.report_plates", "frequency_rows",
          "plate_frequencies",
@@ -141,7 +142,7 @@ HOOKS = (
          "shell_rows", "shells",
          "The linear deflections of the Scordelis-Lo roof, the pinched cylinder and the pinched "
          "hemisphere with an 18-degree hole (quarter, octant and quadrant models) of thin plate "
-         "3433 and plate 3443 elements on n x n meshes: `error` is the deflection / reference - "
+         "3433, plate 3443 and shell 3423 elements on n x n meshes: `error` is the deflection / reference - "
          "1 against MacNeal and Harder's 0.3024, the thin-shell 1.8248e-5 and MacNeal and "
          "Harder's rounded 0.094, `error_to_limit` (full mode) against the element's own "
          "Richardson limit of its three finest meshes."),

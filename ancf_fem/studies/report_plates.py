@@ -1,4 +1,4 @@
-"""The report's plate sections: the rows of its hooks on the 3443 plate benchmarks.
+"""The report's plate sections: the rows of its hooks on the plate benchmarks (3443, 3433, 3423).
 
 Two hook functions (the contract is in :mod:`ancf_fem.studies.report`'s
 module docstring), each with the report.md columns of its table:
@@ -6,8 +6,10 @@ module docstring), each with the report.md columns of its table:
 * :func:`strip_rows` (:data:`STRIP_ROWS_COLUMNS`): the cantilever strip of
   Sze, Liu and Lo (:mod:`~ancf_fem.studies.plate_strip`) under the end shear
   (k = 4, against the inextensible elastica) and rolled up by the end moment
-  2 pi EI / L (against the closed circle), each with the thickness strain at
-  the nodes and on the Gauss points (:data:`~ancf_fem.studies.plate_strip.THICKNESS_STRAINS`);
+  2 pi EI / L (against the closed circle), each of 3443's with the thickness
+  strain at the nodes and on the Gauss points
+  (:data:`~ancf_fem.studies.plate_strip.THICKNESS_STRAINS`), of the thin
+  plate 3433's and of the shell 3423's (:data:`STRIP_MODELS`);
 * :func:`frequency_rows` (:data:`FREQUENCY_ROWS_COLUMNS`): the simply
   supported square plate's lowest frequencies
   (:mod:`~ancf_fem.studies.plate_frequencies`) at a/h = 100 and 10 with both
@@ -30,13 +32,18 @@ from __future__ import annotations
 from . import plate_frequencies as plates
 from . import plate_strip as strips
 
-__all__ = ["FREQUENCY_ROWS_COLUMNS", "STRIP_ROWS_COLUMNS", "frequency_rows", "strip_rows"]
+__all__ = ["FREQUENCY_ROWS_COLUMNS", "STRIP_MODELS", "STRIP_ROWS_COLUMNS", "frequency_rows",
+           "strip_rows"]
 
 #: The references of the strip's problems (the keys of ``plate_strip.STRIP_SERIES``).
 STRIP_REFERENCES = {"shear": "inextensible elastica", "roll-up": "closed circle"}
 #: The strip table's columns in report.md (the CSV has every key of the rows).
 STRIP_ROWS_COLUMNS = ("model", "mesh", "n_dofs", "u", "w", "error", "order", "error_to_limit",
                       "order_to_limit", "load_steps", "seconds")
+#: The strip's models: (label, options of the series); the 3443 with each thickness strain, then
+#: the thin plate 3433 and the shell 3423, which have no choice of it.
+STRIP_MODELS = (*((rule, {"thickness_strain": rule}) for rule in strips.THICKNESS_STRAINS),
+                ("3433", {"element": "3433"}), ("3423", {"element": "3423"}))
 #: The families of :data:`~ancf_fem.studies.plate_frequencies.FAMILIES` after the first, whose
 #: errors against the limit have columns of their own (``error_1_2``, ...).
 OTHER_FAMILIES = plates.FAMILIES[1:]
@@ -47,27 +54,29 @@ FREQUENCY_ROWS_COLUMNS = ("model", "mesh", "n_dofs", "omega", "error", "order",
 
 
 def strip_rows(quick: bool = True) -> list[dict]:
-    """One row per problem, thickness strain and mesh of the strip series.
+    """One row per problem, model (:data:`STRIP_MODELS`) and mesh of the strip series.
 
-    ``model`` names the problem and the thickness strain, ``reference`` what
-    ``error`` (|(u, w) - reference| / L, with its observed ``order``) is
-    measured against; ``error_to_limit`` and ``order_to_limit`` are against
-    the Richardson limit of the series' three finest meshes (the strip's own
+    ``model`` names the problem and the thickness strain of the 3443 or the
+    element (3433, 3423), ``element`` the element, ``reference`` what ``error``
+    (|(u, w) - reference| / L, with its observed ``order``) is measured
+    against; ``error_to_limit`` and ``order_to_limit`` are against the
+    Richardson limit of the series' three finest meshes (the strip's own
     limit, whose distance to the reference is the model's; None with
     ``quick``, whose coarse meshes are not yet asymptotic). ``mesh`` is
     ``"n x 1"``; the other keys are those of
     :func:`~ancf_fem.studies.plate_strip.tip_shear_series`' rows, with
-    ``seconds`` their build and solve.
+    ``seconds`` their build and solve (``elasticity`` and
+    ``thickness_strain`` None for the 3433).
     """
     rows = []
     for part, series in strips.STRIP_SERIES.items():
-        for rule in strips.THICKNESS_STRAINS:
-            own, _ = (series(strips.QUICK_MESHES[part], thickness_strain=rule) if quick
-                      else series(thickness_strain=rule))
+        for label, options in STRIP_MODELS:
+            meshes = strips.series_meshes(part, options.get("element", "3443"), quick)
+            own, _ = series(meshes, **options)
             for row in own:
                 if quick:  # a limit extrapolated from coarse, locked meshes would be no reference
                     row["error_to_limit"] = row["order_to_limit"] = None
-                rows.append({"model": f"{row['problem']}, {rule}",
+                rows.append({"model": f"{row['problem']}, {label}",
                              "reference": STRIP_REFERENCES[part],
                              "mesh": f"{row['mesh'][0]} x {row['mesh'][1]}",
                              "n_dofs": row["n_dofs"], "n_free": row["n_free"],
@@ -79,7 +88,8 @@ def strip_rows(quick: bool = True) -> list[dict]:
                              "rejected_steps": row["rejected_steps"],
                              "newton_iterations": row["newton_iterations"],
                              "seconds": row["t_build_s"] + row["t_solve_s"],
-                             "elasticity": row["elasticity"], "thickness_strain": rule})
+                             "element": row["element"], "elasticity": row["elasticity"],
+                             "thickness_strain": row["thickness_strain"]})
     return rows
 
 

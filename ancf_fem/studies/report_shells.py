@@ -1,11 +1,11 @@
-"""The report's shell section: the rows of its hook on the shell benchmarks of the 3433 and 3443.
+"""The report's shell section: the rows of its hook on the shell benchmarks of the 3433, 3443, 3423.
 
 One hook function (the contract is in :mod:`ancf_fem.studies.report`'s module
 docstring), :func:`shell_rows`, with the report.md columns of its table
 (:data:`SHELL_ROWS_COLUMNS`): the Scordelis-Lo roof and the pinched cylinder
 (:mod:`~ancf_fem.studies.cylinder_shells`) and the pinched hemisphere
-(:mod:`~ancf_fem.studies.hemisphere_shell`), each with both elements
-(:data:`~ancf_fem.studies.cylinder_shells.ELEMENTS`) on n x n meshes, against
+(:mod:`~ancf_fem.studies.hemisphere_shell`), each with every element
+(:data:`~ancf_fem.studies.surface_bodies.ELEMENTS`) on n x n meshes, against
 MacNeal and Harder's 0.3024, the thin-shell 1.8248e-5 and MacNeal and Harder's
 rounded 0.094.
 
@@ -19,6 +19,7 @@ from __future__ import annotations
 
 from . import cylinder_shells as shells
 from . import hemisphere_shell as hemisphere
+from .surface_bodies import ELEMENTS
 
 __all__ = ["SHELL_ROWS_COLUMNS", "shell_rows"]
 
@@ -48,7 +49,7 @@ def shell_rows(quick: bool = True) -> list[dict]:
     meshes = QUICK_MESHES if quick else FULL_MESHES
     rows = []
     for scene, solve in SCENES:
-        for element in shells.ELEMENTS:
+        for element in ELEMENTS:
             own, _ = shells.series(solve, meshes, element, extrapolate=not quick)
             for row in own:
                 rows.append({"model": f"{scene}, {element}", "reference": row["reference"],

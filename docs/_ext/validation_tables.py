@@ -84,13 +84,14 @@ def solids():
 
 
 def plate_strip():
-    """The strip's tip by problem, thickness strain and mesh, from a run of its own (below)."""
+    """The strip's tip by problem, model (the 3443's thickness strain, or the element) and mesh,
+    from a run of its own (below)."""
     body = [[r["model"], r["mesh"], r["n_dofs"], number(r["u"], 5), number(r["w"], 5),
              number(r["error"]), number(r["order"]), number(r["error_to_limit"]),
              number(r["order_to_limit"]), r["load_steps"], number(r["seconds"], 2)]
             for r in rows("plate_strip.csv")]
     return provenance(PLATES_PROVENANCE) + "\n" + table(
-        ["problem, thickness strain", "mesh", "coordinates", "u", "w", "error vs reference",
+        ["problem, model", "mesh", "coordinates", "u", "w", "error vs reference",
          "order", "error vs limit", "order", "load steps", "seconds"], body)
 
 
@@ -100,7 +101,7 @@ def plate_frequencies():
              number(r["order"]), number(r["error_kirchhoff"]), number(r["error_mindlin"]),
              number(r["error_1_2"]), number(r["error_2_2"]), number(r["error_1_3"]),
              number(r["seconds"], 2)] for r in rows("plate_frequencies.csv")]
-    return f"From the same run as the strip's (``{PLATES_PROVENANCE}``).\n\n" + table(
+    return f"From the run recorded in ``{PLATES_PROVENANCE}`` (its note on this table).\n\n" + table(
         ["a/h, law", "mesh", "coordinates", "omega (1, 1) [rad/s]", "vs limit", "order",
          "vs Kirchhoff", "vs Mindlin", "(1, 2) vs limit", "(2, 2) vs limit", "(1, 3) vs limit",
          "seconds"], body)
@@ -140,10 +141,11 @@ SECTIONS = (
      "The first bending frequency of a free-free beam, L/h = 20, against Euler-Bernoulli "
      "(:doc:`benchmarks` sec. 3) and the finest Hex2 solid.", modal),
     ("Plate strip under an end shear and an end moment",
-     "The tip displacement (u, w) of the cantilever strip of 3443 plate elements of Sze, Liu "
-     "and Lo (:doc:`benchmarks` sec. 6, ``ancf_fem.studies.plate_strip``) under the end shear "
-     "k = 4 and rolled up by the end moment 2 pi EI / L, with the thickness strain at the "
-     "nodes (the default) and on the Gauss points: its distance / L to the inextensible "
+     "The tip displacement (u, w) of the cantilever strip of Sze, Liu and Lo (:doc:`benchmarks` "
+     "sec. 6, ``ancf_fem.studies.plate_strip``) under the end shear k = 4 and rolled up by the "
+     "end moment 2 pi EI / L: 3443 plate elements with the thickness strain at the nodes (the "
+     "default) and on the Gauss points, thin plate 3433 and shell 3423 elements: the tip's "
+     "distance / L to the inextensible "
      "elastica and to the closed circle, and to the strip's own Richardson limit of its three "
      "finest meshes, whose distance to the reference is the model's.", plate_strip),
     ("Square plate frequencies",
@@ -156,7 +158,8 @@ SECTIONS = (
     ("Shells: Scordelis-Lo roof, pinched cylinder, pinched hemisphere",
      "The linear deflection of the Scordelis-Lo roof's free-edge midpoint (quarter model), of "
      "the pinched cylinder under its load (octant) and of the pinched hemisphere with an "
-     "18-degree hole under its load (quadrant) of thin plate 3433 and plate 3443 elements on "
+     "18-degree hole under its load (quadrant) of thin plate 3433, plate 3443 and shell 3423 "
+     "elements on "
      "n x n meshes (``ancf_fem.studies.cylinder_shells``, "
      "``ancf_fem.studies.hemisphere_shell``): deflection / reference - 1 against MacNeal and "
      "Harder's 0.3024, the thin-shell 1.8248e-5 and MacNeal and Harder's rounded 0.094, and "

@@ -1,13 +1,14 @@
 """The shell 3423's compiled force, tangent, energy and discrete gradient of its assumed strains.
 
 The definition is the element-level numpy reference of
-:mod:`ancf_fem.forms.assumed_strain` (its tables P, A, dx per term, built by
-the body); the compiled kernels of :mod:`ancf_fem.kernels.assumed_strain`
+:mod:`ancf_fem.forms.assumed_strain` (its tables P, A, dx, D, G of the
+body's points, built by the body); the compiled kernels of :mod:`ancf_fem.kernels.assumed_strain`
 evaluate the same sums element by element, and :meth:`ShellAssembler.reference_forces`
 assembles the reference for the tests. Element matrices go into the global
 CSR through fixed COO rows and columns (the thin plate's way). Every law is
-linear (S = D E) and the strain quadratic in the coordinates, so the
-energy-conserving scheme's discrete gradient is exact.
+linear (S = D E), the enhanced strains are condensed element by element,
+and the strain is quadratic in the coordinates, so the energy-conserving
+scheme's discrete gradient is exact.
 """
 
 import numpy as np
@@ -18,25 +19,29 @@ from ...kernels import assumed_strain as kernels
 
 
 class ShellAssembler:
-    """Force, tangent, energy and discrete gradient of the quadratic-strain terms of a body.
+    """Force, tangent, energy and discrete gradient of a body's quadratic-strain term.
 
     ``element_dofs`` (n_local, t) the global DOFs of each element (local order
     3 k + a, scikit-fem's Dofs of ``ElementVector(s, 3)``), ``n_dofs`` their
-    number, ``x0`` (t, n, 3) the reference nodal vectors, ``terms`` the
-    :class:`~ancf_fem.forms.assumed_strain.QuadraticStrainTerm` of each law.
+    number, ``x0`` (t, n, 3) the reference nodal vectors, ``term`` the
+    :class:`~ancf_fem.forms.assumed_strain.QuadraticStrainTerm` of the body
+    (the points of all its laws, :func:`~ancf_fem.forms.assumed_strain.merged`).
     """
 
     linear = True
 
-    def __init__(self, element_dofs, n_dofs, x0, terms):
+    def __init__(self, element_dofs, n_dofs, x0, term):
         self.element_dofs = np.ascontiguousarray(np.asarray(element_dofs).T, dtype=np.int64)
         self.n_dofs = int(n_dofs)
         self.x0 = np.ascontiguousarray(x0, dtype=float)
-        self.terms = [ans.QuadraticStrainTerm(*(np.ascontiguousarray(array, dtype=float)
-                                                for array in (term.D, term.P, term.A, term.dx)))
-                      for term in terms]
-        self.reference_strains = [np.ascontiguousarray(ans.reference_strain(term, self.x0))
-                                  for term in self.terms]
+        self.term = ans.QuadraticStrainTerm(*(np.ascontiguousarray(array, dtype=float)
+                                              for array in (term.D, term.P, term.A, term.dx,
+                                                            term.G)))
+        #: the kernels' tables after e: P, A, dx, eps0, D, G, H^-1
+        self.tables = (self.term.P, self.term.A, self.term.dx,
+                       np.ascontiguousarray(ans.reference_strain(self.term, self.x0)),
+                       self.term.D, self.term.G,
+                       np.ascontiguousarray(ans.condensation_inverse(self.term)))
         n_local = self.element_dofs.shape[1]
         self._rows = np.repeat(self.element_dofs, n_local, axis=1).ravel()
         self._cols = np.tile(self.element_dofs, n_local).ravel()
@@ -50,20 +55,16 @@ class ShellAssembler:
         return e
 
     def _forces(self, mode, e, previous=None):
-        """(f, K CSR or None) of the kernels' ``mode``, summed over the terms."""
+        """(f, K CSR or None) of the kernels' ``mode``."""
         e = self._state(e)
         previous = e if previous is None else self._state(previous, "previous")
         f = np.zeros(self.n_dofs)
         tangent = mode != kernels.FORCE
-        shape = (self.element_dofs.shape[0],) + self._no_matrices.shape[1:]
-        total = np.zeros(shape) if tangent else None
-        local = np.empty(shape) if tangent else self._no_matrices
-        for term, eps0 in zip(self.terms, self.reference_strains):
-            kernels.quadratic_strain_forces(mode, e, previous, self.element_dofs, term.P, term.A,
-                                            term.dx, eps0, term.D, f, local)
-            if tangent:
-                total += local
-        return f, self._csr(total) if tangent else None
+        local = (np.empty((self.element_dofs.shape[0],) + self._no_matrices.shape[1:]) if tangent
+                 else self._no_matrices)
+        kernels.quadratic_strain_forces(mode, e, previous, self.element_dofs, *self.tables, f,
+                                        local)
+        return f, self._csr(local) if tangent else None
 
     def _csr(self, matrices):
         return sp.csr_matrix((matrices.ravel(), (self._rows, self._cols)),
@@ -82,20 +83,15 @@ class ShellAssembler:
         return self._forces(kernels.DISCRETE_GRADIENT, e, previous)
 
     def strain_energy(self, e):
-        """Strain energy of the terms."""
-        e = self._state(e)
-        return float(sum(kernels.quadratic_strain_energy(e, self.element_dofs, term.P, term.A,
-                                                         term.dx, eps0, term.D)
-                         for term, eps0 in zip(self.terms, self.reference_strains)))
+        """Strain energy (condensed over the enhanced strains)."""
+        return float(kernels.quadratic_strain_energy(self._state(e), self.element_dofs,
+                                                     *self.tables))
 
     def reference_forces(self, e):
         """(U, f, K CSR) by the numpy definition of :mod:`~ancf_fem.forms.assumed_strain`."""
         e = self._state(e)
         x = e[self.element_dofs].reshape(self.x0.shape)
         f = np.zeros(self.n_dofs)
-        matrices = 0.0
-        for term in self.terms:
-            np.add.at(f, self.element_dofs.ravel(), ans.element_forces(term, x, self.x0).ravel())
-            matrices = matrices + ans.element_tangents(term, x, self.x0)
-        energy = sum(ans.strain_energy(term, x, self.x0) for term in self.terms)
-        return energy, f, self._csr(matrices)
+        np.add.at(f, self.element_dofs.ravel(), ans.element_forces(self.term, x, self.x0).ravel())
+        return (ans.strain_energy(self.term, x, self.x0), f,
+                self._csr(ans.element_tangents(self.term, x, self.x0)))

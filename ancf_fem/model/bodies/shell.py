@@ -3,12 +3,16 @@
 The shell is a :class:`~ancf_fem.model.bodies.plate_brick.Plate` whose
 elements carry r and r_x3 only (:class:`~ancf_fem.elements.ElementShellANCF3423`):
 24 coordinates per element against the 3443's 48. Plain continuum strains
-of its bilinear field lock in transverse shear and in the thickness strain
-(measured in ``docs/howto/shells.md``); its strains are the assumed natural
-strains of :mod:`ancf_fem.forms.assumed_strain` (the transverse shears tied
-to the edge midpoints, the thickness strain to the corners) in the frame of
-the reference, with the Poisson-thickness split of the plate
-(``elasticity="ecm"``, default) or plain St. Venant-Kirchhoff (``"svk"``).
+of its bilinear field lock in transverse shear, in the thickness strain and
+in in-plane bending (measured in ``docs/howto/shells.md``); its strains are
+the assumed natural strains of :mod:`ancf_fem.forms.assumed_strain` (the
+transverse shears tied to the edge midpoints, the thickness strain to the
+corners) and its four enhanced membrane strains, condensed element by
+element, in the frame of the reference, with the Poisson-thickness split of
+the plate (``elasticity="ecm"``, default) or plain St. Venant-Kirchhoff
+(``"svk"``). The laws are linear in the strain, so the condensation is
+exact in one step and the discrete gradient of the energy-conserving scheme
+is exact.
 Loads on the mid-surface and edges are those of the plates
 (:mod:`ancf_fem.model.loads.surface_loads`).
 
@@ -18,12 +22,14 @@ strains are linear along each direction: degree 2) and the quadratic terms
 of large strains (degree 4 in x3); the mass rule is the plates'.
 """
 
+from dataclasses import replace
+
 import numpy as np
 
 from ... import forms
 from ...elements import ElementShellANCF3423
 from ...forms import assumed_strain
-from ...validation import positive
+from ...validation import flag, positive
 from ..assembly.shell import ShellAssembler
 from .plate_brick import ELASTICITY, Plate, gauss_rule, product_rule
 
@@ -44,8 +50,10 @@ class Shell(Plate):
     thickness (module docstring), ``director_tolerance`` the allowed
     deviation of |r_x3| from 1 at the nodes, ``strains`` ``"assumed"``
     (default: the assumed natural strains) or ``"plain"`` (the continuum
-    strain at every point, which locks: for comparisons);
-    :attr:`thickness_strain` says which thickness strain that is. Points are
+    strain at every point, which locks: for comparisons), ``enhanced`` the
+    enhanced membrane strains (default True; False leaves the in-plane
+    bending locking of the bilinear membrane); :attr:`thickness_strain` says
+    which thickness strain that is. Points are
     (x1, x2) in parameter space and optionally x3.
     """
 
@@ -53,13 +61,15 @@ class Shell(Plate):
     nodal_vectors = ElementShellANCF3423.nodal_vectors
 
     def __init__(self, mesh, e0, thickness, material, elasticity="ecm", n_points=2,
-                 n_thickness=3, director_tolerance=1e-6, strains="assumed"):
+                 n_thickness=3, director_tolerance=1e-6, strains="assumed", enhanced=True):
         self.thickness = positive("thickness", thickness)
         if elasticity not in ELASTICITY:
             raise ValueError(f"elasticity: expected one of {ELASTICITY}, got {elasticity!r}")
         if strains not in TYING:
             raise ValueError(f"strains: expected one of {tuple(TYING)}, got {strains!r}")
         self.elasticity, self.strains = elasticity, strains
+        #: the four enhanced membrane strains (condensed per element) are on
+        self.enhanced = flag("enhanced", enhanced)
         #: "assumed" (from the corners) or "gauss" (at every point), as the Plate's attribute
         self.thickness_strain = "assumed" if strains == "assumed" else "gauss"
         self._build(mesh, e0, material, n_points, n_thickness,
@@ -80,15 +90,25 @@ class Shell(Plate):
                 (mid, product_rule(line, line, (np.zeros(1), np.array([self.thickness]))))]
 
     def _assembler(self):
-        """The compiled kernels of the assumed strains of :attr:`rules`."""
+        """The compiled kernels of the assumed (and enhanced) strains of :attr:`rules`."""
         terms = []
-        for law, rule in self.rules:
-            X = rule[0]
+        for law, (X, W) in self.rules:
             DF = np.moveaxis(self.mapping.DF(X), (0, 1), (2, 3))
             Q = np.moveaxis(self.mapping.frame(X), (0, 1), (2, 3))
-            terms.append(assumed_strain.quadratic_strain_term(
-                law.voigt, self.scalar_element, rule, DF, Q, TYING[self.strains]))
-        return ShellAssembler(self.dofs.element_dofs, self.dofs.N, self.mapping.nodal, terms)
+            term = assumed_strain.quadratic_strain_term(law.voigt, self.scalar_element, (X, W),
+                                                        DF, Q, TYING[self.strains])
+            if self.enhanced:
+                term = replace(term, G=assumed_strain.membrane_enhancement(
+                    X, DF, *self._centre_frames()))
+            terms.append(term)
+        return ShellAssembler(self.dofs.element_dofs, self.dofs.N, self.mapping.nodal,
+                              assumed_strain.merged(terms))
+
+    def _centre_frames(self):
+        """(DF, Q) (t, 3, 3) at the elements' centres (xi = 1/2, x3 = 0)."""
+        centre = np.array([[0.5], [0.5], [0.0]])
+        return (self.mapping.DF(centre)[..., 0].transpose(2, 0, 1),
+                self.mapping.frame(centre)[..., 0].transpose(2, 0, 1))
 
     def assemble_forms(self, e):
         """Internal force and tangent by the numpy definition of the assumed strains."""

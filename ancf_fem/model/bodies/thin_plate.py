@@ -125,6 +125,12 @@ class ThinPlate(ANCFBody):
                                      for i in range(element.n_shape_functions)))
         return np.stack(values, axis=1), np.moveaxis(np.stack(gradients, axis=2), 0, 1)
 
+    def moment(self, node, moment, kind="dead"):
+        """A moment at ``node`` (a vector) as a ``state_load``, through J_def = [r_x1 r_x2 n]
+        (Shabana (2023), eqs. 14, 19): :func:`~ancf_fem.model.loads.surface_loads.node_moment`."""
+        from ..loads.surface_loads import node_moment  # on use: the loads module imports this one
+        return node_moment(self, node, moment, kind)
+
     def locate(self, point):
         """Element index and local coordinates (2,) in [0, 1] of the parameter point ``point``."""
         return locate_in_box_mesh(self.mesh, self.element_extents(), point)

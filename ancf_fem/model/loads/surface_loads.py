@@ -26,7 +26,10 @@ loads exactly on flat elements (degree 3). A moment m per reference length
 of an edge (:func:`edge_moment`) does the work int m . delta pi ds0 with the
 rotation delta pi of the gradient matrix at each point of the edge
 (Shabana (2023), eqs. 17-19), dead or carried by the section; it is a
-``state_load`` with its (non-symmetric) tangent as the pressure.
+``state_load`` with its (non-symmetric) tangent as the pressure. On a
+:class:`~ancf_fem.model.bodies.thin_plate.ThinPlate` (3433, no r_x3) the
+gradient matrix is J_def = [r_x1 r_x2 n] of eq. 14 (:func:`unit_normal_column`,
+:func:`tangent_plane_moment`); :func:`node_moment` is its nodal moment.
 """
 
 import numpy as np
@@ -35,20 +38,18 @@ import scipy.sparse as sp
 from ...validation import positive_int, real, vector3
 from ..bodies.plate_brick import Plate, gauss_rule, product_rule
 from ..bodies.thin_plate import ThinPlate
+from ..system.rigid_modes import skew
+from ..system.supports import node_index
 from .moments import gradient_moment, moment_kind
 
 #: Gauss points per direction of the mid-surface rules (module docstring).
 SURFACE_POINTS = 5
 
 
-def _plate(plate, director=False):
-    """``plate`` if it is a Plate or, unless ``director`` (a load that needs r_x3), a ThinPlate."""
-    kinds = (Plate,) if director else (Plate, ThinPlate)
-    if not isinstance(plate, kinds):
-        names = " or ".join(kind.__name__ for kind in kinds)
-        raise TypeError(f"plate: expected a {names}, got {type(plate).__name__}"
-                        + (" (this load acts on r_x3, which a thin plate has not)"
-                           if isinstance(plate, ThinPlate) else ""))
+def _plate(plate):
+    """``plate`` if it is a Plate or a ThinPlate, else TypeError naming it."""
+    if not isinstance(plate, (Plate, ThinPlate)):
+        raise TypeError(f"plate: expected a Plate or ThinPlate, got {type(plate).__name__}")
     return plate
 
 
@@ -149,8 +150,9 @@ def edge_load(plate, q, x1=None, x2=None, n_points=SURFACE_POINTS):
 def edge_moment(plate, m, x1=None, x2=None, kind="dead", n_points=SURFACE_POINTS):
     """A moment ``m`` (3,) per reference length along a boundary edge, as a ``state_load``.
 
-    The edge is x1 = ``x1`` or x2 = ``x2`` (one of them) of the parameter
-    mesh, as for :func:`edge_load`. At a point of the mid-surface on it the
+    ``plate`` a Plate (3443) or a ThinPlate (3433). The edge is x1 = ``x1``
+    or x2 = ``x2`` (one of them) of the parameter mesh, as for
+    :func:`edge_load`. At a point of the mid-surface on it the Plate's
     gradient matrix J = [r_x1 r_x2 r_x3] (r_x3 the interpolated director)
     is linear in the coordinates, J[:, c] = sum_k (dS_k / dx_c) e_k, and
     the rotation of the point is delta pi = G(J) delta(r_x1, r_x2, r_x3)
@@ -174,7 +176,16 @@ def edge_moment(plate, m, x1=None, x2=None, kind="dead", n_points=SURFACE_POINTS
     bending about m's axis), and differ once it turns about another axis.
     Returns ``load(e) -> (Q, dQ/de)`` (dQ/de sparse, not symmetric: no
     potential in general), for ``solve_static(system,
-    state_load=[(plate, load)])``.
+    state_load=[(plate, load)])``. On a ThinPlate J is J_def = [r_x1 r_x2 n]
+    (Shabana (2023), eq. 14), n the unit normal, whose variation
+    dn/d(r_x1, r_x2) carries the moment's share on the third column to the
+    tangents (:func:`tangent_plane_moment`); the same rigid-rotation
+    identity holds. On an n x 1 strip this line moment curls the 3433's
+    end section (it acts on r_x1 along the edge, which the 3433 also
+    interpolates from the edge nodes' r_x2), more the finer the elements
+    along the strip; moments lumped on the edge nodes (:func:`node_moment`)
+    do not (the strip's roll-up uses them,
+    :func:`~ancf_fem.studies.plate_strip.end_moments`).
 
     Against nodal moments lumped on the edge's nodes (the hat-function
     shares of b m at each node, ``plate.moment``): both do the same work on
@@ -199,25 +210,136 @@ def edge_moment(plate, m, x1=None, x2=None, kind="dead", n_points=SURFACE_POINTS
     tangent on a 32-element edge, against 0.4 s for the internal force and
     tangent of the 32 x 32 plate).
     """
-    plate, m, kind = _plate(plate, director=True), vector3("m", m), moment_kind(kind)
+    plate, m, kind = _plate(plate), vector3("m", m), moment_kind(kind)
     _, dN, ds, dofs = _edge(plate, x1, x2, n_points)
     n, size, n_elements = plate.n_dofs, dofs.shape[0], dofs.shape[1]
+    columns = dN.shape[1]  # the gradients: r_x1, r_x2 and, on a Plate, r_x3
     rows, cols = np.repeat(dofs.T, size, axis=1).ravel(), np.tile(dofs.T, size).ravel()
 
-    def gradients(e):  # J (t, q, 3, 3) at the edge points: J[..., i, c] = (r_xc)_i
+    def gradients(e):  # (t, q, 3, columns) at the edge points: [..., i, c] = (r_xc)_i
         return np.einsum("tni,tcnq->tqic", np.asarray(e)[dofs].T.reshape(n_elements, -1, 3), dN)
 
-    law = gradient_moment(m, kind, gradients(plate.e0))
+    law = (gradient_moment if columns == 3 else tangent_plane_moment)(m, kind,
+                                                                      gradients(plate.e0))
 
     def load(e):
-        Q_columns, jacobian = law(gradients(e))  # (t, q, 9), (t, q, 9, 9): (column, component)
-        Q_columns = Q_columns.reshape(n_elements, -1, 3, 3)
+        # (t, q, 3 c) and (t, q, 3 c, 3 c), ordered (column, component)
+        Q_columns, jacobian = law(gradients(e))
+        Q_columns = Q_columns.reshape(n_elements, -1, columns, 3)
         local = np.einsum("tcnq,tqci,tq->tni", dN, Q_columns, ds).reshape(n_elements, -1)
         Q = np.zeros(n)
         np.add.at(Q, dofs.T, local)
         # optimize: pairwise contractions (BLAS), 13 times faster than the one loop over all
         K = np.einsum("tcnq,tqcidj,tdkq,tq->tnikj", dN,
-                      jacobian.reshape(n_elements, -1, 3, 3, 3, 3), dN, ds, optimize=True)
+                      jacobian.reshape(n_elements, -1, columns, 3, columns, 3), dN, ds,
+                      optimize=True)
         return Q, sp.csr_matrix((K.reshape(n_elements, size, size).ravel(), (rows, cols)),
                                 shape=(n, n))
+    return load
+
+
+def unit_normal_column(tangents):
+    """J_def = [r_x1, r_x2, n] of the thin plate (Shabana (2023), eq. 14), dn/d(r_x1, r_x2) and
+    the second derivatives of n.
+
+    ``tangents`` (..., 3, 2) the columns r_x1, r_x2; n = c / |c| with
+    c = r_x1 x r_x2, so dn = P dc / |c| (P = I - n n^T) and
+    dc = C d(r_x1, r_x2), C = [-skew(r_x2), skew(r_x1)]. Returns J_def
+    (..., 3, 3), D = dn / d(r_x1, r_x2) = P C / |c| (..., 3, 6), ordered
+    (column, component) as :func:`~ancf_fem.model.loads.moments.moment_force`'s
+    coordinates, and ``hessian(y)`` (y (..., 3)): the Hessian (..., 6, 6)
+    of y . n at fixed y. In c it is -((n . y) P / |c| + n g^T + g n^T) / |c|
+    with g = P y / |c| (its gradient), pulled back through C, plus the
+    second derivative of c itself, d^2 (g . c) / dr_x1 dr_x2 = -skew(g).
+    """
+    a, b = tangents[..., :, 0], tangents[..., :, 1]
+    c = np.cross(a, b)
+    length = np.linalg.norm(c, axis=-1)[..., None]
+    normal = c / length
+    projector = np.eye(3) - normal[..., :, None] * normal[..., None, :]
+    C = np.concatenate([-skew(b), skew(a)], axis=-1)  # dc / d(r_x1, r_x2), (..., 3, 6)
+
+    def hessian(y):
+        g = np.einsum("...ij,...j->...i", projector, y) / length
+        in_c = -(np.sum(normal * y, axis=-1)[..., None, None] * projector / length[..., None]
+                 + normal[..., :, None] * g[..., None, :]
+                 + g[..., :, None] * normal[..., None, :]) / length[..., None]
+        H = np.swapaxes(C, -1, -2) @ in_c @ C
+        H[..., :3, 3:] -= skew(g)
+        H[..., 3:, :3] += skew(g)
+        return H
+    return (np.concatenate([tangents, normal[..., :, None]], axis=-1),
+            projector @ C / length[..., None], hessian)
+
+
+def tangent_plane_moment(moment, kind, tangents0):
+    """The generalized moment on (r_x1, r_x2) at thin-plate points: J_def, Shabana (2023), eq. 14.
+
+    The 3433 has no r_x3: its third column of J is the unit normal n of
+    :func:`unit_normal_column`, a function of r_x1 and r_x2. Eqs. 17-19
+    with J_def give the rotation delta pi = G(J_def) delta(r_x1, r_x2, n)
+    with delta n = D delta(r_x1, r_x2); n turns with the surface
+    (n(R r_x1, R r_x2) = R n), so G(J_def) still maps every rigid rate
+    omega x J_def to omega and the work of the moment on a rigid rotation
+    is exact in any state, as on the 3443. (Holding n fixed instead would
+    drop the tilt of the normal: a moment about a tangent would act only
+    through a_1 x delta r_x1 + a_2 x delta r_x2, with half its work.) The
+    moment on the three columns, (Q_12, Q_n) =
+    :func:`~ancf_fem.model.loads.moments.gradient_moment`'s at J_def
+    (``kind`` dead or follower, whose section frame is that of r_x1, r_x2
+    alone), becomes Q = Q_12 + D^T Q_n on (r_x1, r_x2), and its Jacobian
+
+        dQ/d(r_x1, r_x2) = K_11 + K_1n D + D^T K_n1 + D^T K_nn D + H(Q_n),
+
+    K the 9 x 9 Jacobian on the columns, H the ``hessian`` of
+    :func:`unit_normal_column`. ``tangents0`` (..., 3, 2) the reference
+    tangents at the points. Returns ``law(tangents) -> (Q (..., 6),
+    dQ (..., 6, 6))``.
+    """
+    law = gradient_moment(moment, kind, unit_normal_column(tangents0)[0])
+
+    def reduced(tangents):
+        J, D, hessian = unit_normal_column(tangents)
+        Q, K = law(J)  # (..., 9), (..., 9, 9) on (r_x1, r_x2, n)
+        y, DT = Q[..., 6:], np.swapaxes(D, -1, -2)
+        return (Q[..., :6] + np.einsum("...ij,...j->...i", DT, y),
+                K[..., :6, :6] + K[..., :6, 6:] @ D + DT @ K[..., 6:, :6]
+                + DT @ K[..., 6:, 6:] @ D + hessian(y))
+    return reduced
+
+
+def node_moment(plate, node, moment, kind="dead"):
+    """A moment vector ``moment`` (3,) at a node of a thin plate ``plate``, as a ``state_load``.
+
+    The thin plate's counterpart of ``plate.moment`` on a fully
+    parameterized body (:func:`~ancf_fem.model.loads.moments.nodal_moment`):
+    the nodal r_x1, r_x2 are coordinates, so J_def = [r_x1 r_x2 n]
+    (Shabana (2023), eq. 14) at the node acts on them alone, through
+    :func:`tangent_plane_moment` (``kind`` dead or follower). Moments lumped
+    on the nodes of an edge do not touch the neighbouring nodes, where the
+    distributed :func:`edge_moment` acts on r_x1 along the edge, which the
+    3433 interpolates from the edge nodes' r_x2 too: under a uniform line
+    moment on an n x 1 strip that curls the end section (measured: r_x2
+    tilts by 2.7e-3 at 0.05 of the roll-up moment on 16 elements, linearly
+    in the moment) more the finer the elements along it. Returns
+    ``load(e) -> (Q, dQ/de)``.
+    """
+    if not isinstance(plate, ThinPlate):
+        raise TypeError(f"plate: expected a ThinPlate (a Plate takes plate.moment(node, M)), got "
+                        f"{type(plate).__name__}")
+    moment, k = vector3("moment", moment), node_index(plate, node)
+    dofs = plate.dofs.nodal_dofs[3:9, k]  # r_x1, r_x2 of the node
+
+    def tangents(e):
+        return np.asarray(e)[dofs].reshape(2, 3).T
+
+    law = tangent_plane_moment(moment, kind, tangents(plate.e0))
+    n = plate.n_dofs
+    rows, cols = np.repeat(dofs, dofs.size), np.tile(dofs, dofs.size)
+
+    def load(e):
+        Q_local, K_local = law(tangents(e))
+        Q = np.zeros(n)
+        Q[dofs] = Q_local
+        return Q, sp.csr_matrix((K_local.ravel(), (rows, cols)), shape=(n, n))
     return load
