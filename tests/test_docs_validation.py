@@ -69,7 +69,7 @@ def test_the_strip_csv_holds_every_full_series():
         reference = report_plates.STRIP_REFERENCES[part]
         for element in ("3433", "3423"):
             (own,) = [group for group in series.values() if group[0]["reference"] == reference
-                      and group[0]["element"] == element]
+                      and group[0]["element"].split()[-1] == element]  # "shell 3423"
             assert [row["mesh"] for row in own] == [
                 f"{n} x 1" for n in plate_strip.series_meshes(part, element)]
             to_limit = _values(own, "error_to_limit")
@@ -131,12 +131,14 @@ def test_the_shell_table_shows_every_row_and_its_run():
 
 
 def test_the_shell_csv_holds_every_full_series():
-    """Every scene with both elements on the meshes of the full series; against the element's own
-    Richardson limit every series falls on every mesh (recorded to 5.8e-5 for the 3433's
-    hemisphere, 2.4e-2 for the 3443's pinched cylinder at 32 x 32), and the limit is within
-    1.2 % of the reference (recorded -0.6 % to +1.1 %: roof -0.60 and -0.47 %, pinched cylinder
-    +0.75 and +1.1 %, hemisphere -0.52 and -0.05 %, the 3433 and the 3443), as is the finest
-    mesh (at most 1.4 %, the 3443's pinched cylinder)."""
+    """Every scene with every element on the meshes of the full series; against the element's
+    own Richardson limit every series falls on every mesh (recorded to 5.8e-5 for the 3433's
+    hemisphere, 2.7e-2 for the 3423's pinched cylinder at 32 x 32), and the limit is within
+    1.2 % of the reference (recorded roof -0.60, -0.47, -0.45 %, pinched cylinder +0.75, +1.1 %,
+    hemisphere -0.52, -0.05, -0.56 %: the 3433, the 3443, the 3423), but for the 3423's pinched
+    cylinder, +1.7 % (its shear deformation under a point load grows as the logarithm of the
+    mesh, so its fitted limit has no bound of the thin shell's: 2 % here); the finest mesh is
+    within 1.5 % (at most 1.33 %, the 3443's pinched cylinder)."""
     rows = validation_tables.rows("shells.csv")
     assert set(report_shells.SHELL_ROWS_COLUMNS) <= set(rows[0])
     series = _series(rows)
@@ -149,5 +151,6 @@ def test_the_shell_csv_holds_every_full_series():
         assert all(b < a for a, b in zip(to_limit, to_limit[1:])), (model, to_limit)
         finest = own[-1]
         limit = float(finest["deflection"]) / (1 + float(finest["error_to_limit"]))
-        assert abs(limit / float(finest["reference"]) - 1) < 0.012, model
+        bound = 0.02 if model == "pinched cylinder, 3423" else 0.012
+        assert abs(limit / float(finest["reference"]) - 1) < bound, model
         assert abs(float(finest["error"])) < 0.015, model

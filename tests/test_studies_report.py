@@ -313,7 +313,7 @@ def test_the_plate_strip_hook_rows(quick):
     models = grouped(rows, lambda row: row["model"])
     assert len(models) == len(plate_strip.STRIP_SERIES) * len(report_plates.STRIP_MODELS)
     for group in models.values():
-        element = group[0]["element"]
+        element = group[0]["element"].split()[-1]  # the code of "plate 3443", "shell 3423"
         part = next(part for part, name in report_plates.STRIP_REFERENCES.items()
                     if name == group[0]["reference"])
         assert [row["mesh"] for row in group] == [
