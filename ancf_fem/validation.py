@@ -117,6 +117,18 @@ def vector(name, value, size=None):
     return array
 
 
+def state_vector(name, value, size):
+    """``value`` as a contiguous float vector of shape (size,), without a copy if it is one.
+
+    The entries are not checked: a kernel reports an inadmissible state
+    (a NaN included) with the element and point where it meets it.
+    """
+    array = np.ascontiguousarray(value, dtype=float)
+    if array.shape != (size,):
+        raise ValueError(f"{name}: expected a vector of shape ({size},), got shape {array.shape}")
+    return array
+
+
 def vector3(name, value):
     """Return ``value`` as a finite float array of shape (3,)."""
     return vector(name, value, 3)

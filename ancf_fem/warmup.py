@@ -69,34 +69,24 @@ def warm_up():
             damping = KelvinVoigt(body, 1e-3)
             damping.force(e, e - body.e0)
             damping.forces(e, e - body.e0)
-    _thin_plate()
-    _shell()
+    _surfaces()
     _compiled_loop()
     return time.perf_counter() - start
 
 
-def _thin_plate():
-    """Force, tangent and energy of a one-element thin plate (it has no temperature, no discrete
-    gradient and no damping)."""
+def _surfaces():
+    """Force, tangent and energy of a one-element thin plate and shell (no temperature, no
+    damping), and the shell's discrete gradient (the thin plate has none)."""
     mesh = MeshQuad()
-    plate = ThinPlate(mesh, thin_plate_coordinates(flat_coordinates(mesh)), 0.01,
-                      Material(E=1e9, nu=0.3, rho=1e3))
-    e = plate.e0 * 1.001
-    plate.internal_force_and_tangent(e)
-    plate.strain_energy(e)
-
-
-def _shell():
-    """Force, tangent, energy and discrete gradient of a one-element shell (no temperature, no
-    damping)."""
-    mesh = MeshQuad()
-    shell = Shell(mesh, shell_coordinates(flat_coordinates(mesh)), 0.01,
-                  Material(E=1e9, nu=0.3, rho=1e3))
-    e = shell.e0 * 1.001
-    shell.internal_force(e)
-    shell.internal_force_and_tangent(e)
-    shell.strain_energy(e)
-    shell.discrete_gradient_force_and_tangent(shell.e0, e)
+    e0, material = flat_coordinates(mesh), Material(E=1e9, nu=0.3, rho=1e3)
+    plate = ThinPlate(mesh, thin_plate_coordinates(e0), 0.01, material)
+    shell = Shell(mesh, shell_coordinates(e0), 0.01, material)
+    for body in (plate, shell):
+        e = body.e0 * 1.001
+        body.internal_force(e)
+        body.internal_force_and_tangent(e)
+        body.strain_energy(e)
+    shell.discrete_gradient_force_and_tangent(shell.e0, shell.e0 * 1.001)
 
 
 def _compiled_loop():

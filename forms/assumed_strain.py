@@ -219,15 +219,16 @@ def condensation_inverse(term):
     return np.linalg.inv(H) if H.shape[-1] else H
 
 
-def reference_strain(term, x0):
-    """eps0 (t, q, 6) = 1/2 sum_kl P x0_k . x0_l: the covariant metric of the reference."""
-    return 0.5 * np.einsum("qvkl,tka,tla->tqv", term.P, x0, x0)
-
-
 def _strain(term, x, x0):
-    """(E (t, q, 6), B (t, q, 6, n, 3) = dE/dx) at the nodal vectors x (t, n, 3)."""
+    """(E (t, q, 6), B (t, q, 6, n, 3) = dE/dx) at the nodal vectors x (t, n, 3).
+
+    The covariant strain from the displacement: x.P x - x0.P x0 = (x - x0).P (x + x0) (P
+    symmetric), whose round-off is relative to the strain; the difference of the two metrics,
+    sums of terms of the size of the squared positions, would leave an error of eps (|x| /
+    element size)^2 of the metric (measured: internal forces of 5 % of the roof's load at the
+    reference state on 64 x 64 shells)."""
     y = np.einsum("qvkl,tla->tqvka", term.P, x)  # d eps_v / d x_ka
-    eps = 0.5 * np.einsum("tqvka,tka->tqv", y, x) - reference_strain(term, x0)
+    eps = 0.5 * np.einsum("tka,qvkl,tla->tqv", x - x0, term.P, x + x0)
     return (np.einsum("tqwv,tqv->tqw", term.A, eps),
             np.einsum("tqwv,tqvka->tqwka", term.A, y))
 

@@ -107,3 +107,22 @@ def run_without_jit(script, timeout):
                             text=True, timeout=timeout)
     assert result.returncode == 0, result.stderr
     return result.stdout
+
+
+#: The hard simple support of a square plate in ANCF coordinates, ((axis, side): ((nodal vector,
+#: components), ...)): on x1 = const the y, z of r and r_x2 and the y of r_x3, on x2 = const the
+#: x, z of r and r_x1 and the x of r_x3 (the normal slope free); each body holds the vectors it has.
+SIMPLE_SUPPORT = {**{(0, side): (("r", "yz"), ("r_x2", "yz"), ("r_x3", "y")) for side in ("low", "high")},
+                  **{(1, side): (("r", "xz"), ("r_x1", "xz"), ("r_x3", "x")) for side in ("low", "high")}}
+
+
+def simply_supported_frequency(body):
+    """The lowest angular frequency of ``body`` (a plate or shell on a square) simply supported."""
+    from ancf_fem import System
+    from ancf_fem.solvers.modal import modal_analysis
+    from ancf_fem.studies.cylinder_shells import support_dofs
+    system = System()
+    system.add(body)
+    system.fix(body, support_dofs(body, SIMPLE_SUPPORT))
+    reduced = system.reduce()
+    return modal_analysis(reduced, reduced.q0, 1).angular_frequencies[0]

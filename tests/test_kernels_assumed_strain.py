@@ -80,9 +80,9 @@ def scatter(dofs, element_forces, n_dofs):
 
 
 def tables(term, x0):
-    """The kernel's table arguments (P, A, dx, eps0, D, G, H_inv) of a term."""
+    """The kernel's table arguments (P, A, dx, x0 (t, 3n), D, G, H_inv) of a term."""
     return tuple(np.ascontiguousarray(a) for a in (
-        term.P, term.A, term.dx, forms.reference_strain(term, x0), term.D, term.G,
+        term.P, term.A, term.dx, x0.reshape(x0.shape[0], -1), term.D, term.G,
         forms.condensation_inverse(term)))
 
 
@@ -106,8 +106,7 @@ IDS = [f"{law}{'-sparse-A' if sparse_A else ''}-m{m}" for law, sparse_A, m in CA
 
 @pytest.mark.parametrize("law, sparse_A, m", CASES, ids=IDS)
 def test_energy_force_and_tangent_reproduce_the_forms(law, sparse_A, m):
-    """Measured (eight cases, three seeds each) at most 1.7e-15 (energy: eps = y.x / 2 - eps0
-    cancels, and at m = 4 the condensation's r.alpha / 2 removes 12-34 % of it), 1.8e-15 (force)
+    """Measured (eight cases, three seeds each) at most 1.7e-15 (energy: at m = 4 the condensation's r.alpha / 2 removes 12-34 % of it), 1.8e-15 (force)
     and 1.1e-15 (tangent, the condensation's C^T H^-1 C included) relative to the largest
     entry."""
     for seed in range(3):
@@ -148,20 +147,15 @@ def test_force_mode_leaves_the_element_matrices_alone(law, sparse_A, m):
 
 @pytest.mark.parametrize("m", (0, N_ENHANCED))
 def test_reference_state_is_stress_free(m):
-    """At e0 no energy and no force, up to the round-off r of eps = y.x / 2 - eps0: bounded by
-    1e-14 of the largest sum of |P_kl x0_k . x0_l| / 2, so |E| <= 6 max |A| r and U <= sum dx
-    6 max |D| (6 max |A| r)^2 / 2 (measured 5e-26 to 7e-26, 1e-6 of that bound; the condensation
-    only lowers U, >= 0 but for the round-off of r.alpha, bounded alike); the force measured
-    9.6e-16 of the largest tangent entry (x0 of order 1)."""
+    """At e0 the strain is computed from the displacement u = x - x0 = 0: no energy and no force,
+    exactly (a difference of the current and reference metrics would leave round-off of the size
+    of the squared positions); the tangent is the reference's."""
     term, dofs, e0, _, _ = problem(5, m=m)
     x0 = vectors(e0, dofs)
     U, f, K = run(kernels.FORCE_AND_TANGENT, term, dofs, e0, e0)
-    K_forms = forms.element_tangents(term, x0, x0)
-    terms = 0.5 * np.einsum("qvkl,tkl->tqv", np.abs(term.P), np.abs(x0 @ np.swapaxes(x0, 1, 2)))
-    E_bound = 6.0 * np.abs(term.A).max() * 1e-14 * terms.max()
-    assert abs(U) < 0.5 * term.dx.sum() * 6.0 * np.abs(term.D).max() * E_bound ** 2
-    assert np.abs(f).max() < TOLERANCE * np.abs(K_forms).max()
-    assert relative(K, K_forms) < TOLERANCE
+    assert U == 0.0
+    np.testing.assert_array_equal(f, 0.0)
+    assert relative(K, forms.element_tangents(term, x0, x0)) < TOLERANCE
 
 
 @pytest.mark.parametrize("law, sparse_A, m", CASES, ids=IDS)

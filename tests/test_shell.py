@@ -10,9 +10,9 @@ from ancf_fem import Material, Shell, System, flat_coordinates, shell_coordinate
 from ancf_fem.model.loads.surface_loads import edge_load
 from ancf_fem.model.surfaces import cylinder
 from ancf_fem.solvers.static import solve_static
-from ancf_fem.solvers.modal import modal_analysis
 from ancf_fem.studies.plate_frequencies import PLATE_MATERIAL, mindlin_reference
 from ancf_fem.studies.plate_strip import edge_nodes
+from conftest import simply_supported_frequency as lowest_frequency
 
 MATERIAL = Material(E=1.0e7, nu=0.3, rho=2.0)
 
@@ -65,23 +65,30 @@ def test_rigid_motions_are_stress_free_and_the_only_zero_modes(curved, strains):
     assert eigenvalues.min() > -1e-12 * eigenvalues.max()
 
 
+def test_small_strains_far_from_the_origin_keep_their_digits():
+    """The strain is computed from the displacement (forms.assumed_strain._strain), so a shell
+    moved 1e3 of its size away from the origin has exactly no force at e0, and a displacement
+    of 1e-8 gives the force of the shell at the origin to the round-off of representing e0 + u
+    at 1e3, eps |x| / |u| = 2.2e-5 (measured 1.1e-6). A difference of the current and the
+    reference metrics would leave eps |x|^2 of the metric: 2 % of the strain here (measured on
+    the same state with numpy), 150 % at 1e4."""
+    near = shell(True)
+    far_e0 = near.e0.reshape(-1, 2, 3).copy()
+    far_e0[:, 0] += 1e3
+    far = Shell(near.mesh, far_e0.ravel(), near.thickness, MATERIAL)
+    np.testing.assert_array_equal(far.internal_force(far.e0), 0.0)
+    u = 1e-8 * np.random.default_rng(8).standard_normal(near.n_dofs)
+    f_near, f_far = near.internal_force(near.e0 + u), far.internal_force(far.e0 + u)
+    assert np.abs(f_far - f_near).max() <= 2.2e-5 * np.abs(f_near).max()
+
+
 def simply_supported_frequency(n, slenderness, **options):
-    """The lowest frequency of the simply supported unit square (hard support: on x1 = const the
-    y, z of r and the y of r_x3, on x2 = const the x, z of r and the x of r_x3)."""
+    """The lowest frequency of the simply supported unit square of n x n shells (hard support,
+    conftest.SIMPLE_SUPPORT: on x1 = const the y, z of r and the y of r_x3, on x2 = const the x,
+    z of r and the x of r_x3)."""
     mesh = MeshQuad.init_tensor(*(np.linspace(0.0, 1.0, n + 1),) * 2)
-    body = Shell(mesh, shell_coordinates(flat_coordinates(mesh)), 1.0 / slenderness,
-                 PLATE_MATERIAL, **options)
-    fixed = []
-    for axis, held in ((0, ((0, (1, 2)), (1, (1,)))), (1, ((0, (0, 2)), (1, (0,))))):
-        for value in (0.0, 1.0):
-            for node in edge_nodes(body, axis, value):
-                fixed += [body.node_size * int(node) + 3 * vector + np.array(components)
-                          for vector, components in held]
-    system = System()
-    system.add(body)
-    system.fix(body, np.unique(np.concatenate(fixed)))
-    reduced = system.reduce()
-    return modal_analysis(reduced, reduced.q0, 1).angular_frequencies[0]
+    return lowest_frequency(Shell(mesh, shell_coordinates(flat_coordinates(mesh)),
+                                  1.0 / slenderness, PLATE_MATERIAL, **options))
 
 
 def test_no_shear_locking_of_the_simply_supported_plate():

@@ -9,10 +9,8 @@ from ancf_fem.model.bodies.thin_plate import ThinPlate, thin_plate_coordinates
 from ancf_fem.model.geometry import flat_coordinates
 from ancf_fem.model.material import Material
 from ancf_fem.model.surfaces import cylinder
-from ancf_fem.model.system.system import System
-from ancf_fem.solvers.modal import modal_analysis
 from ancf_fem.studies.plate_frequencies import PLATE_MATERIAL, kirchhoff_frequency
-from ancf_fem.studies.plate_strip import edge_nodes
+from conftest import simply_supported_frequency as lowest_frequency
 
 MATERIAL = Material(E=1.0e7, nu=0.3, rho=2.0)
 
@@ -78,23 +76,13 @@ def test_gravity_carries_the_weight_of_the_reference_area():
 
 
 def simply_supported_frequency(n, slenderness):
-    """The lowest frequency of the simply supported unit square (Kirchhoff support: w = 0 and the
-    displacement along the edge held, hence the edge's slope and stretch along it: on x1 = const
-    the y, z of r and r_x2, on x2 = const the x, z of r and r_x1; the normal slope is free)."""
+    """The lowest frequency of the simply supported unit square (Kirchhoff support,
+    conftest.SIMPLE_SUPPORT: w = 0 and the displacement along the edge held, hence the edge's
+    slope and stretch along it: on x1 = const the y, z of r and r_x2, on x2 = const the x, z of r
+    and r_x1; the normal slope is free)."""
     mesh = MeshQuad.init_tensor(*(np.linspace(0.0, 1.0, n + 1),) * 2)
-    plate = ThinPlate(mesh, thin_plate_coordinates(flat_coordinates(mesh)), 1.0 / slenderness,
-                      PLATE_MATERIAL)
-    fixed = []
-    for axis, held in ((0, ((0, (1, 2)), (2, (1, 2)))), (1, ((0, (0, 2)), (1, (0, 2))))):
-        for value in (0.0, 1.0):
-            for node in edge_nodes(plate, axis, value):
-                fixed += [plate.node_size * int(node) + 3 * vector + np.array(components)
-                          for vector, components in held]
-    system = System()
-    system.add(plate)
-    system.fix(plate, np.unique(np.concatenate(fixed)))
-    reduced = system.reduce()
-    return modal_analysis(reduced, reduced.q0, 4).angular_frequencies[0]
+    return lowest_frequency(ThinPlate(mesh, thin_plate_coordinates(flat_coordinates(mesh)),
+                                      1.0 / slenderness, PLATE_MATERIAL))
 
 
 def test_the_thin_plate_converges_to_kirchhoff_without_shear_locking():

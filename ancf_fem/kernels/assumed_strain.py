@@ -7,7 +7,8 @@ two). Per element t (n scalar functions, nodal vectors x_k in R^3, local DOF
 3 k + a), per quadrature point q, per Voigt component v in (11, 22, 33, 23,
 13, 12):
 
-    eps_v = 1/2 sum_kl P[q, v, k, l] x_k . x_l - eps0[t, q, v]      (P symmetric in k, l)
+    eps_v = 1/2 sum_kl P[q, v, k, l] (x_k . x_l - x0_k . x0_l)
+          = 1/2 (x - x0) . P (x + x0)                 (P symmetric in k, l; x0 the reference)
     E_w = sum_v A[t, q, w, v] eps_v        (the strain in the local frame, engineering shears)
     y[v, 3 k + a] = sum_l P[q, v, k, l] x_l[a]        (d eps_v / d x_ka)
     B[w, 3 k + a] = sum_v A[t, q, w, v] y[v, 3 k + a]  (d E_w / d x_ka)
@@ -45,8 +46,8 @@ returned is U(x), with alpha(x) = -H_inv r(x)).
 
 Inputs (float64, C-contiguous): ``e`` (N,) the global coordinates, ``dofs``
 (t, 3 n) int64 the global DOF of each local DOF 3 k + a, ``P`` (q, 6, n, n)
-shared by all elements, ``A`` (t, q, 6, 6), ``dx`` (t, q), ``eps0`` (t, q, 6)
-(the reference's 1/2 sum P x0_k . x0_l), ``D`` (q, 6, 6) symmetric per point
+shared by all elements, ``A`` (t, q, 6, 6), ``dx`` (t, q), ``x0`` (t, 3 n)
+the reference nodal vectors of each element (local order 3 k + a), ``D`` (q, 6, 6) symmetric per point
 (a body merges the laws of several rules into one term), ``G`` (t, q, 6, m),
 ``H_inv`` (t, m, m) (m may be 0: G (t, q, 6, 0), H_inv (t, 0, 0)). Scratch is
 allocated once per call; the helpers index full arrays (no views in the
@@ -90,21 +91,31 @@ def _gather(e, dofs, t, x):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _covariant_strains(P, q, eps0, t, x, s, y, eps):
-    """y[s, v, 3 k + a] = sum_l P[q, v, k, l] x_la and eps_v = y_v . x / 2 - eps0[t, q, v]."""
+def _covariant_strains(P, q, x0, t, x, s, y, eps):
+    """y[s, v, 3 k + a] = sum_l P[q, v, k, l] x_la and eps_v = (x - x0) . (y_v + P x0) / 2.
+
+    The strain from the displacement u = x - x0 (P symmetric: x.P x - x0.P x0 = u.P (x + x0)):
+    differencing x.P x and x0.P x0, sums of terms of the size of the squared positions, would
+    lose (|x| / element size)^2 of the digits of a small strain."""
     n = P.shape[2]
     for v in range(6):
         value = 0.0
         for k in range(n):
             y0, y1, y2 = 0.0, 0.0, 0.0
+            z0, z1, z2 = 0.0, 0.0, 0.0
             for l in range(n):
                 p = P[q, v, k, l]
                 y0 += p * x[3 * l]
                 y1 += p * x[3 * l + 1]
                 y2 += p * x[3 * l + 2]
+                z0 += p * x0[t, 3 * l]
+                z1 += p * x0[t, 3 * l + 1]
+                z2 += p * x0[t, 3 * l + 2]
             y[s, v, 3 * k], y[s, v, 3 * k + 1], y[s, v, 3 * k + 2] = y0, y1, y2
-            value += y0 * x[3 * k] + y1 * x[3 * k + 1] + y2 * x[3 * k + 2]
-        eps[v] = 0.5 * value - eps0[t, q, v]
+            value += ((x[3 * k] - x0[t, 3 * k]) * (y0 + z0)
+                      + (x[3 * k + 1] - x0[t, 3 * k + 1]) * (y1 + z1)
+                      + (x[3 * k + 2] - x0[t, 3 * k + 2]) * (y2 + z2))
+        eps[v] = 0.5 * value
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -324,7 +335,7 @@ def _write_matrix(K_e, symmetric, t, K_local):
 
 
 @njit(cache=True, error_model="numpy")
-def _plain_elements(mode, e, e_previous, dofs, P, A, dx, eps0, D, f, K_local):
+def _plain_elements(mode, e, e_previous, dofs, P, A, dx, x0, D, f, K_local):
     """:func:`quadratic_strain_forces` without enhanced strains: each point finished in one pass."""
     n_elements, n_local = dofs.shape
     n_points = P.shape[0]
@@ -345,11 +356,11 @@ def _plain_elements(mode, e, e_previous, dofs, P, A, dx, eps0, D, f, K_local):
             _gather(e_previous, dofs, t, x_n)
         for q in range(n_points):
             weight = dx[t, q]
-            _covariant_strains(P, q, eps0, t, x, 0, y, eps)
+            _covariant_strains(P, q, x0, t, x, 0, y, eps)
             _local_strain(A, t, q, eps, 0, E)
             energy += weight * _energy_density(D, q, E, 0)
             if gradient:  # E <- E_a = (E(x) + E(x_n)) / 2; y_mid <- y(x_n), then y(x_m)
-                _covariant_strains(P, q, eps0, t, x_n, 0, y_mid, eps)
+                _covariant_strains(P, q, x0, t, x_n, 0, y_mid, eps)
                 _local_strain(A, t, q, eps, 0, E_previous)
                 _mean_strains(E, E_previous, y, y_mid, 0)
             _covariant_stress(D, A, t, q, E, 0, S, sigma)
@@ -374,7 +385,7 @@ def _plain_elements(mode, e, e_previous, dofs, P, A, dx, eps0, D, f, K_local):
 
 
 @njit(cache=True, error_model="numpy")
-def _condensed_elements(mode, e, e_previous, dofs, P, A, dx, eps0, D, G, H_inv, f, K_local):
+def _condensed_elements(mode, e, e_previous, dofs, P, A, dx, x0, D, G, H_inv, f, K_local):
     """:func:`quadratic_strain_forces` with m > 0 enhanced strains: two passes per element, y
     (y(x_m)) and E (E_a) of every point kept in slot q between them."""
     n_elements, n_local = dofs.shape
@@ -400,12 +411,12 @@ def _condensed_elements(mode, e, e_previous, dofs, P, A, dx, eps0, D, G, H_inv, 
             _gather(e_previous, dofs, t, x_n)
         for q in range(n_points):  # pass 1: y, E (E_a, y(x_m)) in slot q; r (r of E_a)
             weight = dx[t, q]
-            _covariant_strains(P, q, eps0, t, x, q, y, eps)
+            _covariant_strains(P, q, x0, t, x, q, y, eps)
             _local_strain(A, t, q, eps, q, E)
             energy += weight * _moduli_times(D, q, E, q, DE)
             _add_enhanced_residual(G, t, q, DE, weight, r)
             if gradient:
-                _covariant_strains(P, q, eps0, t, x_n, q, y_mid, eps)
+                _covariant_strains(P, q, x0, t, x_n, q, y_mid, eps)
                 _local_strain(A, t, q, eps, 0, E_previous)
                 _mean_strains(E, E_previous, y, y_mid, q)
                 _moduli_times(D, q, E, q, DE)
@@ -445,7 +456,7 @@ def _condensed_elements(mode, e, e_previous, dofs, P, A, dx, eps0, D, G, H_inv, 
 
 
 @njit(cache=True, error_model="numpy")
-def quadratic_strain_forces(mode, e, e_previous, dofs, P, A, dx, eps0, D, G, H_inv, f, K_local):
+def quadratic_strain_forces(mode, e, e_previous, dofs, P, A, dx, x0, D, G, H_inv, f, K_local):
     """The element forces added into ``f`` (N,) and the element matrices written into ``K_local``.
 
     ``mode``: :data:`FORCE` (``K_local`` untouched, pass a (0, 3 n, 3 n) array),
@@ -456,13 +467,13 @@ def quadratic_strain_forces(mode, e, e_previous, dofs, P, A, dx, eps0, D, G, H_i
     U(x) of ``e`` (in every mode).
     """
     if G.shape[3] == 0:
-        return _plain_elements(mode, e, e_previous, dofs, P, A, dx, eps0, D, f, K_local)
-    return _condensed_elements(mode, e, e_previous, dofs, P, A, dx, eps0, D, G, H_inv, f,
+        return _plain_elements(mode, e, e_previous, dofs, P, A, dx, x0, D, f, K_local)
+    return _condensed_elements(mode, e, e_previous, dofs, P, A, dx, x0, D, G, H_inv, f,
                                K_local)
 
 
 @njit(cache=True, error_model="numpy")
-def quadratic_strain_energy(e, dofs, P, A, dx, eps0, D, G, H_inv):
+def quadratic_strain_energy(e, dofs, P, A, dx, x0, D, G, H_inv):
     """U = sum_t (sum_q dx[t, q] E.D E / 2 + r.alpha / 2), the condensed energy of the
     coordinates ``e`` (arguments as :func:`quadratic_strain_forces`)."""
     n_elements, n_local = dofs.shape
@@ -474,7 +485,7 @@ def quadratic_strain_energy(e, dofs, P, A, dx, eps0, D, G, H_inv):
     for t in range(n_elements):
         _gather(e, dofs, t, x)
         for q in range(P.shape[0]):
-            _covariant_strains(P, q, eps0, t, x, 0, y, eps)
+            _covariant_strains(P, q, x0, t, x, 0, y, eps)
             _local_strain(A, t, q, eps, 0, E)
             weight = dx[t, q]
             if m > 0:

@@ -24,6 +24,7 @@ from ...errors import InadmissibleStateError
 from ...forms.cable import CURVATURES, STRAIGHT_TOLERANCE
 from ...kernels import cable as kernels
 from ...kernels.pattern import Pattern
+from ...validation import state_vector
 from .reference import refuse_discrete_gradient
 
 #: Whether each axial measure of :data:`ancf_fem.forms.cable.AXIAL_STRAINS` is the Green strain
@@ -118,11 +119,7 @@ class CableAssembler:
 
     def _state(self, e, name="e"):
         """``e`` as a contiguous float vector of the body's size."""
-        e = np.ascontiguousarray(e, dtype=float)
-        if e.shape != (self.n_dofs,):
-            raise ValueError(f"{name}: expected a vector of shape ({self.n_dofs},), got shape "
-                             f"{e.shape}")
-        return e
+        return state_vector(name, e, self.n_dofs)
 
     def force_arguments(self, e, f, data):
         """The arguments of ``kernels.FORCES[dim]`` after its tangent flag, adding into ``f``, ``data``.

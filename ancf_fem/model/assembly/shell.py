@@ -16,6 +16,7 @@ import scipy.sparse as sp
 
 from ...forms import assumed_strain as ans
 from ...kernels import assumed_strain as kernels
+from ...validation import state_vector
 
 
 class ShellAssembler:
@@ -37,9 +38,9 @@ class ShellAssembler:
         self.term = ans.QuadraticStrainTerm(*(np.ascontiguousarray(array, dtype=float)
                                               for array in (term.D, term.P, term.A, term.dx,
                                                             term.G)))
-        #: the kernels' tables after e: P, A, dx, eps0, D, G, H^-1
+        #: the kernels' tables after e: P, A, dx, x0 (t, 3n), D, G, H^-1
         self.tables = (self.term.P, self.term.A, self.term.dx,
-                       np.ascontiguousarray(ans.reference_strain(self.term, self.x0)),
+                       np.ascontiguousarray(self.x0.reshape(self.x0.shape[0], -1)),
                        self.term.D, self.term.G,
                        np.ascontiguousarray(ans.condensation_inverse(self.term)))
         n_local = self.element_dofs.shape[1]
@@ -48,11 +49,7 @@ class ShellAssembler:
         self._no_matrices = np.zeros((0, n_local, n_local))
 
     def _state(self, e, name="e"):
-        e = np.ascontiguousarray(e, dtype=float)
-        if e.shape != (self.n_dofs,):
-            raise ValueError(f"{name}: expected a vector of shape ({self.n_dofs},), got shape "
-                             f"{e.shape}")
-        return e
+        return state_vector(name, e, self.n_dofs)
 
     def _forces(self, mode, e, previous=None):
         """(f, K CSR or None) of the kernels' ``mode``."""

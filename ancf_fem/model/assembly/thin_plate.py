@@ -25,6 +25,7 @@ from ...errors import InadmissibleStateError
 from ...forms import thin_plate as plate_forms
 from ...forms.materials import plane_stress_voigt
 from ...kernels import thin_plate as kernels
+from ...validation import state_vector
 from .reference import refuse_discrete_gradient
 
 
@@ -86,10 +87,7 @@ class ThinPlateAssembler:
         self._cols = np.tile(self.dofs.T, n_local).ravel()
 
     def _state(self, e):
-        e = np.ascontiguousarray(e, dtype=float)
-        if e.shape != (self.n_dofs,):
-            raise ValueError(f"e: expected a vector of shape ({self.n_dofs},), got shape {e.shape}")
-        return e
+        return state_vector("e", e, self.n_dofs)
 
     def element_terms(self, e, tangent):
         """(U, f, element tangents (t, 36, 36) or None) of the coordinates e, by the kernel."""
