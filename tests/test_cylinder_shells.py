@@ -63,7 +63,7 @@ def test_the_pinched_cylinder_converges_towards_the_thin_shell_value():
 def test_the_shell_3423_does_not_lock_and_its_plain_strains_do():
     """Measured deflection / reference - 1 of the 3423 with its assumed and enhanced strains:
     roof +0.0473, +0.0052 on 4 x 4, 8 x 8 (then -0.0027, -0.0042 on 16, 32), pinched cylinder
-    -0.243, -0.0679 on 8, 16 (then -0.0107 on 32); with the plain continuum strains and no
+    -0.243, -0.0677 on 8, 16 (then -0.0116 on 32); with the plain continuum strains and no
     enhancement roof -0.877 and pinched -0.931 on 8 x 8 (-0.462 and -0.680 still on 32 x 32:
     transverse shear and curvature-thickness locking). Bounds: the measured values with margins
     of about 5 % of each (0.2 % of the deflection on the roof's 8 x 8)."""

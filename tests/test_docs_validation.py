@@ -136,9 +136,9 @@ def test_the_shell_csv_holds_every_full_series():
     hemisphere, 2.7e-2 for the 3423's pinched cylinder at 32 x 32), and the limit is within
     1.2 % of the reference (recorded roof -0.60, -0.47, -0.45 %, pinched cylinder +0.75, +1.1 %,
     hemisphere -0.52, -0.05, -0.56 %: the 3433, the 3443, the 3423), but for the 3423's pinched
-    cylinder, +1.7 % (its shear deformation under a point load grows as the logarithm of the
-    mesh, so its fitted limit has no bound of the thin shell's: 2 % here); the finest mesh is
-    within 1.5 % (at most 1.33 %, the 3443's pinched cylinder)."""
+    cylinder, +1.5 %: a fit through 8, 16, 32 that is pre-asymptotic (64 x 64 gives +0.52 %;
+    under a point load the shear-deformable series rise as the logarithm of the mesh), bound
+    2 %; the finest mesh is within 1.5 % (at most 1.33 %, the 3443's pinched cylinder)."""
     rows = validation_tables.rows("shells.csv")
     assert set(report_shells.SHELL_ROWS_COLUMNS) <= set(rows[0])
     series = _series(rows)

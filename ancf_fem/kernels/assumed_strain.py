@@ -65,10 +65,12 @@ whole work (many array arguments) 70 %.
 
 Cost (n = 8, q = 16, 1024 elements, isotropic D at every point, medians of 11
 warm calls interleaved with the previous kernel's on a shared 2-core machine,
-its quiet runs): m = 0: the force 6.2 us
+its quiet runs), with the strain then taken as y.x / 2 - eps0: m = 0: the force 6.2 us
 per element, force and tangent 23.5 us (1.5 us per point), the discrete
-gradient 24.4 us, as before the change; m = 4 (dense random G): 7.1, 29.2
-and 34 us. The condensation's extra work per element is q 6 m (6 + 3n) for
+gradient 24.4 us; m = 4 (dense random G): 7.1, 29.2 and 34 us. The strain from
+the displacement (P x0 formed with P x) doubles the first loop: on the 32 x 32
+Scordelis-Lo roof (m = 4, the split law, 16 points) the force takes 13.3 us per
+element and force and tangent 44.6 us (medians of 9 warm calls, a quiet machine). The condensation's extra work per element is q 6 m (6 + 3n) for
 C (q 6 m (6 + 3n) twice in the discrete gradient), m (3n)^2 / 2 + m^2 3n for
 C^T H_inv C and q 6 m for r, against q 6 (3n)^2 / 2 for the material part.
 Two rewrites with contiguous innermost loops (y accumulated over l, K_e
