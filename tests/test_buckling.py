@@ -1,5 +1,6 @@
 """Linear buckling (ancf_fem.solvers.buckling): Euler's column in its four classical end conditions
-with 3243 beams, the double eigenvalue of a square section, the path, and the errors."""
+with 3243 beams, the double eigenvalue of a square section, the path, estimates about prestressed
+states, and the errors."""
 
 import numpy as np
 import pytest
@@ -68,6 +69,27 @@ def test_the_path_and_the_modes():
     assert np.abs(result.modes).max() == pytest.approx(1.0)
     assert np.hypot(*result.modes[tip + 1:tip + 3, 0]) > 0.5
     assert result.seconds > 0
+
+
+def test_about_states_on_the_path_the_estimate_converges_quadratically():
+    """Linearized about the static solutions at 0.5, 0.9 and 0.99 of the start's critical load
+    (pinned-pinned, 16 elements), the estimates approach the nonlinear path's critical load: the
+    first-order estimate errs by O(d^2) in the remaining increment d, so its changes from 0.5 to
+    0.9 and from 0.9 to 0.99 are in the ratio 0.24 / 0.0099 = 24 (measured 24.3; bound 20 to 30).
+    The prebuckling shortening lowers the critical load by 3.7e-5 (measured; of the order of
+    P / EA = 8.2e-5), bound 1e-4."""
+    from ancf_fem.solvers.static import solve_static
+    beam, free, f = column(16, *CASES["pinned-pinned"][:2])
+    start = linear_buckling(beam, 1, free=free, f_ext=f).load_factors[0]
+    estimates = []
+    for fraction in (0.5, 0.9, 0.99):
+        state = solve_static(beam, free=free, f_ext=fraction * start * f)
+        estimates.append(linear_buckling(beam, 1, e_start=state.e, free=free, f_ext=f,
+                                         load_factor=fraction * start).load_factors[0])
+    assert 20 < (estimates[0] - estimates[1]) / (estimates[1] - estimates[2]) < 30, estimates
+    assert 0 < 1 - estimates[2] / start < 1e-4
+    with pytest.raises(ValueError, match="e_start: expected an equilibrium at load_factor 0"):
+        linear_buckling(beam, 1, e_start=state.e, free=free, f_ext=f)
 
 
 def test_errors_name_the_argument():

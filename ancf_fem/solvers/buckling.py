@@ -1,20 +1,23 @@
-"""Linear buckling about the start of the fundamental path: critical load factors and modes.
+"""Linear buckling about a state of the fundamental path: critical load factors and modes.
 
 A model under the dead load lam f_ext (the static problem of
 :func:`~ancf_fem.solvers.static.solve_static`: a body with its free
-coordinates, or a system's independent coordinates) follows, for small lam,
-the fundamental path x(lam) = x0 + lam dx with K0 dx = f_ext (K0 the tangent
-at the start x0 on the free coordinates, x0 stress free). Along it the
-tangent is K(lam) = K0 + lam K1 + O(lam^2), K1 = dK/dlam the load derivative
-(the initial-stress stiffness of the prestress of dx, and the change of the
-material stiffness with the state); the path loses stability where K(lam)
+coordinates, or a system's independent coordinates) in equilibrium at the
+state x0 and the load factor lam0 (the stress-free start and 0 by default, or
+a static solution) follows the path x(lam0 + d) = x0 + d dx + O(d^2) with
+K0 dx = f_ext (K0 the tangent at x0 on the free coordinates). Along it the
+tangent is K0 + d K1 + O(d^2), K1 = dK/dlam the load derivative (the
+initial-stress stiffness of the added prestress, and the change of the
+material stiffness with the state); the path loses stability where it
 becomes singular, which to first order is the generalized eigenproblem
 
-    K0 phi = -lam K1 phi,
+    K0 phi = -d K1 phi,
 
-solved as K1 phi = -(1 / lam) K0 phi with K0 symmetric positive definite
-(the start is stable): the critical load factors are the positive lam, the
-lowest first (Bathe, Finite Element Procedures, 2nd ed. 2014, sec. 6.8.2).
+solved as K1 phi = -(1 / d) K0 phi with K0 symmetric positive definite
+(the state is stable): the critical load factors are lam0 + d for the
+positive d, the lowest first (Bathe, Finite Element Procedures, 2nd ed.
+2014, sec. 6.8.2). About states closer to the critical load the first-order
+estimate approaches the nonlinear path's (tests/test_buckling.py).
 K1 is the central difference (K(x0 + h dx) - K(x0 - h dx)) / 2h: for the
 St. Venant-Kirchhoff laws the tangent is quadratic in the coordinates, so
 this is K1 exactly for any h (round-off aside); for other laws its error is
@@ -29,7 +32,7 @@ import scipy.sparse as sp
 from scipy.linalg import eigh
 from scipy.sparse.linalg import splu
 
-from ..validation import positive, positive_int
+from ..validation import positive, positive_int, real
 
 #: h max |h dx| = STEP_FRACTION max(|x0|, 1): the central difference's step along the path.
 STEP_FRACTION = 1e-3
@@ -39,7 +42,7 @@ STEP_FRACTION = 1e-3
 class BucklingResult:
     """``load_factors`` (n_modes,) the critical lam (lowest first), ``modes`` (n, n_modes) in
     the problem's coordinates (zero on the fixed ones, unit maximum), ``path`` (n,) the
-    derivative dx / dlam of the fundamental path, ``seconds``."""
+    derivative dx / dlam of the path at the state, ``seconds``."""
 
     load_factors: np.ndarray
     modes: np.ndarray
@@ -48,19 +51,25 @@ class BucklingResult:
 
 
 def linear_buckling(model, n_modes=1, e_start=None, free=None, f_ext=None, t=None,
-                    step_fraction=STEP_FRACTION):
+                    load_factor=0.0, step_fraction=STEP_FRACTION, equilibrium_tol=1e-6):
     """The ``n_modes`` lowest critical load factors of ``model`` under ``f_ext`` (module docstring).
 
     ``model`` and the keywords as for :func:`~ancf_fem.solvers.static.solve_static`
-    (a body with ``free`` and ``f_ext``; a system with its loads at ``t``).
-    Raises ValueError when the start is not stable (K0 not positive
-    definite on the free coordinates) or when fewer than ``n_modes``
-    positive load factors exist (the load does not destabilize the model).
+    (a body with ``free`` and ``f_ext``; a system with its loads at ``t``);
+    ``e_start`` the state to linearize about, in equilibrium at
+    ``load_factor`` (f_int = load_factor f_ext on the free coordinates to
+    ``equilibrium_tol`` of max |f_ext|; the stress-free start at 0 by
+    default). Raises ValueError when the state is not an equilibrium or not
+    stable (K0 not positive definite on the free coordinates), or when fewer
+    than ``n_modes`` positive load factors exist (the load does not
+    destabilize the model).
     """
     start = time.perf_counter()
     problem = model.static_problem(e_start, free, f_ext, None, t)
     n_modes = positive_int("n_modes", n_modes)
     step_fraction = positive("step_fraction", step_fraction)
+    load_factor = real("load_factor", load_factor)
+    equilibrium_tol = positive("equilibrium_tol", equilibrium_tol)
     x0, free = np.asarray(problem.start, dtype=float), np.asarray(problem.free)
     if n_modes >= free.size:
         raise ValueError(f"n_modes: expected an integer < {free.size} (the free coordinates), got "
@@ -73,7 +82,15 @@ def linear_buckling(model, n_modes=1, e_start=None, free=None, f_ext=None, t=Non
     def tangent(x):
         return sp.csr_matrix(problem.assemble(x)[1])[free][:, free]
 
-    K0 = tangent(x0)
+    f_int, K0 = problem.assemble(x0)
+    K0 = sp.csr_matrix(K0)[free][:, free]
+    unbalanced = np.abs(np.asarray(f_int, dtype=float)[free] - load_factor * f).max()
+    if not unbalanced <= equilibrium_tol * np.abs(f).max():  # NaN-safe
+        raise ValueError(f"e_start: expected an equilibrium at load_factor {load_factor:g} "
+                         f"(f_int = load_factor f_ext on the free coordinates), got max "
+                         f"|f_int - load_factor f_ext| = {unbalanced:.3g}, "
+                         f"{unbalanced / np.abs(f).max():.3g} of max |f_ext| > equilibrium_tol "
+                         f"{equilibrium_tol:g}")
     try:
         dx_free = splu(sp.csc_matrix(K0)).solve(f)
     except RuntimeError as error:
@@ -97,4 +114,4 @@ def linear_buckling(model, n_modes=1, e_start=None, free=None, f_ext=None, t=Non
     chosen = positive_nu[:n_modes]
     modes = np.zeros((x0.size, n_modes))
     modes[free] = phi[:, chosen] / np.abs(phi[:, chosen]).max(axis=0)
-    return BucklingResult(1.0 / nu[chosen], modes, dx, time.perf_counter() - start)
+    return BucklingResult(load_factor + 1.0 / nu[chosen], modes, dx, time.perf_counter() - start)
