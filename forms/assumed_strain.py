@@ -175,9 +175,9 @@ class QuadraticStrainTerm:
 def merged(terms):
     """One :class:`QuadraticStrainTerm` of the points of ``terms`` (same elements and functions).
 
-    The enhanced strains of the result are the first term's continued by
-    zeros on the other points unless each term brings its own; condensation
-    then acts on all points together (the energy of the element is one).
+    Each term's enhanced strains on its own points, padded with zero
+    parameters to the largest m; the condensation then acts on the points
+    of all terms together (the element's energy is one).
     """
     m = max(term.G.shape[-1] for term in terms)
     G = [np.concatenate([term.G, np.zeros(term.G.shape[:3] + (m - term.G.shape[-1],))], -1)

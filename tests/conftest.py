@@ -126,3 +126,21 @@ def simply_supported_frequency(body):
     system.fix(body, support_dofs(body, SIMPLE_SUPPORT))
     reduced = system.reduce()
     return modal_analysis(reduced, reduced.q0, 1).angular_frequencies[0]
+
+
+def assert_rigidly_strain_free(body, force_bound, energy_bound):
+    """A plate or shell moved rigidly (every nodal vector rotated, the positions also translated)
+    has force <= force_bound E h and energy <= energy_bound E h; the tangent at e0 has exactly
+    six zero eigenvalues (below 1e-10 of the largest) and none negative (below -1e-12 of it)."""
+    axis = np.array([1.0, -2.0, 0.5]) / np.linalg.norm([1.0, -2.0, 0.5])
+    K = np.cross(np.eye(3), axis)
+    R = np.eye(3) + np.sin(0.7) * K + (1 - np.cos(0.7)) * K @ K
+    vectors = body.e0.reshape(-1, len(body.nodal_vectors), 3) @ R.T
+    vectors[:, 0] += (0.3, -1.2, 2.0)
+    e = vectors.ravel()
+    scale = body.material.E * body.thickness
+    assert np.abs(body.internal_force(e)).max() <= force_bound * scale
+    assert abs(body.strain_energy(e)) <= energy_bound * scale
+    eigenvalues = np.linalg.eigvalsh(body.internal_force_and_tangent(body.e0)[1].toarray())
+    assert np.sum(np.abs(eigenvalues) < 1e-10 * eigenvalues.max()) == 6
+    assert eigenvalues.min() > -1e-12 * eigenvalues.max()

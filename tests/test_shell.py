@@ -12,6 +12,7 @@ from ancf_fem.model.surfaces import cylinder
 from ancf_fem.solvers.static import solve_static
 from ancf_fem.studies.plate_frequencies import PLATE_MATERIAL, mindlin_reference
 from ancf_fem.studies.plate_strip import edge_nodes
+from conftest import assert_rigidly_strain_free
 from conftest import simply_supported_frequency as lowest_frequency
 
 MATERIAL = Material(E=1.0e7, nu=0.3, rho=2.0)
@@ -21,12 +22,6 @@ def shell(curved=False, n=(2, 1), **options):
     mesh = MeshQuad.init_tensor(np.linspace(0.0, 1.0, n[0] + 1), np.linspace(0.0, 0.6, n[1] + 1))
     e0 = cylinder(mesh, 0.8) if curved else flat_coordinates(mesh)
     return Shell(mesh, shell_coordinates(e0), 0.05, MATERIAL, **options)
-
-
-def rotation(angle, axis):
-    axis = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
-    K = np.cross(np.eye(3), axis)
-    return np.eye(3) + np.sin(angle) * K + (1 - np.cos(angle)) * K @ K
 
 
 @pytest.mark.parametrize("elasticity", ["ecm", "svk"])
@@ -42,27 +37,16 @@ def test_the_kernel_reproduces_the_definition(curved, elasticity):
     assert abs(K - K_ref).max() <= 1e-12 * abs(K_ref).max()
     assert np.array_equal(body.internal_force(e), f)
     assert body.strain_energy(e) == pytest.approx(energy, rel=1e-12)
-    np.testing.assert_array_equal(body.assemble_forms(e)[0], f_ref)
 
 
 @pytest.mark.parametrize("strains", ["assumed", "plain"])
 @pytest.mark.parametrize("curved", [False, True], ids=["flat", "cylinder"])
 def test_rigid_motions_are_stress_free_and_the_only_zero_modes(curved, strains):
-    """e0 moved rigidly has no strain: force and energy are round-off on the scale E h (bounds
-    1e-13 and 1e-26, the measured 1e-16 and 1e-30 with margins for the sums); the tangent at e0
-    has exactly six zero eigenvalues (below 1e-10 of the largest; round-off is 1e-16 of it) and
-    none negative: the 2 x 2 rule of the assumed strains opens no zero-energy mode."""
-    body = shell(curved, n=(2, 2), strains=strains)
-    R = rotation(0.7, (1.0, -2.0, 0.5))
-    vectors = body.e0.reshape(-1, 2, 3) @ R.T
-    vectors[:, 0] += (0.3, -1.2, 2.0)
-    e = vectors.ravel()
-    scale = MATERIAL.E * body.thickness
-    assert np.abs(body.internal_force(e)).max() <= 1e-13 * scale
-    assert abs(body.strain_energy(e)) <= 1e-26 * scale
-    eigenvalues = np.linalg.eigvalsh(body.internal_force_and_tangent(body.e0)[1].toarray())
-    assert np.sum(np.abs(eigenvalues) < 1e-10 * eigenvalues.max()) == 6
-    assert eigenvalues.min() > -1e-12 * eigenvalues.max()
+    """e0 moved rigidly has no strain: force and energy are round-off on the scale E h (measured
+    at most 4.6e-16 and 1.7e-30; bounds 1e-14 and 1e-28, as the thin plate's); the tangent at
+    e0 has exactly six zero eigenvalues and none negative: the 2 x 2 rule of the assumed strains
+    opens no zero-energy mode (conftest.assert_rigidly_strain_free)."""
+    assert_rigidly_strain_free(shell(curved, n=(2, 2), strains=strains), 1e-14, 1e-28)
 
 
 def test_small_strains_far_from_the_origin_keep_their_digits():

@@ -10,6 +10,7 @@ from ancf_fem.model.geometry import flat_coordinates
 from ancf_fem.model.material import Material
 from ancf_fem.model.surfaces import cylinder
 from ancf_fem.studies.plate_frequencies import PLATE_MATERIAL, kirchhoff_frequency
+from conftest import assert_rigidly_strain_free
 from conftest import simply_supported_frequency as lowest_frequency
 
 MATERIAL = Material(E=1.0e7, nu=0.3, rho=2.0)
@@ -19,12 +20,6 @@ def thin_plate(curved=False, n=(2, 1)):
     mesh = MeshQuad.init_tensor(np.linspace(0.0, 1.0, n[0] + 1), np.linspace(0.0, 0.6, n[1] + 1))
     e0 = cylinder(mesh, 0.8) if curved else flat_coordinates(mesh)
     return ThinPlate(mesh, thin_plate_coordinates(e0), 0.05, MATERIAL)
-
-
-def rotation(angle, axis):
-    axis = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
-    K = np.cross(np.eye(3), axis)
-    return np.eye(3) + np.sin(angle) * K + (1 - np.cos(angle)) * K @ K
 
 
 @pytest.mark.parametrize("curved", [False, True], ids=["flat", "cylinder"])
@@ -49,17 +44,7 @@ def test_rigid_motions_are_stress_free_and_the_only_zero_modes(curved):
     per unit area; bounds 1e-14 and 1e-28); the tangent at e0 has exactly six zero eigenvalues
     (below 1e-10 of the largest; round-off is 1e-16 of it, the smallest elastic one 1e-5 here)
     and none negative."""
-    plate = thin_plate(curved)
-    R = rotation(0.7, (1.0, -2.0, 0.5))
-    vectors = plate.e0.reshape(-1, 3, 3) @ R.T
-    vectors[:, 0] += (0.3, -1.2, 2.0)
-    e = vectors.ravel()
-    scale = MATERIAL.E * plate.thickness
-    assert np.abs(plate.internal_force(e)).max() <= 1e-14 * scale
-    assert abs(plate.strain_energy(e)) <= 1e-28 * scale
-    eigenvalues = np.linalg.eigvalsh(plate.internal_force_and_tangent(plate.e0)[1].toarray())
-    assert np.sum(np.abs(eigenvalues) < 1e-10 * eigenvalues.max()) == 6
-    assert eigenvalues.min() > -1e-12 * eigenvalues.max()
+    assert_rigidly_strain_free(thin_plate(curved), 1e-14, 1e-28)
 
 
 def test_gravity_carries_the_weight_of_the_reference_area():

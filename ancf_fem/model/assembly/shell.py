@@ -29,8 +29,6 @@ class ShellAssembler:
     (the points of all its laws, :func:`~ancf_fem.forms.assumed_strain.merged`).
     """
 
-    linear = True
-
     def __init__(self, element_dofs, n_dofs, x0, term):
         self.element_dofs = np.ascontiguousarray(np.asarray(element_dofs).T, dtype=np.int64)
         self.n_dofs = int(n_dofs)
